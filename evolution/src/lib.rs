@@ -1,0 +1,20 @@
+//! NEAT for DNF architectures. For now: the genome, its file format (with full validation that
+//! reports every problem at once), its decoding into a controller architecture, and the import
+//! of the authors' dnf-composer files.
+
+mod atomic;
+pub mod composer;
+pub mod decode;
+pub mod error;
+pub mod format;
+pub mod genome;
+pub mod ids;
+mod json_read;
+mod json_text;
+mod reader;
+pub mod validate;
+
+pub use composer::{import_composer, import_composer_file};
+pub use error::{ComposerError, GenomeError};
+pub use format::TEXT_ORIGIN;
+pub use genome::{CouplingGene, FieldGene, Genome, Role};

@@ -1,0 +1,155 @@
+//! The deployed genome of the paper loads, decodes as the reference phenotype, and round-trips.
+
+mod common;
+
+use common::*;
+use controller::{ArchitectureSpec, KernelSpec};
+use evolution::{ids, Genome, GenomeError, Role};
+use serde_json::json;
+
+#[test]
+fn deployed_genome_matches_the_tables() {
+    let g = Genome::load(fig5_path()).expect("the deployed genome loads");
+    assert_eq!(g.fields.iter().map(|f| f.id).collect::<Vec<_>>(), [1, 2, 3, 4, 5]);
+    assert_eq!(g.couplings.iter().map(|c| c.innovation).collect::<Vec<_>>(), [1, 3, 40, 92, 93, 99]);
+    assert_eq!(g.hidden_count(), 1);
+    assert_eq!(g.enabled_count(), 5);
+    assert!(g.fields.iter().all(|f| f.beta == 5.0));
+    let disabled = g.coupling(3).expect("innovation 3");
+    assert_eq!((disabled.source, disabled.target, disabled.enabled), (2, 4, false));
+    assert_eq!(disabled.kernel, KernelSpec::Gaussian { a: 7.14, sigma: 1.59, a_glob: 0.0 });
+    let nf1 = g.field(ids::SMALL_OBJECTS).expect("field 1");
+    assert_eq!(nf1.role, Role::Input);
+    assert_eq!(nf1.tau, 17.221122369509317);
+    assert_eq!(
+        nf1.kernel,
+        KernelSpec::MexicanHat {
+            a_exc: 7.367000102996826,
+            sigma_exc: 1.3849999904632568,
+            a_inh: 5.5,
+            sigma_inh: 5.1020002365112305,
+            a_glob: -0.025454558432102203,
+        }
+    );
+    assert_eq!(g.field(ids::OUTPUT).map(|f| f.role), Some(Role::Output));
+    assert_eq!(g.coupling_between(5, 4).map(|c| c.innovation), Some(93));
+    assert_eq!(g.coupling(40).map(|c| c.kernel.amplitude()), Some(-5.300000190734863));
+    assert_eq!(g.meta().and_then(|m| m["description"].as_str()), Some("Deployed genome of the paper, Figure 5"));
+    assert_eq!(g.next_hidden_id(), 6);
+    assert_eq!(g.max_innovation(), Some(99));
+    assert_eq!(g.validate(), Ok(()));
+}
+
+#[test]
+fn the_file_is_exactly_what_saving_writes() {
+    // Keeps the checked-in file canonical: saving it again changes nothing.
+    let g = Genome::load(fig5_path()).expect("loads");
+    assert_eq!(g.to_json_pretty(), fig5_text());
+}
+
+#[test]
+fn save_then_load_gives_an_equal_genome_with_extra_keys() {
+    let mut g = Genome::load(fig5_path()).expect("loads");
+    g.extra.insert("fitness".into(), json!([0.93, 0.91, 1.0]));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("round-trip");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("fig5.json");
+    g.save(&path).expect("saves");
+    let back = Genome::load(&path).expect("loads back");
+    assert_eq!(back, g);
+    assert_eq!(back.extra.keys().collect::<Vec<_>>(), ["meta", "fitness"]);
+    // Saving leaves no temporary file behind.
+    let names: Vec<_> = std::fs::read_dir(&dir).expect("lists").map(|e| e.expect("entry").file_name()).collect();
+    assert_eq!(names, [std::ffi::OsString::from("fig5.json")]);
+}
+
+#[test]
+fn extra_keys_in_any_order_survive_a_text_round_trip() {
+    let mut v = fig5_value();
+    let obj = v.as_object_mut().expect("object");
+    obj.insert("zeta".into(), json!({"nested": [1, 2.5, null, "x"]}));
+    obj.insert("alpha".into(), json!(true));
+    let g = Genome::from_json_str(&v.to_string(), "test").expect("loads");
+    let again = Genome::from_json_str(&g.to_json_pretty(), "test").expect("reloads");
+    assert_eq!(again, g);
+    assert_eq!(again.extra.keys().collect::<Vec<_>>(), ["meta", "zeta", "alpha"]);
+}
+
+#[test]
+fn saving_an_invalid_genome_writes_nothing() {
+    let mut g = Genome::load(fig5_path()).expect("loads");
+    g.fields[0].tau = f64::NAN;
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("never-written.json");
+    let err = g.save(&path).expect_err("refuses");
+    assert!(err.problems().iter().any(|p| p.contains("fields[0] (id 1): `tau` is NaN")), "{err}");
+    assert!(!path.exists());
+}
+
+#[test]
+fn io_errors_name_the_path() {
+    let missing = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("no-such-dir/genome.json");
+    match Genome::load(&missing) {
+        Err(GenomeError::Io { path, .. }) => assert_eq!(path, missing),
+        other => panic!("expected an I/O error, got {other:?}"),
+    }
+    let g = Genome::load(fig5_path()).expect("loads");
+    let err = g.save(&missing).expect_err("no such folder");
+    assert!(matches!(err, GenomeError::Io { .. }), "{err}");
+    assert!(err.to_string().contains("no-such-dir"), "{err}");
+}
+
+#[test]
+fn non_utf8_files_are_reported_not_panicked_on() {
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("latin1.json");
+    std::fs::write(&path, b"{\"fields\": \"\xe9\"}").expect("writes");
+    let err = Genome::load(&path).expect_err("rejects");
+    assert_reported(err.problems(), &["not UTF-8", "offset 12"]);
+}
+
+#[test]
+fn decoding_gives_the_reference_phenotype() {
+    let g = Genome::load(fig5_path()).expect("loads");
+    let arch: ArchitectureSpec = g.architecture();
+    arch.validate().expect("a valid architecture");
+    assert_eq!(arch.fields.iter().map(|f| f.id).collect::<Vec<_>>(), [1, 2, 3, 4, 5]);
+    for (spec, gene) in arch.fields.iter().zip(&g.fields) {
+        assert_eq!((spec.tau, spec.h, spec.beta, spec.kernel), (gene.tau, gene.h, gene.beta, gene.kernel));
+    }
+    // Enabled couplings only, in genome order, ids turned into indices (field id k is index k - 1).
+    let links: Vec<_> = arch.couplings.iter().map(|c| (c.source, c.target)).collect();
+    assert_eq!(links, [(0, 3), (2, 3), (1, 4), (4, 3), (2, 4)]);
+    assert_eq!(arch.couplings[1].kernel, g.coupling(40).expect("40").kernel);
+    assert_eq!(g.checked_architecture().expect("valid"), arch);
+}
+
+#[test]
+fn decoding_maps_ids_to_indices_whatever_the_order() {
+    let mut g = Genome::load(fig5_path()).expect("loads");
+    g.fields.reverse();
+    let arch = g.architecture();
+    assert_eq!(arch.fields.iter().map(|f| f.id).collect::<Vec<_>>(), [5, 4, 3, 2, 1]);
+    for (c, gene) in arch.couplings.iter().zip(g.enabled_couplings()) {
+        assert_eq!(arch.fields[c.source].id, gene.source);
+        assert_eq!(arch.fields[c.target].id, gene.target);
+    }
+}
+
+#[test]
+fn decoding_an_unvalidated_genome_skips_dangling_couplings() {
+    let mut g = Genome::load(fig5_path()).expect("loads");
+    g.couplings[0].target = 77;
+    assert_eq!(g.architecture().couplings.len(), 4);
+    let err = g.checked_architecture().expect_err("invalid");
+    assert_reported(err.problems(), &["couplings[0] (innovation 1)", "`target` 77 is not a field"]);
+}
+
+#[test]
+fn serde_goes_through_the_same_validation() {
+    let g: Genome = serde_json::from_str(&fig5_text()).expect("deserializes");
+    assert_eq!(g, Genome::load(fig5_path()).expect("loads"));
+    assert_eq!(serde_json::to_value(&g).expect("serializes"), fig5_value());
+    let mut bad = fig5_value();
+    bad["fields"][0]["tau"] = json!(-1.0);
+    let err = serde_json::from_value::<Genome>(bad).expect_err("rejects");
+    assert!(err.to_string().contains("fields[0] (id 1): `tau` must be positive"), "{err}");
+}

@@ -1,0 +1,13 @@
+//! What is asked of a controller: evaluation protocols as data, their scoring functions, the
+//! seven-objective evaluation, and the genomes shipped with neatfield.
+
+pub mod error;
+pub mod evaluation;
+pub mod genomes;
+pub mod protocol;
+pub mod scoring;
+
+pub use error::ScenarioError;
+pub use evaluation::{evaluate, Evaluation, Objective};
+pub use protocol::{Check, CheckKind, Phase, Protocol};
+pub use scoring::Scoring;

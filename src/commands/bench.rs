@@ -1,0 +1,59 @@
+//! `neatfield bench`: evaluations per second under the paper protocol.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use rayon::prelude::*;
+use scenarios::Protocol;
+
+use super::options::SimulationOptions;
+use crate::genome_source::load_genome;
+
+/// Options of `neatfield bench`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Evaluations per measurement.
+    #[arg(long, default_value_t = 200)]
+    pub evaluations: usize,
+    /// Protocol to evaluate.
+    #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
+    pub protocol: String,
+    /// Let settles stop early (the protocol's named faster variant).
+    #[arg(long)]
+    pub settle_early: bool,
+    #[command(flatten)]
+    pub simulation: SimulationOptions,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let mut protocol = Protocol::resolve(&args.protocol)?;
+    protocol.settle_early.enabled |= args.settle_early;
+    let settings = args.simulation.settings()?;
+    let threads = rayon::current_num_threads();
+    println!("protocol `{}`, {} evaluations per measurement, {:?} convolution", protocol.name, args.evaluations, settings.convolution);
+    for name in ["paper-fig5", "minimal"] {
+        let spec = load_genome(name)?.architecture();
+        let once = |seed: u64| scenarios::evaluate(&spec, &protocol, &settings, seed).map(|e| e.steps);
+        once(0).with_context(|| format!("genome {name}"))?;
+        let start = Instant::now();
+        let mut steps = 0;
+        for seed in 0..args.evaluations as u64 {
+            steps += once(seed)?;
+        }
+        let single = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        (0..args.evaluations as u64).into_par_iter().try_for_each(|seed| once(seed).map(|_| ()))?;
+        let parallel = start.elapsed().as_secs_f64();
+        let n = args.evaluations as f64;
+        println!(
+            "  {name:<11} {:>4} fields, {:>5} steps/eval: 1 thread {:>8.1} eval/s ({:.3} ms/eval); {threads} threads {:>8.1} eval/s",
+            spec.fields.len(),
+            steps / args.evaluations as u64,
+            n / single,
+            1e3 * single / n,
+            n / parallel
+        );
+    }
+    Ok(())
+}

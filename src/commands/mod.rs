@@ -1,0 +1,8 @@
+//! One module per subcommand.
+
+pub mod bench;
+pub mod evaluate;
+pub mod import;
+pub mod options;
+pub mod simulate;
+pub mod field_plot;

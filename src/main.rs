@@ -1,0 +1,40 @@
+//! `neatfield`: evolve, evaluate and inspect Dynamic Neural Field controllers.
+
+mod commands;
+mod genome_source;
+
+use clap::{Parser, Subcommand};
+
+/// Evolves Dynamic Neural Field controllers with NEAT for human-robot joint action.
+#[derive(Parser)]
+#[command(name = "neatfield", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Score a genome with the seven-objective evaluation (or another protocol).
+    Evaluate(commands::evaluate::Args),
+    /// Run a genome's architecture from rest under fixed stimuli and print every field.
+    Simulate(commands::simulate::Args),
+    /// Convert the authors' dnf-composer JSON into the neatfield genome format.
+    Import(commands::import::Args),
+    /// Measure evaluations per second on one thread and on all cores.
+    Bench(commands::bench::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Evaluate(args) => commands::evaluate::run(args),
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Import(args) => commands::import::run(args),
+        Command::Bench(args) => commands::bench::run(args),
+    };
+    if let Err(error) = result {
+        eprintln!("error: {error:#}");
+        std::process::exit(1);
+    }
+}
