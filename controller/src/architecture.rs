@@ -274,8 +274,9 @@ impl Architecture {
         self.dispatch(steps, None);
     }
 
-    /// Runs up to `max_steps` steps, stopping early once the largest |du| of a step has stayed
-    /// below `tolerance` for `patience` consecutive steps. Returns the steps run.
+    /// Runs up to `max_steps` steps, stopping early once the largest deterministic drift |du| of a
+    /// step (noise excluded) has stayed below `tolerance` for `patience` consecutive steps.
+    /// Returns the steps run.
     pub fn run_until_converged(&mut self, max_steps: usize, tolerance: f64, patience: usize) -> usize {
         self.dispatch(max_steps, Some((tolerance as Real, patience)))
     }
@@ -341,10 +342,12 @@ impl Architecture {
                 let xi = &self.noise_buf[range];
                 for i in 0..npad {
                     let du = rate * (-u[i] + h + s[i] + k[i] + xi[i]);
-                    u[i] += du;
                     if TRACK && i < n {
-                        max_du = max_du.max(du.abs());
+                        // Convergence is judged on the deterministic drift: the noise alone keeps
+                        // |du| near q sqrt(dt) / tau forever.
+                        max_du = max_du.max((rate * (-u[i] + h + s[i] + k[i])).abs());
                     }
+                    u[i] += du;
                 }
             } else {
                 for i in 0..npad {

@@ -11,9 +11,15 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// Writes `contents` to a temporary file next to `path`, flushes it to disk, then renames it
 /// over `path`. On failure returns the path that failed and the error; the temporary is removed.
 pub(crate) fn write(path: &Path, contents: &[u8]) -> Result<(), (PathBuf, std::io::Error)> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     if name.is_empty() {
-        return Err((path.to_path_buf(), std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name")));
+        return Err((
+            path.to_path_buf(),
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+        ));
     }
     // Same folder as the target: a rename across file systems would not be atomic.
     let dir = match path.parent() {
@@ -22,7 +28,8 @@ pub(crate) fn write(path: &Path, contents: &[u8]) -> Result<(), (PathBuf, std::i
     };
     let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
     let temp = dir.join(format!(".{name}.{}-{unique}.tmp", std::process::id()));
-    let result = write_and_sync(&temp, contents).and_then(|()| fs::rename(&temp, path).map_err(|e| (path.to_path_buf(), e)));
+    let result = write_and_sync(&temp, contents)
+        .and_then(|()| fs::rename(&temp, path).map_err(|e| (path.to_path_buf(), e)));
     if result.is_err() {
         let _ = fs::remove_file(&temp);
     } else {

@@ -23,13 +23,23 @@ impl Genome {
         let fields = self
             .fields
             .iter()
-            .map(|f| FieldSpec { id: f.id, tau: f.tau, h: f.h, beta: f.beta, kernel: f.kernel })
+            .map(|f| FieldSpec {
+                id: f.id,
+                tau: f.tau,
+                h: f.h,
+                beta: f.beta,
+                kernel: f.kernel,
+            })
             .collect();
         let couplings = self
             .enabled_couplings()
             .filter_map(|c| {
                 let (source, target) = (*index.get(&c.source)?, *index.get(&c.target)?);
-                Some(CouplingSpec { source, target, kernel: c.kernel })
+                Some(CouplingSpec {
+                    source,
+                    target,
+                    kernel: c.kernel,
+                })
             })
             .collect();
         ArchitectureSpec { fields, couplings }
@@ -37,7 +47,10 @@ impl Genome {
 
     /// Validates the genome, then decodes it.
     pub fn checked_architecture(&self) -> Result<ArchitectureSpec, GenomeError> {
-        self.validate().map_err(|problems| GenomeError::Invalid { origin: "<genome in memory>".to_string(), problems })?;
+        self.validate().map_err(|problems| GenomeError::Invalid {
+            origin: "<genome in memory>".to_string(),
+            problems,
+        })?;
         Ok(self.architecture())
     }
 }

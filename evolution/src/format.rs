@@ -24,26 +24,38 @@ impl Genome {
     /// Bare `NaN`, `Infinity` and `-Infinity` (as Python writes them) and numbers beyond f64 are
     /// reported as non-finite values of their key rather than as a parse error.
     pub fn from_json_str(text: &str, origin: &str) -> Result<Genome, GenomeError> {
-        let invalid = |problems| GenomeError::Invalid { origin: origin.to_string(), problems };
+        let invalid = |problems| GenomeError::Invalid {
+            origin: origin.to_string(),
+            problems,
+        };
         let value = json_text::parse(text).map_err(|p| invalid(vec![p]))?;
         genome_from_value(&value).map_err(invalid)
     }
 
     /// Validates an already parsed JSON value as a genome.
     pub fn from_json_value(value: &Value, origin: &str) -> Result<Genome, GenomeError> {
-        genome_from_value(value).map_err(|problems| GenomeError::Invalid { origin: origin.to_string(), problems })
+        genome_from_value(value).map_err(|problems| GenomeError::Invalid {
+            origin: origin.to_string(),
+            problems,
+        })
     }
 
     /// Reads and validates the genome file at `path`.
     pub fn load(path: impl AsRef<Path>) -> Result<Genome, GenomeError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|error| GenomeError::Io { path: path.to_path_buf(), error })?;
+        let bytes = std::fs::read(path).map_err(|error| GenomeError::Io {
+            path: path.to_path_buf(),
+            error,
+        })?;
         let origin = path.display().to_string();
         match String::from_utf8(bytes) {
             Ok(text) => Genome::from_json_str(&text, &origin),
             Err(e) => Err(GenomeError::Invalid {
                 origin,
-                problems: vec![format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to())],
+                problems: vec![format!(
+                    "not UTF-8 text (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                )],
             }),
         }
     }
@@ -55,26 +67,33 @@ impl Genome {
         serde_json::to_value(self).unwrap_or(Value::Null)
     }
 
-    /// The genome as pretty-printed JSON, ending with a newline. Floats keep full precision.
+    /// The genome as pretty-printed JSON (no trailing newline; [`Genome::save`] adds one).
+    /// Floats are written in their shortest exact form, so they load back bit for bit.
     pub fn to_json_pretty(&self) -> String {
-        let mut text = serde_json::to_string_pretty(&self.to_json_value()).unwrap_or_default();
-        text.push('\n');
-        text
+        serde_json::to_string_pretty(&self.to_json_value()).unwrap_or_default()
     }
 
     /// Validates the genome and writes it to `path` atomically (temporary file, then rename),
     /// so a crash never leaves a half-written genome behind.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), GenomeError> {
         let path = path.as_ref();
-        self.validate()
-            .map_err(|problems| GenomeError::Invalid { origin: path.display().to_string(), problems })?;
-        atomic::write(path, self.to_json_pretty().as_bytes()).map_err(|(path, error)| GenomeError::Io { path, error })
+        self.validate().map_err(|problems| GenomeError::Invalid {
+            origin: path.display().to_string(),
+            problems,
+        })?;
+        let text = self.to_json_pretty() + "\n";
+        atomic::write(path, text.as_bytes())
+            .map_err(|(path, error)| GenomeError::Io { path, error })
     }
 }
 
 impl Serialize for Genome {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let extra: Vec<_> = self.extra.iter().filter(|(k, _)| !RESERVED_KEYS.contains(&k.as_str())).collect();
+        let extra: Vec<_> = self
+            .extra
+            .iter()
+            .filter(|(k, _)| !RESERVED_KEYS.contains(&k.as_str()))
+            .collect();
         let mut map = serializer.serialize_map(Some(2 + extra.len()))?;
         map.serialize_entry("fields", &self.fields)?;
         map.serialize_entry("couplings", &self.couplings)?;

@@ -122,7 +122,12 @@ impl Genome {
 
     /// The id a new hidden field should take: one above every id in use, and at least 5.
     pub fn next_hidden_id(&self) -> u32 {
-        let top = self.fields.iter().map(|f| f.id.saturating_add(1)).max().unwrap_or(0);
+        let top = self
+            .fields
+            .iter()
+            .map(|f| f.id.saturating_add(1))
+            .max()
+            .unwrap_or(0);
         top.max(ids::FIRST_HIDDEN)
     }
 
@@ -133,12 +138,16 @@ impl Genome {
 
     /// The coupling gene with `innovation`, for changing it.
     pub fn coupling_mut(&mut self, innovation: u64) -> Option<&mut CouplingGene> {
-        self.couplings.iter_mut().find(|c| c.innovation == innovation)
+        self.couplings
+            .iter_mut()
+            .find(|c| c.innovation == innovation)
     }
 
     /// The coupling gene from `source` to `target`, enabled or not.
     pub fn coupling_between(&self, source: u32, target: u32) -> Option<&CouplingGene> {
-        self.couplings.iter().find(|c| c.source == source && c.target == target)
+        self.couplings
+            .iter()
+            .find(|c| c.source == source && c.target == target)
     }
 
     /// Enabled coupling genes, in genome order.

@@ -46,7 +46,9 @@ mod tests {
     #[test]
     fn roles_follow_the_id_ranges() {
         assert_eq!(role_for_id(0), None);
-        assert!(INPUTS.iter().all(|&id| role_for_id(id) == Some(Role::Input)));
+        assert!(INPUTS
+            .iter()
+            .all(|&id| role_for_id(id) == Some(Role::Input)));
         assert_eq!(role_for_id(OUTPUT), Some(Role::Output));
         assert_eq!(role_for_id(FIRST_HIDDEN), Some(Role::Hidden));
         assert_eq!(role_for_id(u32::MAX), Some(Role::Hidden));

@@ -24,7 +24,6 @@ impl Problems {
         self.0.is_empty()
     }
 
-
     /// The messages.
     pub(crate) fn into_vec(self) -> Vec<String> {
         self.0
@@ -42,7 +41,13 @@ pub(crate) enum Sign {
 
 /// Checks a number already read; shared by the file reader and the in-memory validator so both
 /// word the same rule the same way.
-pub(crate) fn check_number(owner: &str, key: &str, value: f64, sign: Sign, problems: &mut Problems) -> bool {
+pub(crate) fn check_number(
+    owner: &str,
+    key: &str,
+    value: f64,
+    sign: Sign,
+    problems: &mut Problems,
+) -> bool {
     if value.is_nan() {
         problems.add(owner, format!("`{key}` is NaN; numbers must be finite"));
     } else if value.is_infinite() {
@@ -65,7 +70,10 @@ pub(crate) fn describe(value: &Value) -> String {
         Value::Bool(b) => b.to_string(),
         Value::Number(n) => n.to_string(),
         Value::String(s) if s.chars().count() > 40 => {
-            format!("the string \"{}...\"", s.chars().take(40).collect::<String>())
+            format!(
+                "the string \"{}...\"",
+                s.chars().take(40).collect::<String>()
+            )
         }
         Value::String(s) => format!("the string {s:?}"),
         Value::Array(_) => "an array".into(),
@@ -96,7 +104,14 @@ impl<'a> Object<'a> {
     /// Reports every key not in `allowed`.
     pub(crate) fn reject_unknown(&self, allowed: &[&str], what: &str, problems: &mut Problems) {
         for key in self.map.keys().filter(|k| !allowed.contains(&k.as_str())) {
-            problems.add(self.owner, format!("unknown key `{}{key}` ({what} has: {})", self.prefix, allowed.join(", ")));
+            problems.add(
+                self.owner,
+                format!(
+                    "unknown key `{}{key}` ({what} has: {})",
+                    self.prefix,
+                    allowed.join(", ")
+                ),
+            );
         }
     }
 
@@ -105,11 +120,17 @@ impl<'a> Object<'a> {
         let value = self.get(key, problems)?;
         let path = format!("{}{key}", self.prefix);
         if let Some(token) = json_text::non_finite(value) {
-            problems.add(self.owner, format!("`{path}` {}", json_text::non_finite_reason(token)));
+            problems.add(
+                self.owner,
+                format!("`{path}` {}", json_text::non_finite_reason(token)),
+            );
             return None;
         }
         let Some(number) = value.as_f64() else {
-            problems.add(self.owner, format!("`{path}` must be a number, got {}", describe(value)));
+            problems.add(
+                self.owner,
+                format!("`{path}` must be a number, got {}", describe(value)),
+            );
             return None;
         };
         check_number(self.owner, &path, number, sign, problems).then_some(number)
@@ -118,7 +139,13 @@ impl<'a> Object<'a> {
     /// A non-negative integer at `key`, at most `max`.
     pub(crate) fn integer(&self, key: &str, max: u64, problems: &mut Problems) -> Option<u64> {
         let value = self.get(key, problems)?;
-        integer_value(self.owner, &format!("{}{key}", self.prefix), value, max, problems)
+        integer_value(
+            self.owner,
+            &format!("{}{key}", self.prefix),
+            value,
+            max,
+            problems,
+        )
     }
 
     /// A boolean at `key`.
@@ -126,7 +153,14 @@ impl<'a> Object<'a> {
         let value = self.get(key, problems)?;
         let b = value.as_bool();
         if b.is_none() {
-            problems.add(self.owner, format!("`{}{key}` must be true or false, got {}", self.prefix, describe(value)));
+            problems.add(
+                self.owner,
+                format!(
+                    "`{}{key}` must be true or false, got {}",
+                    self.prefix,
+                    describe(value)
+                ),
+            );
         }
         b
     }
@@ -134,19 +168,39 @@ impl<'a> Object<'a> {
     /// A string at `key`.
     pub(crate) fn string(&self, key: &str, problems: &mut Problems) -> Option<&'a str> {
         let value = self.get(key, problems)?;
-        let s = value.as_str().filter(|_| json_text::non_finite(value).is_none());
+        let s = value
+            .as_str()
+            .filter(|_| json_text::non_finite(value).is_none());
         if s.is_none() {
-            problems.add(self.owner, format!("`{}{key}` must be a string, got {}", self.prefix, describe(value)));
+            problems.add(
+                self.owner,
+                format!(
+                    "`{}{key}` must be a string, got {}",
+                    self.prefix,
+                    describe(value)
+                ),
+            );
         }
         s
     }
 
     /// An object at `key`.
-    pub(crate) fn object(&self, key: &str, problems: &mut Problems) -> Option<&'a Map<String, Value>> {
+    pub(crate) fn object(
+        &self,
+        key: &str,
+        problems: &mut Problems,
+    ) -> Option<&'a Map<String, Value>> {
         let value = self.get(key, problems)?;
         let m = value.as_object();
         if m.is_none() {
-            problems.add(self.owner, format!("`{}{key}` must be an object, got {}", self.prefix, describe(value)));
+            problems.add(
+                self.owner,
+                format!(
+                    "`{}{key}` must be an object, got {}",
+                    self.prefix,
+                    describe(value)
+                ),
+            );
         }
         m
     }
@@ -156,25 +210,50 @@ impl<'a> Object<'a> {
 const U64_LIMIT: f64 = 18_446_744_073_709_551_616.0;
 
 /// A non-negative integer, at most `max`; `path` names it in messages.
-pub(crate) fn integer_value(owner: &str, path: &str, value: &Value, max: u64, problems: &mut Problems) -> Option<u64> {
+pub(crate) fn integer_value(
+    owner: &str,
+    path: &str,
+    value: &Value,
+    max: u64,
+    problems: &mut Problems,
+) -> Option<u64> {
     if let Some(token) = json_text::non_finite(value) {
-        problems.add(owner, format!("`{path}` {}", json_text::non_finite_reason(token)));
+        problems.add(
+            owner,
+            format!("`{path}` {}", json_text::non_finite_reason(token)),
+        );
         return None;
     }
     match (value.as_u64(), value.as_f64()) {
         (Some(n), _) if n <= max => Some(n),
         (Some(n), _) => {
-            problems.add(owner, format!("`{path}` = {n} is too large (at most {max})"));
+            problems.add(
+                owner,
+                format!("`{path}` = {n} is too large (at most {max})"),
+            );
             None
         }
         // Integral floats (such as 5.0, which some tools write) are read as integers.
-        (None, Some(x)) if x.fract() == 0.0 && x >= 0.0 && x < U64_LIMIT && (x as u64) <= max => Some(x as u64),
+        (None, Some(x))
+            if x.fract() == 0.0 && (0.0..U64_LIMIT).contains(&x) && (x as u64) <= max =>
+        {
+            Some(x as u64)
+        }
         (None, Some(x)) if x.fract() == 0.0 && x > 0.0 => {
-            problems.add(owner, format!("`{path}` = {x} is too large (at most {max})"));
+            problems.add(
+                owner,
+                format!("`{path}` = {x} is too large (at most {max})"),
+            );
             None
         }
         _ => {
-            problems.add(owner, format!("`{path}` must be a non-negative integer, got {}", describe(value)));
+            problems.add(
+                owner,
+                format!(
+                    "`{path}` must be a non-negative integer, got {}",
+                    describe(value)
+                ),
+            );
             None
         }
     }
@@ -195,7 +274,10 @@ pub(crate) fn report_non_finite(owner: &str, path: &str, value: &Value, problems
         }
         _ => {
             if let Some(token) = json_text::non_finite(value) {
-                problems.add(owner, format!("`{path}` {}", json_text::non_finite_reason(token)));
+                problems.add(
+                    owner,
+                    format!("`{path}` {}", json_text::non_finite_reason(token)),
+                );
             }
         }
     }

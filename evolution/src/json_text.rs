@@ -87,7 +87,11 @@ fn sanitize(text: &str) -> (String, Vec<Shift>) {
                 out.push_str(&text[copied..i]);
                 let replacement = format!("\"{SENTINEL_PREFIX_JSON}{}\"", &text[i..i + len]);
                 out.push_str(&replacement);
-                shifts.push(Shift { line, column: out.len() - line_start, grew: replacement.len() - len });
+                shifts.push(Shift {
+                    line,
+                    column: out.len() - line_start,
+                    grew: replacement.len() - len,
+                });
                 i += len;
                 copied = i;
             }
@@ -103,7 +107,10 @@ fn non_finite_token(text: &str, start: usize) -> Option<usize> {
     let rest = &text[start..];
     let before_ok = start == 0 || !is_word_byte(text.as_bytes()[start - 1]);
     for word in BARE_WORDS {
-        if rest.starts_with(word) && before_ok && !rest[word.len()..].bytes().next().is_some_and(is_word_byte) {
+        if rest.starts_with(word)
+            && before_ok
+            && !rest[word.len()..].bytes().next().is_some_and(is_word_byte)
+        {
             return Some(word.len());
         }
     }
@@ -119,7 +126,10 @@ fn non_finite_token(text: &str, start: usize) -> Option<usize> {
 
 /// Length of the run of number characters starting at `start` (0 if none).
 fn number_len(bytes: &[u8], start: usize) -> usize {
-    bytes[start..].iter().take_while(|b| b.is_ascii_digit() || matches!(b, b'-' | b'+' | b'.' | b'e' | b'E')).count()
+    bytes[start..]
+        .iter()
+        .take_while(|b| b.is_ascii_digit() || matches!(b, b'-' | b'+' | b'.' | b'e' | b'E'))
+        .count()
 }
 
 fn is_word_byte(b: u8) -> bool {
@@ -130,12 +140,21 @@ fn is_word_byte(b: u8) -> bool {
 fn describe_error(error: &serde_json::Error, shifts: &[Shift]) -> String {
     let (line, column) = (error.line(), error.column());
     let full = error.to_string();
-    let message = full.strip_suffix(&format!(" at line {line} column {column}")).unwrap_or(&full);
+    let message = full
+        .strip_suffix(&format!(" at line {line} column {column}"))
+        .unwrap_or(&full);
     if line == 0 {
         return format!("not JSON: {message}");
     }
-    let grew: usize = shifts.iter().filter(|s| s.line == line && s.column <= column).map(|s| s.grew).sum();
-    format!("not JSON: {message} at line {line} column {}", column.saturating_sub(grew))
+    let grew: usize = shifts
+        .iter()
+        .filter(|s| s.line == line && s.column <= column)
+        .map(|s| s.grew)
+        .sum();
+    format!(
+        "not JSON: {message} at line {line} column {}",
+        column.saturating_sub(grew)
+    )
 }
 
 #[cfg(test)]
@@ -169,7 +188,10 @@ mod tests {
         let message = parse(text).expect_err("invalid");
         assert!(message.starts_with("not JSON: "), "{message}");
         let plain = serde_json::from_str::<Value>("{\n  \"a\": 0.0, x\n}").expect_err("invalid");
-        assert!(message.ends_with(&format!("line 2 column {}", plain.column())), "{message} vs {plain}");
+        assert!(
+            message.ends_with(&format!("line 2 column {}", plain.column())),
+            "{message} vs {plain}"
+        );
     }
 
     #[test]

@@ -57,7 +57,11 @@ pub(crate) fn sign_of(key: &str) -> Sign {
 }
 
 /// Ids against roles, duplicates, the required fields, and every coupling's endpoints.
-pub(crate) fn check_topology(fields: &[FieldView], couplings: &[CouplingView], problems: &mut Problems) {
+pub(crate) fn check_topology(
+    fields: &[FieldView],
+    couplings: &[CouplingView],
+    problems: &mut Problems,
+) {
     let mut first_with_id: HashMap<u32, usize> = HashMap::new();
     for (index, field) in fields.iter().enumerate() {
         let Some(id) = field.id else { continue };
@@ -67,7 +71,10 @@ pub(crate) fn check_topology(fields: &[FieldView], couplings: &[CouplingView], p
             problems.add(&field.label, id_zero_message());
         }
         match first_with_id.get(&id) {
-            Some(&first) => problems.add(&field.label, format!("duplicate id {id} (fields[{first}] has it too)")),
+            Some(&first) => problems.add(
+                &field.label,
+                format!("duplicate id {id} (fields[{first}] has it too)"),
+            ),
             None => {
                 first_with_id.insert(id, index);
             }
@@ -80,14 +87,19 @@ pub(crate) fn check_topology(fields: &[FieldView], couplings: &[CouplingView], p
             problems.add("", format!("missing field {id} ({})", ids::describe(id)));
         }
     }
-    let role_of = |id: u32| first_with_id.get(&id).map(|&i| fields[i].role);
+    // Endpoints are judged by the role their id prescribes: a field whose declared role is wrong
+    // has its own problem, and should not make every coupling touching it look wrong too.
+    let role_of = |id: u32| first_with_id.get(&id).map(|_| ids::role_for_id(id));
     let mut innovations: HashMap<u64, usize> = HashMap::new();
     let mut pairs: HashMap<(u32, u32), usize> = HashMap::new();
     for (index, coupling) in couplings.iter().enumerate() {
         let label = &coupling.label;
         if let Some(n) = coupling.innovation {
             if let Some(&first) = innovations.get(&n) {
-                problems.add(label, format!("duplicate innovation {n} (couplings[{first}] has it too)"));
+                problems.add(
+                    label,
+                    format!("duplicate innovation {n} (couplings[{first}] has it too)"),
+                );
             } else {
                 innovations.insert(n, index);
             }
@@ -96,21 +108,35 @@ pub(crate) fn check_topology(fields: &[FieldView], couplings: &[CouplingView], p
             let Some(id) = end else { continue };
             match role_of(id) {
                 None => problems.add(label, format!("`{key}` {id} is not a field of this genome")),
-                Some(Some(Role::Output)) if key == "source" => {
-                    problems.add(label, format!("`source` {id} is the output field; the output cannot be a source"))
-                }
-                Some(Some(Role::Input)) if key == "target" => {
-                    problems.add(label, format!("`target` {id} is an input field; inputs cannot be targets"))
-                }
+                Some(Some(Role::Output)) if key == "source" => problems.add(
+                    label,
+                    format!("`source` {id} is the output field; the output cannot be a source"),
+                ),
+                Some(Some(Role::Input)) if key == "target" => problems.add(
+                    label,
+                    format!("`target` {id} is an input field; inputs cannot be targets"),
+                ),
                 Some(_) => {}
             }
         }
-        let (Some(source), Some(target)) = (coupling.source, coupling.target) else { continue };
+        let (Some(source), Some(target)) = (coupling.source, coupling.target) else {
+            continue;
+        };
         if source == target {
-            problems.add(label, format!("couples field {source} to itself; a field's self-interaction is its `kernel`"));
+            problems.add(
+                label,
+                format!(
+                    "couples field {source} to itself; a field's self-interaction is its `kernel`"
+                ),
+            );
         }
         if let Some(&first) = pairs.get(&(source, target)) {
-            problems.add(label, format!("duplicate coupling {source} -> {target} (couplings[{first}] joins them too)"));
+            problems.add(
+                label,
+                format!(
+                    "duplicate coupling {source} -> {target} (couplings[{first}] joins them too)"
+                ),
+            );
         } else {
             pairs.insert((source, target), index);
         }
@@ -128,11 +154,16 @@ fn check_role(label: &str, id: u32, role: Role, problems: &mut Problems) {
         Some(expected) if expected == role => {}
         Some(Role::Hidden) => problems.add(
             label,
-            format!("`role` is `{role}`, but id {id} is a hidden id (inputs are 1-3, the output is 4)"),
+            format!(
+                "`role` is `{role}`, but id {id} is a hidden id (inputs are 1-3, the output is 4)"
+            ),
         ),
         Some(expected) => problems.add(
             label,
-            format!("`role` must be `{expected}` for id {id} ({}), got `{role}`; hidden ids start at 5", ids::describe(id)),
+            format!(
+                "`role` must be `{expected}` for id {id} ({}), got `{role}`; hidden ids start at 5",
+                ids::describe(id)
+            ),
         ),
     }
 }
@@ -140,7 +171,13 @@ fn check_role(label: &str, id: u32, role: Role, problems: &mut Problems) {
 /// Every parameter of `kernel` finite, every width positive; `prefix` is "kernel.".
 pub(crate) fn check_kernel(owner: &str, kernel: &KernelSpec, problems: &mut Problems) {
     for (name, value) in kernel.parameters() {
-        check_number(owner, &format!("kernel.{name}"), value, sign_of(name), problems);
+        check_number(
+            owner,
+            &format!("kernel.{name}"),
+            value,
+            sign_of(name),
+            problems,
+        );
     }
 }
 
@@ -158,7 +195,11 @@ impl Genome {
                     check_number(&label, key, value, sign_of(key), &mut problems);
                 }
                 check_kernel(&label, &f.kernel, &mut problems);
-                FieldView { label, id: Some(f.id), role: Some(f.role) }
+                FieldView {
+                    label,
+                    id: Some(f.id),
+                    role: Some(f.role),
+                }
             })
             .collect();
         let couplings: Vec<CouplingView> = self
@@ -168,12 +209,25 @@ impl Genome {
             .map(|(i, c)| {
                 let label = coupling_label(i, Some(c.innovation));
                 check_kernel(&label, &c.kernel, &mut problems);
-                CouplingView { label, innovation: Some(c.innovation), source: Some(c.source), target: Some(c.target) }
+                CouplingView {
+                    label,
+                    innovation: Some(c.innovation),
+                    source: Some(c.source),
+                    target: Some(c.target),
+                }
             })
             .collect();
         check_topology(&fields, &couplings, &mut problems);
-        for key in RESERVED_KEYS.iter().filter(|k| self.extra.contains_key(**k)) {
-            problems.add("", format!("`extra` holds a key `{key}`, which the genome's own `{key}` would clash with"));
+        for key in RESERVED_KEYS
+            .iter()
+            .filter(|k| self.extra.contains_key(**k))
+        {
+            problems.add(
+                "",
+                format!(
+                    "`extra` holds a key `{key}`, which the genome's own `{key}` would clash with"
+                ),
+            );
         }
         if problems.is_empty() {
             Ok(())

@@ -71,7 +71,7 @@ pub struct SettleEarly {
 
 impl Default for SettleEarly {
     fn default() -> Self {
-        SettleEarly { enabled: false, tolerance: 1e-4, patience: 25 }
+        SettleEarly { enabled: false, tolerance: 1e-2, patience: 25 }
     }
 }
 

@@ -152,7 +152,8 @@ mod tests {
     #[test]
     fn position_error_is_periodic() {
         let s = Scoring::default();
-        assert_eq!(s.bumps_at(&[bump(59.5)], &[1.0], ShapeTargets::default(), P), 1.0);
+        assert_eq!(s.bumps_at(&[bump(60.0)], &[1.0], ShapeTargets::default(), P), 1.0);
+        assert_eq!(s.bumps_at(&[bump(1.0)], &[60.0], ShapeTargets::default(), P), 1.0);
     }
 
     #[test]
@@ -164,7 +165,8 @@ mod tests {
         assert!((s.bumps_at(&[bump(10.0)], &[10.0, 50.0], none, P) - 0.5).abs() < 1e-12);
         // Two bumps both near 10: the second target gets the far one.
         let got = s.bumps_at(&[bump(10.0), bump(12.0)], &[10.0, 50.0], none, P);
-        let e: f64 = 38.0 - 1.0;
+        // 12 -> 50 is 22 samples the short way round the periodic field.
+        let e: f64 = 22.0 - 1.0;
         assert!((got - (0.5 + 0.25 + 0.25 / (1.0 + e))).abs() < 1e-12);
     }
 

@@ -22,7 +22,12 @@ pub(crate) struct Element {
 #[derive(Debug)]
 pub(crate) enum Kind {
     /// A neural field; its self-kernel and noise are other elements.
-    Field { id: u32, tau: f64, h: f64, beta: f64 },
+    Field {
+        id: u32,
+        tau: f64,
+        h: f64,
+        beta: f64,
+    },
     /// A gauss or mexican hat kernel, self-interaction or coupling.
     Kernel { role: KernelRole, spec: KernelSpec },
     /// Gaussian white noise added to a field.
@@ -33,16 +38,37 @@ pub(crate) enum Kind {
 
 const COMMON_KEYS: [&str; 5] = ["label", "uniqueName", "inputs", "x_max", "d_x"];
 const FIELD_KEYS: [&str; 3] = ["tau", "restingLevel", "activationFunction"];
-const GAUSS_KEYS: [&str; 5] = ["amplitude", "width", "amplitudeGlobal", "circular", "normalized"];
-const MEXICAN_HAT_KEYS: [&str; 7] =
-    ["amplitudeExc", "widthExc", "amplitudeInh", "widthInh", "amplitudeGlobal", "circular", "normalized"];
+const GAUSS_KEYS: [&str; 5] = [
+    "amplitude",
+    "width",
+    "amplitudeGlobal",
+    "circular",
+    "normalized",
+];
+const MEXICAN_HAT_KEYS: [&str; 7] = [
+    "amplitudeExc",
+    "widthExc",
+    "amplitudeInh",
+    "widthInh",
+    "amplitudeGlobal",
+    "circular",
+    "normalized",
+];
 const NOISE_KEYS: [&str; 1] = ["amplitude"];
 const ACTIVATION_KEYS: [&str; 3] = ["type", "steepness", "x_shift"];
 
 /// Reads element `index`; problems go to `problems`, things merely ignored to `warnings`.
-pub(crate) fn read(index: usize, value: &Value, problems: &mut Problems, warnings: &mut Vec<String>) -> Option<Element> {
+pub(crate) fn read(
+    index: usize,
+    value: &Value,
+    problems: &mut Problems,
+    warnings: &mut Vec<String>,
+) -> Option<Element> {
     let Some(map) = value.as_object() else {
-        problems.add(&format!("elements[{index}]"), format!("must be an object, got {}", describe(value)));
+        problems.add(
+            &format!("elements[{index}]"),
+            format!("must be an object, got {}", describe(value)),
+        );
         return None;
     };
     let name = map.get("uniqueName").and_then(Value::as_str);
@@ -50,7 +76,11 @@ pub(crate) fn read(index: usize, value: &Value, problems: &mut Problems, warning
         Some(n) => format!("elements[{index}] (`{n}`)"),
         None => format!("elements[{index}]"),
     };
-    let obj = Object { owner: &label, prefix: "", map };
+    let obj = Object {
+        owner: &label,
+        prefix: "",
+        map,
+    };
     let name = obj.string("uniqueName", problems)?.to_string();
     let kind_name = kind_name(&obj, problems)?;
     let inputs = inputs(&obj, problems);
@@ -61,8 +91,16 @@ pub(crate) fn read(index: usize, value: &Value, problems: &mut Problems, warning
             field(&obj, &name, problems)
         }
         "gauss kernel" | "mexican hat kernel" => {
-            let kernel_kind = if kind_name == "gauss kernel" { KernelKind::Gauss } else { KernelKind::MexicanHat };
-            let keys: &[&str] = if kernel_kind == KernelKind::Gauss { &GAUSS_KEYS } else { &MEXICAN_HAT_KEYS };
+            let kernel_kind = if kind_name == "gauss kernel" {
+                KernelKind::Gauss
+            } else {
+                KernelKind::MexicanHat
+            };
+            let keys: &[&str] = if kernel_kind == KernelKind::Gauss {
+                &GAUSS_KEYS
+            } else {
+                &MEXICAN_HAT_KEYS
+            };
             warn_unknown(&obj, keys, warnings);
             check_grid(&obj, problems);
             kernel(&obj, &name, kernel_kind, problems)
@@ -70,10 +108,13 @@ pub(crate) fn read(index: usize, value: &Value, problems: &mut Problems, warning
         "normal noise" => {
             warn_unknown(&obj, &NOISE_KEYS, warnings);
             check_grid(&obj, problems);
-            obj.number("amplitude", Sign::Any, problems).map(|amplitude| Kind::Noise { amplitude })
+            obj.number("amplitude", Sign::Any, problems)
+                .map(|amplitude| Kind::Noise { amplitude })
         }
         "gauss stimulus" => {
-            warnings.push(format!("{label}: stimuli are not part of a genome (the scenario supplies them); ignored"));
+            warnings.push(format!(
+                "{label}: stimuli are not part of a genome (the scenario supplies them); ignored"
+            ));
             Some(Kind::Stimulus)
         }
         other => {
@@ -84,15 +125,29 @@ pub(crate) fn read(index: usize, value: &Value, problems: &mut Problems, warning
             None
         }
     }?;
-    Some(Element { label, name, inputs, kind })
+    Some(Element {
+        label,
+        name,
+        inputs,
+        kind,
+    })
 }
 
 /// The kind's name from `label`, which the composer writes as `[number, name]`.
 fn kind_name<'a>(obj: &Object<'a>, problems: &mut Problems) -> Option<&'a str> {
     let value = obj.get("label", problems)?;
-    let name = value.as_array().and_then(|a| a.get(1)).and_then(Value::as_str);
+    let name = value
+        .as_array()
+        .and_then(|a| a.get(1))
+        .and_then(Value::as_str);
     if name.is_none() {
-        problems.add(obj.owner, format!("`label` must be [number, kind name], got {}", describe(value)));
+        problems.add(
+            obj.owner,
+            format!(
+                "`label` must be [number, kind name], got {}",
+                describe(value)
+            ),
+        );
     }
     name
 }
@@ -103,13 +158,18 @@ fn inputs(obj: &Object<'_>, problems: &mut Problems) -> Vec<String> {
         None | Some(Value::Null) => return Vec::new(),
         Some(Value::Array(items)) => items,
         Some(other) => {
-            problems.add(obj.owner, format!("`inputs` must be an array or null, got {}", describe(other)));
+            problems.add(
+                obj.owner,
+                format!("`inputs` must be an array or null, got {}", describe(other)),
+            );
             return Vec::new();
         }
     };
     let mut names = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
-        let pair = item.as_array().map(|a| a.iter().map(Value::as_str).collect::<Vec<_>>());
+        let pair = item
+            .as_array()
+            .map(|a| a.iter().map(Value::as_str).collect::<Vec<_>>());
         match pair.as_deref() {
             Some([Some(name), Some("output")]) => names.push((*name).to_string()),
             Some([Some(name), Some(component)]) => problems.add(
@@ -141,7 +201,11 @@ fn check_grid(obj: &Object<'_>, problems: &mut Problems) {
 }
 
 fn warn_unknown(obj: &Object<'_>, keys: &[&str], warnings: &mut Vec<String>) {
-    for key in obj.map.keys().filter(|k| !keys.contains(&k.as_str()) && !COMMON_KEYS.contains(&k.as_str())) {
+    for key in obj
+        .map
+        .keys()
+        .filter(|k| !keys.contains(&k.as_str()) && !COMMON_KEYS.contains(&k.as_str()))
+    {
         warnings.push(format!("{}: unknown key `{key}` ignored", obj.owner));
     }
 }
@@ -149,7 +213,10 @@ fn warn_unknown(obj: &Object<'_>, keys: &[&str], warnings: &mut Vec<String>) {
 fn field(obj: &Object<'_>, name: &str, problems: &mut Problems) -> Option<Kind> {
     let id = names::field_id(name);
     if id.is_none() {
-        problems.add(obj.owner, format!("cannot read the field name `{name}`: expected `nf K` for field K"));
+        problems.add(
+            obj.owner,
+            format!("cannot read the field name `{name}`: expected `nf K` for field K"),
+        );
     }
     let tau = obj.number("tau", Sign::Positive, problems);
     let h = obj.number("restingLevel", Sign::Any, problems);
@@ -171,31 +238,56 @@ fn field(obj: &Object<'_>, name: &str, problems: &mut Problems) -> Option<Kind> 
         }
         let steepness = f.number("steepness", Sign::Positive, problems);
         match (kind, shift) {
-            (Some("sigmoid"), Some(s)) if s == 0.0 => steepness,
+            (Some("sigmoid"), Some(0.0)) => steepness,
             _ => None,
         }
     });
-    Some(Kind::Field { id: id?, tau: tau?, h: h?, beta: beta? })
+    Some(Kind::Field {
+        id: id?,
+        tau: tau?,
+        h: h?,
+        beta: beta?,
+    })
 }
 
 fn kernel(obj: &Object<'_>, name: &str, kind: KernelKind, problems: &mut Problems) -> Option<Kind> {
-    let role = names::kernel_role(name, kind).map_err(|message| problems.add(obj.owner, message)).ok();
+    let role = names::kernel_role(name, kind)
+        .map_err(|message| problems.add(obj.owner, message))
+        .ok();
     // The phenotype we simulate assumes circular, normalised kernels; others would behave differently.
     let mut assumptions_hold = true;
-    for (key, meaning) in [("circular", "circular (periodic)"), ("normalized", "normalised")] {
+    for (key, meaning) in [
+        ("circular", "circular (periodic)"),
+        ("normalized", "normalised"),
+    ] {
         if let Some(false) = obj.boolean(key, problems) {
-            problems.add(obj.owner, format!("`{key}` is false; neatfield implements {meaning} kernels only"));
+            problems.add(
+                obj.owner,
+                format!("`{key}` is false; neatfield implements {meaning} kernels only"),
+            );
             assumptions_hold = false;
         }
     }
     let n = |key: &str, problems: &mut Problems| {
-        let sign = if key.starts_with("width") { Sign::Positive } else { Sign::Any };
+        let sign = if key.starts_with("width") {
+            Sign::Positive
+        } else {
+            Sign::Any
+        };
         obj.number(key, sign, problems)
     };
     let spec = match kind {
         KernelKind::Gauss => {
-            let (a, sigma, a_glob) = (n("amplitude", problems), n("width", problems), n("amplitudeGlobal", problems));
-            KernelSpec::Gaussian { a: a?, sigma: sigma?, a_glob: a_glob? }
+            let (a, sigma, a_glob) = (
+                n("amplitude", problems),
+                n("width", problems),
+                n("amplitudeGlobal", problems),
+            );
+            KernelSpec::Gaussian {
+                a: a?,
+                sigma: sigma?,
+                a_glob: a_glob?,
+            }
         }
         KernelKind::MexicanHat => {
             let a_exc = n("amplitudeExc", problems);

@@ -28,7 +28,10 @@ use names::KernelRole;
 ///
 /// Fields come out sorted by id, couplings sorted by innovation, all couplings enabled.
 pub fn import_composer(text: &str, origin: &str) -> Result<Genome, ComposerError> {
-    let invalid = |problems| ComposerError::Invalid { origin: origin.to_string(), problems };
+    let invalid = |problems| ComposerError::Invalid {
+        origin: origin.to_string(),
+        problems,
+    };
     let value = json_text::parse(text).map_err(|p| invalid(vec![p]))?;
     import(&value, origin).map_err(invalid)
 }
@@ -36,13 +39,19 @@ pub fn import_composer(text: &str, origin: &str) -> Result<Genome, ComposerError
 /// Reads and imports the dnf-composer file at `path`.
 pub fn import_composer_file(path: impl AsRef<Path>) -> Result<Genome, ComposerError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|error| ComposerError::Io { path: path.to_path_buf(), error })?;
+    let bytes = std::fs::read(path).map_err(|error| ComposerError::Io {
+        path: path.to_path_buf(),
+        error,
+    })?;
     let origin = path.display().to_string();
     match String::from_utf8(bytes) {
         Ok(text) => import_composer(&text, &origin),
         Err(e) => Err(ComposerError::Invalid {
             origin,
-            problems: vec![format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to())],
+            problems: vec![format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            )],
         }),
     }
 }
@@ -59,13 +68,22 @@ struct FieldLinks {
 fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
     let mut problems = Problems::default();
     let Some(items) = value.as_array() else {
-        problems.add("", format!("the top level must be an array of elements, got {}", describe(value)));
+        problems.add(
+            "",
+            format!(
+                "the top level must be an array of elements, got {}",
+                describe(value)
+            ),
+        );
         return Err(problems.into_vec());
     };
     let mut warnings = Vec::new();
     let all_names = unique_names(items, &mut problems);
-    let elements: Vec<Element> =
-        items.iter().enumerate().filter_map(|(i, v)| elements::read(i, v, &mut problems, &mut warnings)).collect();
+    let elements: Vec<Element> = items
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| elements::read(i, v, &mut problems, &mut warnings))
+        .collect();
     let mut by_name: HashMap<&str, usize> = HashMap::new();
     for (j, e) in elements.iter().enumerate() {
         by_name.entry(e.name.as_str()).or_insert(j);
@@ -75,7 +93,13 @@ fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
     for (j, e) in elements.iter().enumerate() {
         if let Kind::Field { id, .. } = e.kind {
             if let Some(&first) = fields.get(&id) {
-                problems.add(&e.label, format!("a second neural field with id {id} (after {})", elements[first].label));
+                problems.add(
+                    &e.label,
+                    format!(
+                        "a second neural field with id {id} (after {})",
+                        elements[first].label
+                    ),
+                );
             } else {
                 fields.insert(id, j);
             }
@@ -92,7 +116,10 @@ fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
                 if all_names.contains(name.as_str()) {
                     link.unreadable_input = true;
                 } else {
-                    problems.add(&field.label, format!("`inputs` lists `{name}`, but no element has that name"));
+                    problems.add(
+                        &field.label,
+                        format!("`inputs` lists `{name}`, but no element has that name"),
+                    );
                 }
                 continue;
             };
@@ -127,11 +154,25 @@ fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
         }
     }
 
-    check_kernels(&elements, &fields, &links, &listed_by, &mut problems);
+    let field_names: HashMap<&str, u32> = fields
+        .iter()
+        .map(|(&id, &j)| (elements[j].name.as_str(), id))
+        .collect();
+    check_kernels(
+        &elements,
+        &fields,
+        &field_names,
+        &links,
+        &listed_by,
+        &mut problems,
+    );
     for (id, link) in &links {
         if link.self_kernel.is_none() && !link.unreadable_input {
             let field = &elements[fields[id]];
-            problems.add(&field.label, format!("has no self-kernel (expected `gk {id}` or `mhk {id}` among its inputs)"));
+            problems.add(
+                &field.label,
+                format!("has no self-kernel (expected `gk {id}` or `mhk {id}` among its inputs)"),
+            );
         }
     }
     let noise_meta = noise_meta(&elements, &links, &mut warnings);
@@ -139,11 +180,24 @@ fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
         return Err(problems.into_vec());
     }
 
-    let genome = assemble(&elements, &fields, &links, origin, noise_meta, warnings, &mut problems);
+    let genome = assemble(
+        &elements,
+        &fields,
+        &links,
+        origin,
+        noise_meta,
+        warnings,
+        &mut problems,
+    );
     if !problems.is_empty() {
         return Err(problems.into_vec());
     }
-    genome.validate().map_err(|found| found.into_iter().map(|p| format!("imported genome: {p}")).collect::<Vec<_>>())?;
+    genome.validate().map_err(|found| {
+        found
+            .into_iter()
+            .map(|p| format!("imported genome: {p}"))
+            .collect::<Vec<_>>()
+    })?;
     Ok(genome)
 }
 
@@ -153,7 +207,10 @@ fn unique_names<'a>(items: &'a [Value], problems: &mut Problems) -> HashSet<&'a 
     for (i, item) in items.iter().enumerate() {
         if let Some(name) = item.get("uniqueName").and_then(Value::as_str) {
             if let Some(&f) = first.get(name) {
-                problems.add(&format!("elements[{i}] (`{name}`)"), format!("duplicate uniqueName (elements[{f}] has it too)"));
+                problems.add(
+                    &format!("elements[{i}] (`{name}`)"),
+                    format!("duplicate uniqueName (elements[{f}] has it too)"),
+                );
             } else {
                 first.insert(name, i);
             }
@@ -166,12 +223,15 @@ fn unique_names<'a>(items: &'a [Value], problems: &mut Problems) -> HashSet<&'a 
 fn check_kernels(
     elements: &[Element],
     fields: &BTreeMap<u32, usize>,
+    field_names: &HashMap<&str, u32>,
     links: &BTreeMap<u32, FieldLinks>,
     listed_by: &HashMap<usize, Vec<u32>>,
     problems: &mut Problems,
 ) {
     for (j, e) in elements.iter().enumerate() {
-        let Kind::Kernel { role, .. } = e.kind else { continue };
+        let Kind::Kernel { role, .. } = e.kind else {
+            continue;
+        };
         let (source, target) = match role {
             KernelRole::SelfOf(id) => (id, id),
             KernelRole::Coupling { source, target, .. } => (source, target),
@@ -179,11 +239,14 @@ fn check_kernels(
         let mut endpoints_exist = true;
         for (what, id) in [("from", source), ("into", target)] {
             if !fields.contains_key(&id) {
-                problems.add(&e.label, format!("couples {what} field {id}, but there is no neural field `nf {id}`"));
+                problems.add(
+                    &e.label,
+                    format!("couples {what} field {id}, but there is no neural field `nf {id}`"),
+                );
                 endpoints_exist = false;
             }
         }
-        let reads_source = matches!(e.inputs.as_slice(), [only] if *only == format!("nf {source}"));
+        let reads_source = matches!(e.inputs.as_slice(), [only] if field_names.get(only.as_str()) == Some(&source));
         if !reads_source {
             problems.add(
                 &e.label,
@@ -200,27 +263,46 @@ fn check_kernels(
                     problems.add(&e.label, format!("is not among the inputs of {target_label}, whose self-kernel it is named as"));
                 }
             }
-            KernelRole::Coupling { .. } => match listed_by.get(&j).map(Vec::as_slice).unwrap_or_default() {
-                [] => problems.add(&e.label, format!("is not among the inputs of {target_label}, its target")),
-                [_] => {}
-                many => problems.add(&e.label, format!("is an input of several fields ({many:?}); a coupling has one target")),
-            },
+            KernelRole::Coupling { .. } => {
+                match listed_by.get(&j).map(Vec::as_slice).unwrap_or_default() {
+                    [] => problems.add(
+                        &e.label,
+                        format!("is not among the inputs of {target_label}, its target"),
+                    ),
+                    [_] => {}
+                    many => problems.add(
+                        &e.label,
+                        format!(
+                            "is an input of several fields ({many:?}); a coupling has one target"
+                        ),
+                    ),
+                }
+            }
         }
     }
 }
 
 /// The noise strength for `meta`, warning where fields disagree or lack noise.
-fn noise_meta(elements: &[Element], links: &BTreeMap<u32, FieldLinks>, warnings: &mut Vec<String>) -> Map<String, Value> {
+fn noise_meta(
+    elements: &[Element],
+    links: &BTreeMap<u32, FieldLinks>,
+    warnings: &mut Vec<String>,
+) -> Map<String, Value> {
     let mut meta = Map::new();
     let mut per_field = Map::new();
     for (id, link) in links {
         match link.noise.as_slice() {
-            [] => warnings.push(format!("nf {id} has no noise input; neatfield adds noise to every field")),
+            [] => warnings.push(format!(
+                "nf {id} has no noise input; neatfield adds noise to every field"
+            )),
             [q] => {
                 per_field.insert(id.to_string(), json!(q));
             }
             many => {
-                warnings.push(format!("nf {id} has {} noise inputs; only the first is recorded", many.len()));
+                warnings.push(format!(
+                    "nf {id} has {} noise inputs; only the first is recorded",
+                    many.len()
+                ));
                 per_field.insert(id.to_string(), json!(many[0]));
             }
         }
@@ -231,15 +313,24 @@ fn noise_meta(elements: &[Element], links: &BTreeMap<u32, FieldLinks>, warnings:
             meta.insert("noise_amplitude".into(), q);
         }
         Some(_) => {
-            warnings.push("noise amplitudes differ between fields; neatfield uses one noise strength for all".into());
+            warnings.push(
+                "noise amplitudes differ between fields; neatfield uses one noise strength for all"
+                    .into(),
+            );
             meta.insert("noise_amplitudes".into(), Value::Object(per_field));
         }
         None => warnings.push("no field has a noise input; noise strength not recorded".into()),
     }
     let listed: usize = links.values().map(|l| l.noise.len()).sum();
-    let noise_elements = elements.iter().filter(|e| matches!(e.kind, Kind::Noise { .. })).count();
+    let noise_elements = elements
+        .iter()
+        .filter(|e| matches!(e.kind, Kind::Noise { .. }))
+        .count();
     if listed < noise_elements {
-        warnings.push(format!("{} noise element(s) feed no field; ignored", noise_elements - listed));
+        warnings.push(format!(
+            "{} noise element(s) feed no field; ignored",
+            noise_elements - listed
+        ));
     }
     meta
 }
@@ -257,19 +348,46 @@ fn assemble(
     let mut genome = Genome::default();
     for (&id, &j) in fields {
         let e = &elements[j];
-        let self_kernel = links.get(&id).and_then(|l| l.self_kernel).map(|k| &elements[k].kind);
-        let (Kind::Field { tau, h, beta, .. }, Some(Kind::Kernel { spec, .. })) = (&e.kind, self_kernel) else {
+        let self_kernel = links
+            .get(&id)
+            .and_then(|l| l.self_kernel)
+            .map(|k| &elements[k].kind);
+        let (Kind::Field { tau, h, beta, .. }, Some(Kind::Kernel { spec, .. })) =
+            (&e.kind, self_kernel)
+        else {
             continue;
         };
         let Some(role) = ids::role_for_id(id) else {
             problems.add(&e.label, "field id 0 is not allowed: inputs are 1-3, the output is 4, hidden fields start at 5");
             continue;
         };
-        genome.fields.push(FieldGene { id, role, tau: *tau, h: *h, beta: *beta, kernel: *spec });
+        genome.fields.push(FieldGene {
+            id,
+            role,
+            tau: *tau,
+            h: *h,
+            beta: *beta,
+            kernel: *spec,
+        });
     }
     for e in elements {
-        if let Kind::Kernel { role: KernelRole::Coupling { source, target, innovation }, spec } = e.kind {
-            genome.couplings.push(CouplingGene { innovation, source, target, enabled: true, kernel: spec });
+        if let Kind::Kernel {
+            role:
+                KernelRole::Coupling {
+                    source,
+                    target,
+                    innovation,
+                },
+            spec,
+        } = e.kind
+        {
+            genome.couplings.push(CouplingGene {
+                innovation,
+                source,
+                target,
+                enabled: true,
+                kernel: spec,
+            });
         }
     }
     genome.couplings.sort_by_key(|c| c.innovation);

@@ -27,7 +27,11 @@ pub(crate) enum KernelRole {
     /// Self-interaction of the field with this id.
     SelfOf(u32),
     /// Coupling between fields, with its innovation number.
-    Coupling { source: u32, target: u32, innovation: u64 },
+    Coupling {
+        source: u32,
+        target: u32,
+        innovation: u64,
+    },
 }
 
 /// The field id of a neural field named `nf K`.
@@ -47,10 +51,16 @@ pub(crate) fn kernel_role(name: &str, kind: KernelKind) -> Result<KernelRole, St
     };
     let role = match words.as_slice() {
         [prefix, field] if *prefix == kind.prefix() => number(field).map(KernelRole::SelfOf),
-        [prefix, "cg", s, "-", t, n] if *prefix == kind.prefix() => match (number(s), number(t), number(n)) {
-            (Some(source), Some(target), Some(innovation)) => Some(KernelRole::Coupling { source, target, innovation }),
-            _ => None,
-        },
+        [prefix, "cg", s, "-", t, n] if *prefix == kind.prefix() => {
+            match (number(s), number(t), number(n)) {
+                (Some(source), Some(target), Some(innovation)) => Some(KernelRole::Coupling {
+                    source,
+                    target,
+                    innovation,
+                }),
+                _ => None,
+            }
+        }
         _ => None,
     };
     role.ok_or_else(expected)
@@ -74,11 +84,21 @@ mod tests {
         assert_eq!(field_id("nf 5"), Some(5));
         assert_eq!(field_id("nf"), None);
         assert_eq!(field_id("nf x"), None);
-        assert_eq!(kernel_role("gk 3", KernelKind::Gauss), Ok(KernelRole::SelfOf(3)));
-        assert_eq!(kernel_role("mhk 1", KernelKind::MexicanHat), Ok(KernelRole::SelfOf(1)));
+        assert_eq!(
+            kernel_role("gk 3", KernelKind::Gauss),
+            Ok(KernelRole::SelfOf(3))
+        );
+        assert_eq!(
+            kernel_role("mhk 1", KernelKind::MexicanHat),
+            Ok(KernelRole::SelfOf(1))
+        );
         assert_eq!(
             kernel_role("gk cg 1 - 4 34", KernelKind::Gauss),
-            Ok(KernelRole::Coupling { source: 1, target: 4, innovation: 34 })
+            Ok(KernelRole::Coupling {
+                source: 1,
+                target: 4,
+                innovation: 34
+            })
         );
         assert!(kernel_role("mhk 1", KernelKind::Gauss).is_err());
         assert!(kernel_role("gk cg 1 4 34", KernelKind::Gauss).is_err());

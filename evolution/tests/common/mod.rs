@@ -81,7 +81,9 @@ pub fn composer_problems_of_text(text: &str) -> Vec<String> {
 #[track_caller]
 pub fn assert_reported(problems: &[String], parts: &[&str]) {
     assert!(
-        problems.iter().any(|p| parts.iter().all(|part| p.contains(part))),
+        problems
+            .iter()
+            .any(|p| parts.iter().all(|part| p.contains(part))),
         "no problem contains all of {parts:?}; problems were:\n  {}",
         problems.join("\n  ")
     );
@@ -89,12 +91,18 @@ pub fn assert_reported(problems: &[String], parts: &[&str]) {
 
 /// The value at JSON pointer `pointer` of `value`, which must exist.
 pub fn at<'a>(value: &'a mut Value, pointer: &str) -> &'a mut Value {
-    value.pointer_mut(pointer).unwrap_or_else(|| panic!("no {pointer} in the test value"))
+    value
+        .pointer_mut(pointer)
+        .unwrap_or_else(|| panic!("no {pointer} in the test value"))
 }
 
 /// Removes key `key` from the object at `pointer`.
 pub fn remove(value: &mut Value, pointer: &str, key: &str) {
-    at(value, pointer).as_object_mut().expect("an object").remove(key).expect("the key exists");
+    at(value, pointer)
+        .as_object_mut()
+        .expect("an object")
+        .remove(key)
+        .expect("the key exists");
 }
 
 /// Index of the composer element named `name`.
