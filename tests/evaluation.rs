@@ -5,13 +5,20 @@ use evolution::Genome;
 use scenarios::{evaluate, Protocol};
 
 fn deployed() -> Genome {
-    Genome::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/genomes/paper-fig5.json")).expect("deployed genome")
+    Genome::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/genomes/paper-fig5.json"
+    ))
+    .expect("deployed genome")
 }
 
 #[test]
 fn deployed_genome_scores_one_on_all_seven_objectives_for_several_seeds() {
     let protocol = Protocol::builtin("paper").expect("paper protocol");
-    assert_eq!(protocol.objective_names(), ["f1", "f2", "f3", "f4", "f5", "f6", "f7"]);
+    assert_eq!(
+        protocol.objective_names(),
+        ["f1", "f2", "f3", "f4", "f5", "f6", "f7"]
+    );
     let spec = deployed().architecture();
     for seed in [0, 1, 2, 12345] {
         let e = evaluate(&spec, &protocol, &DnfSettings::default(), seed).expect("evaluation");
@@ -27,11 +34,20 @@ fn deployed_genome_scores_one_on_all_seven_objectives_for_several_seeds() {
 fn minimal_genome_fails_the_cooperative_and_complementary_objectives() {
     let protocol = Protocol::builtin("paper").expect("paper protocol");
     let text = scenarios::genomes::builtin("minimal").expect("minimal genome");
-    let spec = Genome::from_json_str(text, "minimal").expect("minimal").architecture();
+    let spec = Genome::from_json_str(text, "minimal")
+        .expect("minimal")
+        .architecture();
     let e = evaluate(&spec, &protocol, &DnfSettings::default(), 0).expect("evaluation");
     let s = e.scores();
-    assert!(s[0] > 0.99 && s[1] > 0.99 && s[2] > 0.99, "inputs work alone: {s:?}");
-    assert_eq!(&s[3..6], &[0.0, 0.0, 0.0], "an output with no input never forms a bump");
+    assert!(
+        s[0] > 0.99 && s[1] > 0.99 && s[2] > 0.99,
+        "inputs work alone: {s:?}"
+    );
+    assert_eq!(
+        &s[3..6],
+        &[0.0, 0.0, 0.0],
+        "an output with no input never forms a bump"
+    );
     assert_eq!(s[6], 1.0);
     assert!(!e.success);
 }
@@ -44,7 +60,11 @@ fn evaluation_is_a_pure_function_of_genome_protocol_and_seed() {
     let b = evaluate(&spec, &protocol, &DnfSettings::default(), 5).expect("evaluation");
     assert_eq!(a, b);
     let c = evaluate(&spec, &protocol, &DnfSettings::default(), 6).expect("evaluation");
-    assert_ne!(a.total.to_bits(), c.total.to_bits(), "noise differs between seeds");
+    assert_ne!(
+        a.total.to_bits(),
+        c.total.to_bits(),
+        "noise differs between seeds"
+    );
 }
 
 #[test]
@@ -52,17 +72,39 @@ fn shipped_protocol_files_load_and_match_their_description() {
     let paper = Protocol::builtin("paper").expect("paper");
     assert_eq!(paper.phases.len(), 4);
     assert_eq!(paper.scoring, scenarios::Scoring::default());
-    assert_eq!(paper.success.rule, scenarios::protocol::SuccessRule::EveryObjective);
+    assert_eq!(
+        paper.success.rule,
+        scenarios::protocol::SuccessRule::EveryObjective
+    );
     assert!(!paper.settle_early.enabled);
     let reference = Protocol::builtin("reference-code").expect("reference-code");
-    assert_eq!(reference.success.rule, scenarios::protocol::SuccessRule::Total);
-    assert_eq!((reference.scoring.count, reference.scoring.amplitude, reference.scoring.tolerance), (0.45, 0.05, 0.0));
+    assert_eq!(
+        reference.success.rule,
+        scenarios::protocol::SuccessRule::Total
+    );
+    assert_eq!(
+        (
+            reference.scoring.count,
+            reference.scoring.amplitude,
+            reference.scoring.tolerance
+        ),
+        (0.45, 0.05, 0.0)
+    );
     assert_eq!(reference.phases.last().and_then(|p| p.settle), Some(250));
     // The files on disk are the ones compiled in.
-    let on_disk = Protocol::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/protocols/paper.toml")))
-        .expect("paper.toml");
+    let on_disk = Protocol::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/protocols/paper.toml"
+    )))
+    .expect("paper.toml");
     assert_eq!(on_disk, paper);
-    let e = evaluate(&deployed().architecture(), &reference, &DnfSettings::default(), 0).expect("evaluation");
+    let e = evaluate(
+        &deployed().architecture(),
+        &reference,
+        &DnfSettings::default(),
+        0,
+    )
+    .expect("evaluation");
     assert_eq!(e.objectives.len(), 16);
 }
 
@@ -87,7 +129,13 @@ fn settle_early_scores_match_full_settling_closely() {
     let mut early = full.clone();
     early.settle_early.enabled = true;
     let mut genomes = vec![deployed()];
-    for (scale, flip) in [(0.8, false), (0.9, true), (1.1, false), (1.25, true), (0.7, true)] {
+    for (scale, flip) in [
+        (0.8, false),
+        (0.9, true),
+        (1.1, false),
+        (1.25, true),
+        (0.7, true),
+    ] {
         genomes.push(perturbed(scale, flip));
     }
     let mut saved = 0;
@@ -97,7 +145,12 @@ fn settle_early_scores_match_full_settling_closely() {
         let b = evaluate(&spec, &early, &DnfSettings::default(), 3).expect("early");
         saved += a.steps - b.steps;
         for (x, y) in a.scores().iter().zip(b.scores()) {
-            assert!((x - y).abs() < 0.05, "genome {i}: full {:?} early {:?}", a.scores(), b.scores());
+            assert!(
+                (x - y).abs() < 0.05,
+                "genome {i}: full {:?} early {:?}",
+                a.scores(),
+                b.scores()
+            );
         }
         assert_eq!(a.success, b.success, "genome {i}");
     }

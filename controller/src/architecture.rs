@@ -6,7 +6,7 @@ use crate::bump::{self, Bump};
 use crate::convolution::{self, SpectralConvolution};
 use crate::error::ControllerError;
 use crate::kernel::{Kernel, KernelSpec};
-use crate::noise::NoiseSource;
+use crate::noise::{NoiseSource, NOISE_BLOCK};
 use crate::real::{padded_len, Real, LANES};
 use crate::settings::{ConvolutionMethod, DnfSettings};
 use crate::sigmoid;
@@ -72,7 +72,11 @@ impl ArchitectureSpec {
         for (c, coupling) in self.couplings.iter().enumerate() {
             for index in [coupling.source, coupling.target] {
                 if index >= count {
-                    return Err(ControllerError::CouplingIndex { coupling: c, index, count });
+                    return Err(ControllerError::CouplingIndex {
+                        coupling: c,
+                        index,
+                        count,
+                    });
                 }
             }
             coupling.kernel.validate(&format!("coupling {c}"))?;
@@ -122,7 +126,11 @@ pub struct Architecture {
 
 impl Architecture {
     /// Builds the simulation at rest (u = h everywhere, no stimuli) with noise seeded by `seed`.
-    pub fn new(spec: &ArchitectureSpec, settings: DnfSettings, seed: u64) -> Result<Self, ControllerError> {
+    pub fn new(
+        spec: &ArchitectureSpec,
+        settings: DnfSettings,
+        seed: u64,
+    ) -> Result<Self, ControllerError> {
         settings.validate()?;
         spec.validate()?;
         let n = settings.size;
@@ -133,7 +141,11 @@ impl Architecture {
             .fields
             .iter()
             .enumerate()
-            .map(|(i, f)| Term { source: i, target: i, kernel: Kernel::new(&f.kernel, &settings) })
+            .map(|(i, f)| Term {
+                source: i,
+                target: i,
+                kernel: Kernel::new(&f.kernel, &settings),
+            })
             .chain(spec.couplings.iter().map(|c| Term {
                 source: c.source,
                 target: c.target,
@@ -147,14 +159,22 @@ impl Architecture {
                 Some(SpectralConvolution::new(n, count, &circular))
             }
         };
-        let links = terms.iter().enumerate().map(|(k, t)| (k, t.source, t.target)).collect();
+        let links = terms
+            .iter()
+            .enumerate()
+            .map(|(k, t)| (k, t.source, t.target))
+            .collect();
         let ext_len = convolution::extension_len(n, npad);
         let mut arch = Architecture {
             ids: spec.fields.iter().map(|f| f.id).collect(),
             n,
             npad,
             ext_len,
-            rate: spec.fields.iter().map(|f| (settings.dt / f.tau) as Real).collect(),
+            rate: spec
+                .fields
+                .iter()
+                .map(|f| (settings.dt / f.tau) as Real)
+                .collect(),
             rest: spec.fields.iter().map(|f| f.h as Real).collect(),
             beta: spec.fields.iter().map(|f| f.beta as Real).collect(),
             terms,
@@ -167,7 +187,12 @@ impl Architecture {
             stimuli: vec![Vec::new(); count],
             noise: NoiseSource::new(seed),
             noise_scale: (settings.noise_strength / settings.dt.sqrt()) as Real,
-            noise_buf: vec![0.0; count * npad],
+            // Noise is drawn for the real samples only, field after field; a field's padding
+            // lanes read its neighbour's samples, which is harmless as those lanes are never read.
+            noise_buf: vec![
+                0.0;
+                (count.saturating_sub(1) * n + npad).div_ceil(NOISE_BLOCK) * NOISE_BLOCK
+            ],
             spectral,
             links,
             steps: 0,
@@ -204,7 +229,10 @@ impl Architecture {
 
     /// Index of the field with `id`.
     pub fn field_index(&self, id: u32) -> Result<usize, ControllerError> {
-        self.ids.iter().position(|&i| i == id).ok_or(ControllerError::UnknownField(id))
+        self.ids
+            .iter()
+            .position(|&i| i == id)
+            .ok_or(ControllerError::UnknownField(id))
     }
 
     /// Resting level h of field `index`.
@@ -218,14 +246,27 @@ impl Architecture {
     }
 
     /// Replaces the stimuli of field `index` (positions in 1-based coordinates).
-    pub fn set_stimuli(&mut self, index: usize, stimuli: &[Stimulus]) -> Result<(), ControllerError> {
-        let id = *self.ids.get(index).ok_or(ControllerError::UnknownField(index as u32))?;
+    pub fn set_stimuli(
+        &mut self,
+        index: usize,
+        stimuli: &[Stimulus],
+    ) -> Result<(), ControllerError> {
+        let id = *self
+            .ids
+            .get(index)
+            .ok_or(ControllerError::UnknownField(index as u32))?;
         for s in stimuli {
-            for (name, value, positive) in
-                [("position", s.position, false), ("amplitude", s.amplitude, false), ("sigma", s.sigma, true)]
-            {
+            for (name, value, positive) in [
+                ("position", s.position, false),
+                ("amplitude", s.amplitude, false),
+                ("sigma", s.sigma, true),
+            ] {
                 if !value.is_finite() || (positive && value <= 0.0) {
-                    let why = if positive { "must be a positive finite number" } else { "must be finite" };
+                    let why = if positive {
+                        "must be a positive finite number"
+                    } else {
+                        "must be finite"
+                    };
                     return Err(ControllerError::StimulusParameter {
                         field: id,
                         name: name.to_string(),
@@ -277,7 +318,12 @@ impl Architecture {
     /// Runs up to `max_steps` steps, stopping early once the largest deterministic drift |du| of a
     /// step (noise excluded) has stayed below `tolerance` for `patience` consecutive steps.
     /// Returns the steps run.
-    pub fn run_until_converged(&mut self, max_steps: usize, tolerance: f64, patience: usize) -> usize {
+    pub fn run_until_converged(
+        &mut self,
+        max_steps: usize,
+        tolerance: f64,
+        patience: usize,
+    ) -> usize {
         self.dispatch(max_steps, Some((tolerance as Real, patience)))
     }
 
@@ -329,7 +375,8 @@ impl Architecture {
         let fields = self.ids.len();
         let noisy = self.steps > 0 && self.settings.noise && self.noise_scale != 0.0;
         if noisy {
-            self.noise.fill_scaled(&mut self.noise_buf, self.noise_scale);
+            self.noise
+                .fill_scaled(&mut self.noise_buf, self.noise_scale);
         }
         let mut max_du: Real = 0.0;
         for f in 0..fields {
@@ -339,7 +386,7 @@ impl Architecture {
             let s = &self.stimulus[range.clone()];
             let k = &self.input[range.clone()];
             if noisy {
-                let xi = &self.noise_buf[range];
+                let xi = &self.noise_buf[f * n..f * n + npad];
                 for i in 0..npad {
                     let du = rate * (-u[i] + h + s[i] + k[i] + xi[i]);
                     if TRACK && i < n {
@@ -362,7 +409,12 @@ impl Architecture {
         let shift = self.settings.sigmoid_shift as Real;
         for f in 0..fields {
             let range = f * npad..(f + 1) * npad;
-            sigmoid::apply(&self.u[range.clone()], self.beta[f], shift, &mut self.output[range.clone()]);
+            sigmoid::apply(
+                &self.u[range.clone()],
+                self.beta[f],
+                shift,
+                &mut self.output[range.clone()],
+            );
             let out = &self.output[range][..n];
             self.globals[f] = lane_sum(out);
             convolution::extend_periodic(out, &mut self.ext[f * self.ext_len..][..self.ext_len]);
@@ -379,7 +431,12 @@ impl Architecture {
             Some(spectral) => spectral.convolve(&self.output, &self.links, &mut self.input, npad),
         }
         for (f, row) in self.input.chunks_exact_mut(npad).enumerate() {
-            let global: Real = self.terms.iter().filter(|t| t.target == f).map(|t| t.kernel.global() * self.globals[t.source]).sum();
+            let global: Real = self
+                .terms
+                .iter()
+                .filter(|t| t.target == f)
+                .map(|t| t.kernel.global() * self.globals[t.source])
+                .sum();
             if global != 0.0 {
                 row.iter_mut().for_each(|v| *v += global);
             }

@@ -48,21 +48,30 @@ pub fn bumps<T: Copy + Into<f64>>(u: &[T], settings: &DnfSettings) -> Vec<Bump> 
     }
     runs.into_iter()
         .map(|(start, len)| {
-            let amplitude = (start..start + len).map(|j| u[j % n].into()).fold(f64::NEG_INFINITY, f64::max);
+            let amplitude = (start..start + len)
+                .map(|j| u[j % n].into())
+                .fold(f64::NEG_INFINITY, f64::max);
             let first = settings.coordinate(start);
             let last = settings.coordinate(start + len - 1);
             let mut centroid = (first + last) / 2.0;
             if centroid > settings.period() + 0.5 * settings.dx {
                 centroid -= settings.period();
             }
-            Bump { centroid, amplitude, width: (len - 1) as f64 * settings.dx }
+            Bump {
+                centroid,
+                amplitude,
+                width: (len - 1) as f64 * settings.dx,
+            }
         })
         .collect()
 }
 
 /// Largest activation of the field's first `settings.size` values.
 pub fn max_activation<T: Copy + Into<f64>>(u: &[T], settings: &DnfSettings) -> f64 {
-    u.iter().take(settings.size).map(|&v| v.into()).fold(f64::NEG_INFINITY, f64::max)
+    u.iter()
+        .take(settings.size)
+        .map(|&v| v.into())
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]

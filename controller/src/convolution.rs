@@ -36,7 +36,9 @@ pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &m
         let mut acc = [0.0 as Real; BLOCK];
         let base = start + b * BLOCK;
         for (k, &w) in taps.iter().enumerate() {
-            let e: &[Real; BLOCK] = ext[base - k..base - k + BLOCK].try_into().expect("block length");
+            let e: &[Real; BLOCK] = ext[base - k..base - k + BLOCK]
+                .try_into()
+                .expect("block length");
             for j in 0..BLOCK {
                 acc[j] += w * e[j];
             }
@@ -48,25 +50,33 @@ pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &m
 }
 
 /// Spectral convolution: field outputs are transformed two at a time (one real signal in the real
-/// part, one in the imaginary), products with the kernels' spectra summed per target, and the
-/// targets transformed back two at a time.
+/// part, one in the imaginary), products with the kernels' spectra summed per target on the
+/// non-redundant half of the spectrum, and the targets transformed back two at a time.
 pub struct SpectralConvolution {
     n: usize,
+    /// Bins 0..=n/2, the rest follow by Hermitian symmetry.
+    bins: usize,
     forward: Arc<dyn Fft<Real>>,
     inverse: Arc<dyn Fft<Real>>,
-    /// Spectrum of each kernel on the circle.
-    kernels: Vec<Vec<Complex<Real>>>,
-    /// Spectrum of each field's output.
-    sources: Vec<Vec<Complex<Real>>>,
-    /// Summed spectrum of each field's input.
-    targets: Vec<Vec<Complex<Real>>>,
+    /// Spectrum of each kernel on the circle, divided by n (the inverse transform's scale), split
+    /// into real and imaginary parts so the products vectorise.
+    kernel_re: Vec<Real>,
+    kernel_im: Vec<Real>,
+    source_re: Vec<Real>,
+    source_im: Vec<Real>,
+    target_re: Vec<Real>,
+    target_im: Vec<Real>,
     buf: Vec<Complex<Real>>,
+    spectrum: Vec<Complex<Real>>,
     scratch: Vec<Complex<Real>>,
 }
 
 impl std::fmt::Debug for SpectralConvolution {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SpectralConvolution").field("n", &self.n).field("kernels", &self.kernels.len()).finish()
+        f.debug_struct("SpectralConvolution")
+            .field("n", &self.n)
+            .field("bins", &self.bins)
+            .finish()
     }
 }
 
@@ -74,12 +84,17 @@ impl Clone for SpectralConvolution {
     fn clone(&self) -> Self {
         SpectralConvolution {
             n: self.n,
+            bins: self.bins,
             forward: Arc::clone(&self.forward),
             inverse: Arc::clone(&self.inverse),
-            kernels: self.kernels.clone(),
-            sources: self.sources.clone(),
-            targets: self.targets.clone(),
+            kernel_re: self.kernel_re.clone(),
+            kernel_im: self.kernel_im.clone(),
+            source_re: self.source_re.clone(),
+            source_im: self.source_im.clone(),
+            target_re: self.target_re.clone(),
+            target_im: self.target_im.clone(),
             buf: self.buf.clone(),
+            spectrum: self.spectrum.clone(),
             scratch: self.scratch.clone(),
         }
     }
@@ -91,25 +106,36 @@ impl SpectralConvolution {
         let mut planner = FftPlanner::<Real>::new();
         let forward = planner.plan_fft_forward(n);
         let inverse = planner.plan_fft_inverse(n);
-        let scratch_len = forward.get_inplace_scratch_len().max(inverse.get_inplace_scratch_len());
+        let scratch_len = forward
+            .get_outofplace_scratch_len()
+            .max(inverse.get_outofplace_scratch_len())
+            .max(forward.get_inplace_scratch_len());
         let mut scratch = vec![Complex::new(0.0, 0.0); scratch_len];
-        let kernels = circular_kernels
-            .iter()
-            .map(|c| {
-                let mut spec: Vec<Complex<Real>> = c.iter().map(|&v| Complex::new(v, 0.0)).collect();
-                forward.process_with_scratch(&mut spec, &mut scratch);
-                spec
-            })
-            .collect();
+        let bins = n / 2 + 1;
+        let mut kernel_re = vec![0.0; circular_kernels.len() * bins];
+        let mut kernel_im = vec![0.0; circular_kernels.len() * bins];
+        for (k, c) in circular_kernels.iter().enumerate() {
+            let mut spec: Vec<Complex<Real>> = c.iter().map(|&v| Complex::new(v, 0.0)).collect();
+            forward.process_with_scratch(&mut spec, &mut scratch);
+            for b in 0..bins {
+                kernel_re[k * bins + b] = spec[b].re / n as Real;
+                kernel_im[k * bins + b] = spec[b].im / n as Real;
+            }
+        }
         let zero = vec![Complex::new(0.0, 0.0); n];
         SpectralConvolution {
             n,
+            bins,
             forward,
             inverse,
-            kernels,
-            sources: vec![zero.clone(); fields],
-            targets: vec![zero.clone(); fields],
-            buf: zero,
+            kernel_re,
+            kernel_im,
+            source_re: vec![0.0; fields * bins],
+            source_im: vec![0.0; fields * bins],
+            target_re: vec![0.0; fields * bins],
+            target_im: vec![0.0; fields * bins],
+            buf: zero.clone(),
+            spectrum: zero,
             scratch,
         }
     }
@@ -117,53 +143,93 @@ impl SpectralConvolution {
     /// Adds to each field's input the sum of its kernels applied to their sources' outputs.
     /// Field s's output is `outputs[s * stride..][..n]`, its input `inputs[s * stride..][..n]`;
     /// `links` lists (kernel index, source field, target field).
-    pub fn convolve(&mut self, outputs: &[Real], links: &[(usize, usize, usize)], inputs: &mut [Real], stride: usize) {
-        let n = self.n;
-        let fields = self.sources.len();
+    pub fn convolve(
+        &mut self,
+        outputs: &[Real],
+        links: &[(usize, usize, usize)],
+        inputs: &mut [Real],
+        stride: usize,
+    ) {
+        let (n, bins) = (self.n, self.bins);
+        let fields = self.source_re.len() / bins;
         let half = 0.5 as Real;
         for a in (0..fields).step_by(2) {
             let b = a + 1;
             let fa = &outputs[a * stride..][..n];
-            for j in 0..n {
-                let im = if b < fields { outputs[b * stride + j] } else { 0.0 };
-                self.buf[j] = Complex::new(fa[j], im);
+            if b < fields {
+                let fb = &outputs[b * stride..][..n];
+                for ((z, &x), &y) in self.buf.iter_mut().zip(fa).zip(fb) {
+                    *z = Complex::new(x, y);
+                }
+            } else {
+                for (z, &x) in self.buf.iter_mut().zip(fa) {
+                    *z = Complex::new(x, 0.0);
+                }
             }
-            self.forward.process_with_scratch(&mut self.buf, &mut self.scratch);
-            for k in 0..n {
-                let z = self.buf[k];
-                let zc = self.buf[(n - k) % n].conj();
-                self.sources[a][k] = (z + zc) * half;
+            self.forward.process_outofplace_with_scratch(
+                &mut self.buf,
+                &mut self.spectrum,
+                &mut self.scratch,
+            );
+            // Split the two real signals' spectra: A = (Z[k] + conj Z[n-k]) / 2, B = (Z[k] - conj Z[n-k]) / 2i.
+            for k in 0..bins {
+                let z = self.spectrum[k];
+                let zc = self.spectrum[(n - k) % n].conj();
+                self.source_re[a * bins + k] = (z.re + zc.re) * half;
+                self.source_im[a * bins + k] = (z.im + zc.im) * half;
                 if b < fields {
-                    // (z - conj(z[n-k])) / 2i
-                    let d = (z - zc) * half;
-                    self.sources[b][k] = Complex::new(d.im, -d.re);
+                    self.source_re[b * bins + k] = (z.im - zc.im) * half;
+                    self.source_im[b * bins + k] = (zc.re - z.re) * half;
                 }
             }
         }
-        for t in self.targets.iter_mut() {
-            t.iter_mut().for_each(|c| *c = Complex::new(0.0, 0.0));
-        }
+        self.target_re.fill(0.0);
+        self.target_im.fill(0.0);
         for &(kernel, source, target) in links {
-            let (w, f) = (&self.kernels[kernel], &self.sources[source]);
-            for (k, t) in self.targets[target].iter_mut().enumerate() {
-                *t += w[k] * f[k];
+            let (wr, wi) = (
+                &self.kernel_re[kernel * bins..][..bins],
+                &self.kernel_im[kernel * bins..][..bins],
+            );
+            let (fr, fi) = (
+                &self.source_re[source * bins..][..bins],
+                &self.source_im[source * bins..][..bins],
+            );
+            let (tr, ti) = (
+                &mut self.target_re[target * bins..][..bins],
+                &mut self.target_im[target * bins..][..bins],
+            );
+            for k in 0..bins {
+                tr[k] += wr[k] * fr[k] - wi[k] * fi[k];
+                ti[k] += wr[k] * fi[k] + wi[k] * fr[k];
             }
         }
-        let scale = 1.0 / n as Real;
         for a in (0..fields).step_by(2) {
             let b = a + 1;
-            for k in 0..n {
-                let tb = if b < fields { self.targets[b][k] } else { Complex::new(0.0, 0.0) };
-                // ta + i tb: both spectra are Hermitian, so the real part returns ta, the imaginary tb.
-                self.buf[k] = self.targets[a][k] + Complex::new(-tb.im, tb.re);
+            // X = Ta + i Tb on all n bins (each half-spectrum extended by Hermitian symmetry); the
+            // inverse transform's real part is then field a's input, its imaginary part field b's.
+            for k in 0..bins {
+                let (ar, ai) = (self.target_re[a * bins + k], self.target_im[a * bins + k]);
+                let (br, bi) = if b < fields {
+                    (self.target_re[b * bins + k], self.target_im[b * bins + k])
+                } else {
+                    (0.0, 0.0)
+                };
+                self.spectrum[k] = Complex::new(ar - bi, ai + br);
+                if k > 0 && k < n - k {
+                    self.spectrum[n - k] = Complex::new(ar + bi, br - ai);
+                }
             }
-            self.inverse.process_with_scratch(&mut self.buf, &mut self.scratch);
-            for j in 0..n {
-                inputs[a * stride + j] += self.buf[j].re * scale;
+            self.inverse.process_outofplace_with_scratch(
+                &mut self.spectrum,
+                &mut self.buf,
+                &mut self.scratch,
+            );
+            for (i, z) in inputs[a * stride..][..n].iter_mut().zip(&self.buf) {
+                *i += z.re;
             }
             if b < fields {
-                for j in 0..n {
-                    inputs[b * stride + j] += self.buf[j].im * scale;
+                for (i, z) in inputs[b * stride..][..n].iter_mut().zip(&self.buf) {
+                    *i += z.im;
                 }
             }
         }

@@ -7,20 +7,43 @@ use thiserror::Error;
 pub enum ControllerError {
     /// A numerical setting is out of its range.
     #[error("setting `{name}` = {value} {why}")]
-    Setting { name: String, value: f64, why: String },
+    Setting {
+        name: String,
+        value: f64,
+        why: String,
+    },
     /// A field's parameter is unusable.
     #[error("field {field}: `{name}` = {value} {why}")]
-    FieldParameter { field: u32, name: String, value: f64, why: String },
+    FieldParameter {
+        field: u32,
+        name: String,
+        value: f64,
+        why: String,
+    },
     /// A kernel's parameter is unusable.
     #[error("{owner}: kernel `{name}` = {value} {why}")]
-    KernelParameter { owner: String, name: String, value: f64, why: String },
+    KernelParameter {
+        owner: String,
+        name: String,
+        value: f64,
+        why: String,
+    },
     /// A coupling names a field index the architecture does not have.
     #[error("coupling {coupling}: field index {index} does not exist (the architecture has {count} fields)")]
-    CouplingIndex { coupling: usize, index: usize, count: usize },
+    CouplingIndex {
+        coupling: usize,
+        index: usize,
+        count: usize,
+    },
     /// A stimulus or read-out names a field id the architecture does not have.
     #[error("no field with id {0}")]
     UnknownField(u32),
     /// A stimulus parameter is unusable.
     #[error("stimulus on field {field}: `{name}` = {value} {why}")]
-    StimulusParameter { field: u32, name: String, value: f64, why: String },
+    StimulusParameter {
+        field: u32,
+        name: String,
+        value: f64,
+        why: String,
+    },
 }

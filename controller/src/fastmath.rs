@@ -23,7 +23,8 @@ pub fn exp(x: f32) -> f32 {
         + r * (1.0
             + r * (0.5
                 + r * (1.0 / 6.0
-                    + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
+                    + r * (1.0 / 24.0
+                        + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
     let scale = f32::from_bits(((ni + 127) as u32) << 23);
     p * scale
 }
@@ -38,10 +39,22 @@ pub fn ln(x: f32) -> f32 {
     let big = m > std::f32::consts::SQRT_2;
     m = if big { m * 0.5 } else { m };
     e += big as i32;
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    let series = t * (2.0 + t2 * (2.0 / 3.0 + t2 * (2.0 / 5.0 + t2 * (2.0 / 7.0 + t2 * (2.0 / 9.0)))));
-    e as f32 * LN2_HI + (series + e as f32 * LN2_LO)
+    // Cephes' single-precision polynomial for ln(1 + x) on that range: no division, which is
+    // slow on the vector units.
+    let x = m - 1.0;
+    let z = x * x;
+    let p = 7.037_683_6e-2_f32;
+    let p = p * x - 1.151_461e-1;
+    let p = p * x + 1.167_699_9e-1;
+    let p = p * x - 1.242_014_1e-1;
+    let p = p * x + 1.424_932_3e-1;
+    let p = p * x - 1.666_805_8e-1;
+    let p = p * x + 2.000_071_5e-1;
+    let p = p * x - 2.499_999_4e-1;
+    let p = p * x + 3.333_333e-1;
+    let y = x * z * p - 0.5 * z;
+    let ef = e as f32;
+    (x + (y + ef * LN2_LO)) + ef * LN2_HI
 }
 
 /// (sin, cos) of phi for |phi| <= pi/4.
@@ -49,9 +62,13 @@ pub fn ln(x: f32) -> f32 {
 pub fn sincos_octant(phi: f32) -> (f32, f32) {
     let p2 = phi * phi;
     let s = phi
-        * (1.0 + p2 * (-1.0 / 6.0 + p2 * (1.0 / 120.0 + p2 * (-1.0 / 5040.0 + p2 * (1.0 / 362_880.0)))));
+        * (1.0
+            + p2 * (-1.0 / 6.0
+                + p2 * (1.0 / 120.0 + p2 * (-1.0 / 5040.0 + p2 * (1.0 / 362_880.0)))));
     let c = 1.0
-        + p2 * (-0.5 + p2 * (1.0 / 24.0 + p2 * (-1.0 / 720.0 + p2 * (1.0 / 40_320.0 + p2 * (-1.0 / 3_628_800.0)))));
+        + p2 * (-0.5
+            + p2 * (1.0 / 24.0
+                + p2 * (-1.0 / 720.0 + p2 * (1.0 / 40_320.0 + p2 * (-1.0 / 3_628_800.0)))));
     (s, c)
 }
 

@@ -15,7 +15,13 @@ pub enum KernelSpec {
     /// w(x) = a * g_sigma(x), plus a_glob * sum(f).
     Gaussian { a: f64, sigma: f64, a_glob: f64 },
     /// w(x) = a_exc * g_sigma_exc(x) - a_inh * g_sigma_inh(x), plus a_glob * sum(f).
-    MexicanHat { a_exc: f64, sigma_exc: f64, a_inh: f64, sigma_inh: f64, a_glob: f64 },
+    MexicanHat {
+        a_exc: f64,
+        sigma_exc: f64,
+        a_inh: f64,
+        sigma_inh: f64,
+        a_glob: f64,
+    },
 }
 
 impl KernelSpec {
@@ -53,8 +59,16 @@ impl KernelSpec {
     /// Every numeric parameter with its genome-format name.
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         match *self {
-            KernelSpec::Gaussian { a, sigma, a_glob } => vec![("a", a), ("sigma", sigma), ("a_glob", a_glob)],
-            KernelSpec::MexicanHat { a_exc, sigma_exc, a_inh, sigma_inh, a_glob } => vec![
+            KernelSpec::Gaussian { a, sigma, a_glob } => {
+                vec![("a", a), ("sigma", sigma), ("a_glob", a_glob)]
+            }
+            KernelSpec::MexicanHat {
+                a_exc,
+                sigma_exc,
+                a_inh,
+                sigma_inh,
+                a_glob,
+            } => vec![
                 ("a_exc", a_exc),
                 ("sigma_exc", sigma_exc),
                 ("a_inh", a_inh),
@@ -102,7 +116,11 @@ pub struct Kernel {
 /// (r0 <= (N - 1) / 2, r1 <= N / 2: for N = 60, 29 and 30).
 pub fn support(sigma: f64, settings: &DnfSettings) -> (usize, usize) {
     let r = (settings.support_sigmas * sigma / settings.dx).ceil();
-    let r = if r.is_finite() && r > 0.0 { r.min(settings.size as f64) as usize } else { 0 };
+    let r = if r.is_finite() && r > 0.0 {
+        r.min(settings.size as f64) as usize
+    } else {
+        0
+    };
     let n = settings.size;
     (r.min((n - 1) / 2), r.min(n / 2))
 }
@@ -129,7 +147,13 @@ impl Kernel {
                 let g = normalised_gaussian(sigma, r0, r1, settings.dx);
                 (g.iter().map(|v| a * v).collect::<Vec<f64>>(), r0, a_glob)
             }
-            KernelSpec::MexicanHat { a_exc, sigma_exc, a_inh, sigma_inh, a_glob } => {
+            KernelSpec::MexicanHat {
+                a_exc,
+                sigma_exc,
+                a_inh,
+                sigma_inh,
+                a_glob,
+            } => {
                 // The support follows the wider of the components that contribute at all.
                 let widest = match (a_exc != 0.0, a_inh != 0.0) {
                     (true, false) => sigma_exc,
@@ -139,11 +163,19 @@ impl Kernel {
                 let (r0, r1) = support(widest, settings);
                 let exc = normalised_gaussian(sigma_exc, r0, r1, settings.dx);
                 let inh = normalised_gaussian(sigma_inh, r0, r1, settings.dx);
-                let w = exc.iter().zip(&inh).map(|(e, i)| a_exc * e - a_inh * i).collect();
+                let w = exc
+                    .iter()
+                    .zip(&inh)
+                    .map(|(e, i)| a_exc * e - a_inh * i)
+                    .collect();
                 (w, r0, a_glob)
             }
         };
-        Kernel { taps: weights.iter().map(|&w| w as Real).collect(), r0, global: global as Real }
+        Kernel {
+            taps: weights.iter().map(|&w| w as Real).collect(),
+            r0,
+            global: global as Real,
+        }
     }
 
     /// Weights on offsets -r0..=r1 (index k is offset k - r0).

@@ -59,7 +59,11 @@ impl NoiseSource {
     /// Fills `out` (its length a multiple of [`NOISE_BLOCK`]) with standard normal samples, each
     /// multiplied by `scale`.
     #[inline(always)]
-    pub fn fill_scaled<R: Copy + From<f32> + std::ops::Mul<Output = R>>(&mut self, out: &mut [R], scale: R) {
+    pub fn fill_scaled<R: Copy + From<f32> + std::ops::Mul<Output = R>>(
+        &mut self,
+        out: &mut [R],
+        scale: R,
+    ) {
         debug_assert_eq!(out.len() % NOISE_BLOCK, 0);
         for block in out.chunks_exact_mut(NOISE_BLOCK) {
             let u = self.next_u32x8();
@@ -68,17 +72,22 @@ impl NoiseSource {
             let mut z1 = [0f32; LANES];
             for l in 0..LANES {
                 // u1 in (0, 1]: never 0, so the logarithm is finite (tail cut at 5.8 sigma).
-                let u1 = ((u[l] >> 8) + 1) as f32 * (1.0 / 16_777_216.0);
+                // Converted through i32 (the values fit): x86 has no vector u32 -> f32 conversion.
+                let u1 = (((u[l] >> 8) + 1) as i32) as f32 * (1.0 / 16_777_216.0);
                 let radius = (-2.0 * fastmath::ln(u1)).sqrt();
                 // The angle is uniform on the circle: two bits pick the quadrant, the rest the
                 // offset within it, so only the octant-range sin/cos is needed.
                 let quadrant = v[l] >> 30;
-                let phi = (((v[l] & 0x3fff_ffff) as f32) * (1.0 / 1_073_741_824.0) - 0.5)
+                let phi = ((((v[l] & 0x3fff_ffff) as i32) as f32) * (1.0 / 1_073_741_824.0) - 0.5)
                     * std::f32::consts::FRAC_PI_2;
                 let (s, c) = fastmath::sincos_octant(phi);
                 // Rotate by quadrant * 90 degrees, written as selects so the loop vectorises.
                 let (cq, sq) = if quadrant & 1 != 0 { (-s, c) } else { (c, s) };
-                let (cq, sq) = if quadrant & 2 != 0 { (-cq, -sq) } else { (cq, sq) };
+                let (cq, sq) = if quadrant & 2 != 0 {
+                    (-cq, -sq)
+                } else {
+                    (cq, sq)
+                };
                 z0[l] = radius * cq;
                 z1[l] = radius * sq;
             }
@@ -130,7 +139,10 @@ mod tests {
         let c: f64 = (0..n).map(|i| v[i] as f64 * v[i + 1] as f64).sum::<f64>() / n as f64;
         assert!(c.abs() < 0.01, "lag-1 correlation {c}");
         // Samples 8 apart come from the same lane: check those too.
-        let c8: f64 = (0..n - 8).map(|i| v[i] as f64 * v[i + 8] as f64).sum::<f64>() / n as f64;
+        let c8: f64 = (0..n - 8)
+            .map(|i| v[i] as f64 * v[i + 8] as f64)
+            .sum::<f64>()
+            / n as f64;
         assert!(c8.abs() < 0.01, "lag-8 correlation {c8}");
     }
 }

@@ -59,10 +59,18 @@ impl DnfSettings {
     /// Checks that every setting is usable, naming the first one that is not.
     pub fn validate(&self) -> Result<(), ControllerError> {
         let bad = |name: &str, value: f64, why: &str| {
-            Err(ControllerError::Setting { name: name.to_string(), value, why: why.to_string() })
+            Err(ControllerError::Setting {
+                name: name.to_string(),
+                value,
+                why: why.to_string(),
+            })
         };
         if self.size < 2 || self.size > 100_000 {
-            return bad("size", self.size as f64, "must be between 2 and 100000 samples");
+            return bad(
+                "size",
+                self.size as f64,
+                "must be between 2 and 100000 samples",
+            );
         }
         if !(self.dx.is_finite() && self.dx > 0.0) {
             return bad("dx", self.dx, "must be a positive finite number");
@@ -71,7 +79,11 @@ impl DnfSettings {
             return bad("dt", self.dt, "must be a positive finite number");
         }
         if !(self.noise_strength.is_finite() && self.noise_strength >= 0.0) {
-            return bad("noise_strength", self.noise_strength, "must be finite and not negative");
+            return bad(
+                "noise_strength",
+                self.noise_strength,
+                "must be finite and not negative",
+            );
         }
         if !self.bump_threshold.is_finite() {
             return bad("bump_threshold", self.bump_threshold, "must be finite");
@@ -80,7 +92,11 @@ impl DnfSettings {
             return bad("sigmoid_shift", self.sigmoid_shift, "must be finite");
         }
         if !(self.support_sigmas.is_finite() && self.support_sigmas > 0.0) {
-            return bad("support_sigmas", self.support_sigmas, "must be a positive finite number");
+            return bad(
+                "support_sigmas",
+                self.support_sigmas,
+                "must be a positive finite number",
+            );
         }
         Ok(())
     }

@@ -25,7 +25,11 @@ pub struct Stimulus {
 impl Stimulus {
     /// A stimulus with the reference amplitude and width at `position`.
     pub fn at(position: f64) -> Self {
-        Stimulus { position, amplitude: DEFAULT_STIMULUS_AMPLITUDE, sigma: DEFAULT_STIMULUS_SIGMA }
+        Stimulus {
+            position,
+            amplitude: DEFAULT_STIMULUS_AMPLITUDE,
+            sigma: DEFAULT_STIMULUS_SIGMA,
+        }
     }
 
     /// Adds this stimulus to `out` (one value per sample of the grid).

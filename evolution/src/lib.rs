@@ -2,17 +2,19 @@
 //! reports every problem at once), its decoding into a controller architecture, and the import
 //! of the authors' dnf-composer files.
 
+#![warn(missing_docs)]
+
 mod atomic;
-pub mod composer;
-pub mod decode;
-pub mod error;
-pub mod format;
-pub mod genome;
+mod composer;
+mod decode;
+mod error;
+mod format;
+mod genome;
 pub mod ids;
 mod json_read;
 mod json_text;
 mod reader;
-pub mod validate;
+mod validate;
 
 pub use composer::{import_composer, import_composer_file};
 pub use error::{ComposerError, GenomeError};

@@ -13,7 +13,10 @@ pub enum ScenarioError {
     Parse { origin: String, message: String },
     /// A protocol parsed but is inconsistent.
     #[error("protocol {origin} is invalid:\n  - {}", problems.join("\n  - "))]
-    Invalid { origin: String, problems: Vec<String> },
+    Invalid {
+        origin: String,
+        problems: Vec<String>,
+    },
     /// No built-in protocol has that name.
     #[error("no protocol file or built-in protocol named `{name}` (built-in: {known})")]
     UnknownProtocol { name: String, known: String },

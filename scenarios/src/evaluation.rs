@@ -56,21 +56,37 @@ pub fn evaluate(
 ) -> Result<Evaluation, ScenarioError> {
     let arch = Architecture::new(spec, *settings, seed)?;
     for id in protocol.fields_used() {
-        arch.field_index(id).map_err(|_| ScenarioError::MissingField { protocol: protocol.name.clone(), field: id })?;
+        arch.field_index(id)
+            .map_err(|_| ScenarioError::MissingField {
+                protocol: protocol.name.clone(),
+                field: id,
+            })?;
     }
-    let mut run = Run { arch, protocol, placed: BTreeMap::new() };
+    let mut run = Run {
+        arch,
+        protocol,
+        placed: BTreeMap::new(),
+    };
     let mut objectives = Vec::new();
     let mut weights = Vec::new();
     for phase in &protocol.phases {
         run.phase(phase)?;
         for check in &phase.checks {
-            objectives.push(Objective { name: check.name.clone(), score: run.score(check)? });
+            objectives.push(Objective {
+                name: check.name.clone(),
+                score: run.score(check)?,
+            });
             weights.push(check.weight);
         }
     }
     let weight_sum: f64 = weights.iter().sum();
     let total = if weight_sum > 0.0 {
-        objectives.iter().zip(&weights).map(|(o, w)| o.score * w).sum::<f64>() / weight_sum
+        objectives
+            .iter()
+            .zip(&weights)
+            .map(|(o, w)| o.score * w)
+            .sum::<f64>()
+            / weight_sum
     } else {
         0.0
     };
@@ -79,7 +95,13 @@ pub fn evaluate(
         SuccessRule::EveryObjective => objectives.iter().all(|o| o.score >= threshold),
         SuccessRule::Total => total >= threshold,
     };
-    Ok(Evaluation { protocol: protocol.name.clone(), objectives, total, success, steps: run.arch.steps_taken() })
+    Ok(Evaluation {
+        protocol: protocol.name.clone(),
+        objectives,
+        total,
+        success,
+        steps: run.arch.steps_taken(),
+    })
 }
 
 struct Run<'a> {
@@ -100,7 +122,8 @@ impl Run<'_> {
     fn settle(&mut self, steps: usize) {
         let early = self.protocol.settle_early;
         if early.enabled {
-            self.arch.run_until_converged(steps, early.tolerance, early.patience);
+            self.arch
+                .run_until_converged(steps, early.tolerance, early.patience);
         } else {
             self.arch.run(steps);
         }
@@ -120,7 +143,9 @@ impl Run<'_> {
         } else if let (Some(name), Some(to)) = (&action.move_, action.to) {
             // A continuous reach: move_step samples at a time, steps_per_move steps after each
             // change, the last change clamped to the target, in either direction.
-            let Some(placed) = self.placed.get(name).copied() else { return Ok(()) };
+            let Some(placed) = self.placed.get(name).copied() else {
+                return Ok(());
+            };
             let mut position = placed.stimulus.position;
             while (to - position).abs() > 1e-9 {
                 let step = d.move_step.min((to - position).abs());
@@ -146,7 +171,12 @@ impl Run<'_> {
     }
 
     fn refresh(&mut self, field: usize) -> Result<(), ScenarioError> {
-        let stimuli: Vec<Stimulus> = self.placed.values().filter(|p| p.field == field).map(|p| p.stimulus).collect();
+        let stimuli: Vec<Stimulus> = self
+            .placed
+            .values()
+            .filter(|p| p.field == field)
+            .map(|p| p.stimulus)
+            .collect();
         self.arch.set_stimuli(field, &stimuli)?;
         Ok(())
     }
@@ -156,15 +186,29 @@ impl Run<'_> {
         let settings = self.arch.settings();
         let period = settings.period();
         let scoring = &self.protocol.scoring;
-        let targets = ShapeTargets { amplitude: check.amplitude, width: check.width };
-        let u: Vec<f64> = self.arch.activation(index).iter().map(|&v| v as f64).collect();
+        let targets = ShapeTargets {
+            amplitude: check.amplitude,
+            width: check.width,
+        };
+        let u: Vec<f64> = self
+            .arch
+            .activation(index)
+            .iter()
+            .map(|&v| v as f64)
+            .collect();
         let score = match check.kind {
-            CheckKind::Bumps => scoring.bumps_at(&self.arch.bumps(index), &check.at, targets, period),
+            CheckKind::Bumps => {
+                scoring.bumps_at(&self.arch.bumps(index), &check.at, targets, period)
+            }
             CheckKind::OneOf => scoring.one_of(&self.arch.bumps(index), &check.at, targets, period),
             CheckKind::NoBump => scoring::no_bump(self.arch.max_activation(index)),
-            CheckKind::Trough => {
-                scoring::trough_at(&u, check.at[0], |i| settings.coordinate(i), scoring.tolerance, period)
-            }
+            CheckKind::Trough => scoring::trough_at(
+                &u,
+                check.at[0],
+                |i| settings.coordinate(i),
+                scoring.tolerance,
+                period,
+            ),
             CheckKind::AtRest => scoring::at_rest(&u, self.arch.resting_level(index)),
         };
         Ok(score)

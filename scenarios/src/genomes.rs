@@ -12,5 +12,8 @@ pub fn builtin_names() -> Vec<&'static str> {
 
 /// The JSON text of a shipped genome.
 pub fn builtin(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+    BUILTIN
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
 }

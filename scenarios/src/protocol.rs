@@ -26,7 +26,13 @@ pub struct ProtocolDefaults {
 
 impl Default for ProtocolDefaults {
     fn default() -> Self {
-        ProtocolDefaults { amplitude: 6.0, sigma: 3.0, settle_steps: 500, move_step: 5.0, steps_per_move: 125 }
+        ProtocolDefaults {
+            amplitude: 6.0,
+            sigma: 3.0,
+            settle_steps: 500,
+            move_step: 5.0,
+            steps_per_move: 125,
+        }
     }
 }
 
@@ -52,7 +58,10 @@ pub struct Success {
 
 impl Default for Success {
     fn default() -> Self {
-        Success { rule: SuccessRule::EveryObjective, threshold: 0.9 }
+        Success {
+            rule: SuccessRule::EveryObjective,
+            threshold: 0.9,
+        }
     }
 }
 
@@ -71,7 +80,11 @@ pub struct SettleEarly {
 
 impl Default for SettleEarly {
     fn default() -> Self {
-        SettleEarly { enabled: false, tolerance: 1e-2, patience: 25 }
+        SettleEarly {
+            enabled: false,
+            tolerance: 1e-2,
+            patience: 25,
+        }
     }
 }
 
@@ -196,7 +209,10 @@ pub struct Protocol {
 
 const BUILTIN: [(&str, &str); 2] = [
     ("paper", include_str!("../protocols/paper.toml")),
-    ("reference-code", include_str!("../protocols/reference-code.toml")),
+    (
+        "reference-code",
+        include_str!("../protocols/reference-code.toml"),
+    ),
 ];
 
 impl Protocol {
@@ -207,9 +223,11 @@ impl Protocol {
 
     /// A shipped protocol by name.
     pub fn builtin(name: &str) -> Result<Protocol, ScenarioError> {
-        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| ScenarioError::UnknownProtocol {
-            name: name.to_string(),
-            known: Self::builtin_names().join(", "),
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+            ScenarioError::UnknownProtocol {
+                name: name.to_string(),
+                known: Self::builtin_names().join(", "),
+            }
         })?;
         Protocol::from_toml(text, &format!("built-in protocol `{name}`"))
     }
@@ -226,20 +244,27 @@ impl Protocol {
 
     /// Loads and validates a protocol file.
     pub fn load(path: &Path) -> Result<Protocol, ScenarioError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         Protocol::from_toml(&text, &path.display().to_string())
     }
 
     /// Parses and validates protocol text; `source` names it in errors.
     pub fn from_toml(text: &str, source: &str) -> Result<Protocol, ScenarioError> {
-        let protocol: Protocol = toml::from_str(text)
-            .map_err(|e| ScenarioError::Parse { origin: source.to_string(), message: e.to_string() })?;
+        let protocol: Protocol = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            origin: source.to_string(),
+            message: e.to_string(),
+        })?;
         let problems = protocol.problems();
         if problems.is_empty() {
             Ok(protocol)
         } else {
-            Err(ScenarioError::Invalid { origin: source.to_string(), problems })
+            Err(ScenarioError::Invalid {
+                origin: source.to_string(),
+                problems,
+            })
         }
     }
 
@@ -255,7 +280,10 @@ impl Protocol {
 
     /// Names of the objectives, in order.
     pub fn objective_names(&self) -> Vec<String> {
-        self.phases.iter().flat_map(|p| p.checks.iter().map(|c| c.name.clone())).collect()
+        self.phases
+            .iter()
+            .flat_map(|p| p.checks.iter().map(|c| c.name.clone()))
+            .collect()
     }
 
     /// Every problem of the protocol, each naming its phase, action or check.
@@ -264,25 +292,46 @@ impl Protocol {
         let d = &self.defaults;
         let finite_positive = |v: f64| v.is_finite() && v > 0.0;
         if !d.amplitude.is_finite() {
-            out.push(format!("defaults.amplitude = {} must be finite", d.amplitude));
+            out.push(format!(
+                "defaults.amplitude = {} must be finite",
+                d.amplitude
+            ));
         }
         if !finite_positive(d.sigma) {
-            out.push(format!("defaults.sigma = {} must be a positive number", d.sigma));
+            out.push(format!(
+                "defaults.sigma = {} must be a positive number",
+                d.sigma
+            ));
         }
         if !finite_positive(d.move_step) {
-            out.push(format!("defaults.move_step = {} must be a positive number", d.move_step));
+            out.push(format!(
+                "defaults.move_step = {} must be a positive number",
+                d.move_step
+            ));
         }
         let s = &self.scoring;
-        for (name, v) in [("count", s.count), ("position", s.position), ("amplitude", s.amplitude), ("width", s.width), ("tolerance", s.tolerance)] {
+        for (name, v) in [
+            ("count", s.count),
+            ("position", s.position),
+            ("amplitude", s.amplitude),
+            ("width", s.width),
+            ("tolerance", s.tolerance),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 out.push(format!("scoring.{name} = {v} must be a finite number >= 0"));
             }
         }
         if !(self.success.threshold.is_finite() && (0.0..=1.0).contains(&self.success.threshold)) {
-            out.push(format!("success.threshold = {} must lie in [0, 1]", self.success.threshold));
+            out.push(format!(
+                "success.threshold = {} must lie in [0, 1]",
+                self.success.threshold
+            ));
         }
         if !(self.settle_early.tolerance.is_finite() && self.settle_early.tolerance > 0.0) {
-            out.push(format!("settle_early.tolerance = {} must be a positive number", self.settle_early.tolerance));
+            out.push(format!(
+                "settle_early.tolerance = {} must be a positive number",
+                self.settle_early.tolerance
+            ));
         }
         if self.settle_early.patience == 0 {
             out.push("settle_early.patience must be at least 1".to_string());
@@ -297,12 +346,23 @@ impl Protocol {
             let at = format!("phase {} ('{}')", p + 1, phase.name);
             for (a, action) in phase.actions.iter().enumerate() {
                 let at = format!("{at} action {}", a + 1);
-                let verbs = [action.add.is_some(), action.move_.is_some(), action.remove.is_some(), action.remove_all.is_some()];
+                let verbs = [
+                    action.add.is_some(),
+                    action.move_.is_some(),
+                    action.remove.is_some(),
+                    action.remove_all.is_some(),
+                ];
                 if verbs.iter().filter(|&&v| v).count() != 1 {
-                    out.push(format!("{at}: give exactly one of `add`, `move`, `remove`, `remove_all`"));
+                    out.push(format!(
+                        "{at}: give exactly one of `add`, `move`, `remove`, `remove_all`"
+                    ));
                     continue;
                 }
-                for (key, v) in [("at", action.at), ("to", action.to), ("amplitude", action.amplitude)] {
+                for (key, v) in [
+                    ("at", action.at),
+                    ("to", action.to),
+                    ("amplitude", action.amplitude),
+                ] {
                     if let Some(v) = v.filter(|v| !v.is_finite()) {
                         out.push(format!("{at}: `{key}` = {v} must be finite"));
                     }
@@ -311,7 +371,10 @@ impl Protocol {
                     out.push(format!("{at}: `sigma` = {v} must be a positive number"));
                 }
                 let extra = |keys: &[(&str, bool)]| -> Vec<String> {
-                    keys.iter().filter(|(_, present)| *present).map(|(k, _)| format!("{at}: `{k}` does not apply here")).collect()
+                    keys.iter()
+                        .filter(|(_, present)| *present)
+                        .map(|(k, _)| format!("{at}: `{k}` does not apply here"))
+                        .collect()
                 };
                 if let Some(name) = &action.add {
                     if action.field.is_none() {
@@ -328,12 +391,23 @@ impl Protocol {
                     if action.to.is_none() {
                         out.push(format!("{at}: moving '{name}' needs `to`"));
                     }
-                    out.extend(extra(&[("field", action.field.is_some()), ("at", action.at.is_some()), ("amplitude", action.amplitude.is_some()), ("sigma", action.sigma.is_some())]));
+                    out.extend(extra(&[
+                        ("field", action.field.is_some()),
+                        ("at", action.at.is_some()),
+                        ("amplitude", action.amplitude.is_some()),
+                        ("sigma", action.sigma.is_some()),
+                    ]));
                     if !live.contains(name) {
                         out.push(format!("{at}: there is no stimulus '{name}' to move"));
                     }
                 } else if let Some(name) = &action.remove {
-                    out.extend(extra(&[("field", action.field.is_some()), ("at", action.at.is_some()), ("to", action.to.is_some()), ("amplitude", action.amplitude.is_some()), ("sigma", action.sigma.is_some())]));
+                    out.extend(extra(&[
+                        ("field", action.field.is_some()),
+                        ("at", action.at.is_some()),
+                        ("to", action.to.is_some()),
+                        ("amplitude", action.amplitude.is_some()),
+                        ("sigma", action.sigma.is_some()),
+                    ]));
                     if !live.remove(name) {
                         out.push(format!("{at}: there is no stimulus '{name}' to remove"));
                     }
@@ -345,10 +419,15 @@ impl Protocol {
                 checks += 1;
                 let at = format!("{at} check {} ('{}')", c + 1, check.name);
                 if !names.insert(check.name.clone()) {
-                    out.push(format!("{at}: objective name '{}' is used twice", check.name));
+                    out.push(format!(
+                        "{at}: objective name '{}' is used twice",
+                        check.name
+                    ));
                 }
                 let wanted = match check.kind {
-                    CheckKind::Bumps | CheckKind::OneOf => (1..=usize::MAX, "at least one position in `at`"),
+                    CheckKind::Bumps | CheckKind::OneOf => {
+                        (1..=usize::MAX, "at least one position in `at`")
+                    }
                     CheckKind::Trough => (1..=1, "exactly one position in `at`"),
                     CheckKind::NoBump | CheckKind::AtRest => (0..=0, "no `at` positions"),
                 };
@@ -364,7 +443,10 @@ impl Protocol {
                     }
                 }
                 if !(check.weight.is_finite() && check.weight >= 0.0) {
-                    out.push(format!("{at}: `weight` = {} must be a finite number >= 0", check.weight));
+                    out.push(format!(
+                        "{at}: `weight` = {} must be a finite number >= 0",
+                        check.weight
+                    ));
                 }
             }
         }

@@ -24,7 +24,13 @@ pub struct Scoring {
 
 impl Default for Scoring {
     fn default() -> Self {
-        Scoring { count: 0.5, position: 0.5, amplitude: 0.0, width: 0.0, tolerance: 1.0 }
+        Scoring {
+            count: 0.5,
+            position: 0.5,
+            amplitude: 0.0,
+            width: 0.0,
+            tolerance: 1.0,
+        }
     }
 }
 
@@ -57,7 +63,13 @@ impl Scoring {
     /// Exactly one bump at each of `positions`: 0 with no bump, else
     /// count / (1 + |k - n|) + sum_p (position / k) / (1 + e_p), bumps matched one-to-one to
     /// targets, closest pairs first; a target left without a bump earns nothing for its position.
-    pub fn bumps_at(&self, bumps: &[Bump], positions: &[f64], targets: ShapeTargets, period: f64) -> f64 {
+    pub fn bumps_at(
+        &self,
+        bumps: &[Bump],
+        positions: &[f64],
+        targets: ShapeTargets,
+        period: f64,
+    ) -> f64 {
         if bumps.is_empty() || positions.is_empty() {
             return 0.0;
         }
@@ -70,7 +82,8 @@ impl Scoring {
             }
         }
         pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-        let (mut target_used, mut bump_used) = (vec![false; positions.len()], vec![false; bumps.len()]);
+        let (mut target_used, mut bump_used) =
+            (vec![false; positions.len()], vec![false; bumps.len()]);
         for (e, t, b) in pairs {
             if target_used[t] || bump_used[b] {
                 continue;
@@ -84,10 +97,20 @@ impl Scoring {
 
     /// Just one bump, at any one of `positions` (the authors' "one bump at 10 or 50"):
     /// count / (1 + |1 - n|) + position / (1 + min over bumps and targets of e).
-    pub fn one_of(&self, bumps: &[Bump], positions: &[f64], targets: ShapeTargets, period: f64) -> f64 {
+    pub fn one_of(
+        &self,
+        bumps: &[Bump],
+        positions: &[f64],
+        targets: ShapeTargets,
+        period: f64,
+    ) -> f64 {
         let best = bumps
             .iter()
-            .flat_map(|b| positions.iter().map(move |&p| (self.error(b.centroid, p, period), b)))
+            .flat_map(|b| {
+                positions
+                    .iter()
+                    .map(move |&p| (self.error(b.centroid, p, period), b))
+            })
             .min_by(|x, y| x.0.total_cmp(&y.0));
         match best {
             None => 0.0,
@@ -111,9 +134,19 @@ pub fn no_bump(max_u: f64) -> f64 {
 
 /// A trough (negative pre-shape) at `position`: half for having no bump (as [`no_bump`]), half for
 /// the field's lowest sample lying at the position, 1 / (1 + e) with e the error of the minimum.
-pub fn trough_at(u: &[f64], position: f64, coordinate: impl Fn(usize) -> f64, tolerance: f64, period: f64) -> f64 {
+pub fn trough_at(
+    u: &[f64],
+    position: f64,
+    coordinate: impl Fn(usize) -> f64,
+    tolerance: f64,
+    period: f64,
+) -> f64 {
     let max_u = u.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let lowest = u.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| coordinate(i));
+    let lowest = u
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, _)| coordinate(i));
     let Some(lowest) = lowest else { return 0.0 };
     let d = (lowest - position).rem_euclid(period);
     let e = (d.min(period - d) - tolerance).max(0.0);
@@ -131,7 +164,11 @@ mod tests {
     use super::*;
 
     fn bump(c: f64) -> Bump {
-        Bump { centroid: c, amplitude: 4.0, width: 4.0 }
+        Bump {
+            centroid: c,
+            amplitude: 4.0,
+            width: 4.0,
+        }
     }
 
     const P: f64 = 60.0;
@@ -152,15 +189,24 @@ mod tests {
     #[test]
     fn position_error_is_periodic() {
         let s = Scoring::default();
-        assert_eq!(s.bumps_at(&[bump(60.0)], &[1.0], ShapeTargets::default(), P), 1.0);
-        assert_eq!(s.bumps_at(&[bump(1.0)], &[60.0], ShapeTargets::default(), P), 1.0);
+        assert_eq!(
+            s.bumps_at(&[bump(60.0)], &[1.0], ShapeTargets::default(), P),
+            1.0
+        );
+        assert_eq!(
+            s.bumps_at(&[bump(1.0)], &[60.0], ShapeTargets::default(), P),
+            1.0
+        );
     }
 
     #[test]
     fn two_bumps_match_one_to_one() {
         let s = Scoring::default();
         let none = ShapeTargets::default();
-        assert_eq!(s.bumps_at(&[bump(10.0), bump(50.0)], &[10.0, 50.0], none, P), 1.0);
+        assert_eq!(
+            s.bumps_at(&[bump(10.0), bump(50.0)], &[10.0, 50.0], none, P),
+            1.0
+        );
         // One bump cannot serve both targets: 0.5 / 2 + 0.25 (matched) + 0 (unmatched).
         assert!((s.bumps_at(&[bump(10.0)], &[10.0, 50.0], none, P) - 0.5).abs() < 1e-12);
         // Two bumps both near 10: the second target gets the far one.
@@ -172,10 +218,22 @@ mod tests {
 
     #[test]
     fn shape_terms_follow_their_weights() {
-        let s = Scoring { count: 0.45, position: 0.45, amplitude: 0.05, width: 0.05, tolerance: 0.0 };
-        let t = ShapeTargets { amplitude: Some(4.0), width: Some(4.0) };
+        let s = Scoring {
+            count: 0.45,
+            position: 0.45,
+            amplitude: 0.05,
+            width: 0.05,
+            tolerance: 0.0,
+        };
+        let t = ShapeTargets {
+            amplitude: Some(4.0),
+            width: Some(4.0),
+        };
         assert!((s.bumps_at(&[bump(30.0)], &[30.0], t, P) - 1.0).abs() < 1e-12);
-        let t = ShapeTargets { amplitude: Some(6.0), width: Some(4.0) };
+        let t = ShapeTargets {
+            amplitude: Some(6.0),
+            width: Some(4.0),
+        };
         assert!((s.bumps_at(&[bump(30.0)], &[30.0], t, P) - (0.95 + 0.05 / 3.0)).abs() < 1e-12);
         // Without tolerance one sample off costs.
         assert!(s.bumps_at(&[bump(31.0)], &[30.0], ShapeTargets::default(), P) < 0.9);

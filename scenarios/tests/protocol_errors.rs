@@ -64,6 +64,8 @@ fn unknown_names_and_missing_files_are_clear() {
         }
         other => panic!("{other:?}"),
     }
-    let e = Protocol::resolve("/nonexistent/p.toml").expect_err("missing file").to_string();
+    let e = Protocol::resolve("/nonexistent/p.toml")
+        .expect_err("missing file")
+        .to_string();
     assert!(e.contains("/nonexistent/p.toml"), "{e}");
 }

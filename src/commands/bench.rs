@@ -31,10 +31,14 @@ pub fn run(args: Args) -> Result<()> {
     protocol.settle_early.enabled |= args.settle_early;
     let settings = args.simulation.settings()?;
     let threads = rayon::current_num_threads();
-    println!("protocol `{}`, {} evaluations per measurement, {:?} convolution", protocol.name, args.evaluations, settings.convolution);
+    println!(
+        "protocol `{}`, {} evaluations per measurement, {:?} convolution",
+        protocol.name, args.evaluations, settings.convolution
+    );
     for name in ["paper-fig5", "minimal"] {
         let spec = load_genome(name)?.architecture();
-        let once = |seed: u64| scenarios::evaluate(&spec, &protocol, &settings, seed).map(|e| e.steps);
+        let once =
+            |seed: u64| scenarios::evaluate(&spec, &protocol, &settings, seed).map(|e| e.steps);
         once(0).with_context(|| format!("genome {name}"))?;
         let start = Instant::now();
         let mut steps = 0;
@@ -43,7 +47,9 @@ pub fn run(args: Args) -> Result<()> {
         }
         let single = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        (0..args.evaluations as u64).into_par_iter().try_for_each(|seed| once(seed).map(|_| ()))?;
+        (0..args.evaluations as u64)
+            .into_par_iter()
+            .try_for_each(|seed| once(seed).map(|_| ()))?;
         let parallel = start.elapsed().as_secs_f64();
         let n = args.evaluations as f64;
         println!(

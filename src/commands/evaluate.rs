@@ -51,16 +51,29 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
-    println!("protocol `{}`, seed {}, {} Euler steps", evaluation.protocol, args.seed, evaluation.steps);
+    println!(
+        "protocol `{}`, seed {}, {} Euler steps",
+        evaluation.protocol, args.seed, evaluation.steps
+    );
     let threshold = protocol.success.threshold;
     for objective in &evaluation.objectives {
-        let mark = if objective.score >= threshold { "ok" } else { "below" };
+        let mark = if objective.score >= threshold {
+            "ok"
+        } else {
+            "below"
+        };
         println!("  {:<48} {:.4}  {mark}", objective.name, objective.score);
     }
     let rule = match protocol.success.rule {
-        scenarios::protocol::SuccessRule::EveryObjective => format!("every objective >= {threshold:.2}"),
+        scenarios::protocol::SuccessRule::EveryObjective => {
+            format!("every objective >= {threshold:.2}")
+        }
         scenarios::protocol::SuccessRule::Total => format!("total >= {threshold:.2}"),
     };
-    println!("total {:.4}; success: {} ({rule})", evaluation.total, if evaluation.success { "yes" } else { "no" });
+    println!(
+        "total {:.4}; success: {} ({rule})",
+        evaluation.total,
+        if evaluation.success { "yes" } else { "no" }
+    );
     Ok(())
 }

@@ -19,31 +19,56 @@ pub fn draw(arch: &Architecture, genome: &Genome, path: &Path) -> Result<()> {
     for (i, panel) in panels.iter().enumerate() {
         let id = arch.field_ids()[i];
         let u: Vec<f64> = arch.activation(i).iter().map(|&v| v as f64).collect();
-        let (lo, hi) = u.iter().fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        let (lo, hi) = u
+            .iter()
+            .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         let pad = ((hi - lo) * 0.1).max(0.5);
         let role = genome.field(id).map(|f| f.role.as_str()).unwrap_or("field");
         let mut chart = ChartBuilder::on(panel)
-            .caption(format!("nf{id} ({role}, {})", evolution::ids::describe(id)), ("sans-serif", 18))
+            .caption(
+                format!("nf{id} ({role}, {})", evolution::ids::describe(id)),
+                ("sans-serif", 18),
+            )
             .margin(8)
             .x_label_area_size(28)
             .y_label_area_size(44)
-            .build_cartesian_2d(settings.coordinate(0)..settings.coordinate(size - 1), (lo - pad)..(hi + pad))
+            .build_cartesian_2d(
+                settings.coordinate(0)..settings.coordinate(size - 1),
+                (lo - pad)..(hi + pad),
+            )
             .map_err(|e| anyhow!("{e}"))?;
-        chart.configure_mesh().x_desc("position").y_desc("u").draw().map_err(|e| anyhow!("{e}"))?;
+        chart
+            .configure_mesh()
+            .x_desc("position")
+            .y_desc("u")
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
         let x0 = settings.coordinate(0);
         let x1 = settings.coordinate(size - 1);
         chart
             .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], RED.mix(0.6)))
             .map_err(|e| anyhow!("{e}"))?;
         chart
-            .draw_series(LineSeries::new([(x0, arch.resting_level(i)), (x1, arch.resting_level(i))], BLACK.mix(0.25)))
+            .draw_series(LineSeries::new(
+                [(x0, arch.resting_level(i)), (x1, arch.resting_level(i))],
+                BLACK.mix(0.25),
+            ))
             .map_err(|e| anyhow!("{e}"))?;
         chart
-            .draw_series(LineSeries::new(u.iter().enumerate().map(|(j, &v)| (settings.coordinate(j), v)), BLUE.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                u.iter()
+                    .enumerate()
+                    .map(|(j, &v)| (settings.coordinate(j), v)),
+                BLUE.stroke_width(2),
+            ))
             .map_err(|e| anyhow!("{e}"))?;
         for bump in arch.bumps(i) {
             chart
-                .draw_series(std::iter::once(TriangleMarker::new((bump.centroid, bump.amplitude), 7, GREEN.filled())))
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    (bump.centroid, bump.amplitude),
+                    7,
+                    GREEN.filled(),
+                )))
                 .map_err(|e| anyhow!("{e}"))?;
             let half = bump.width / 2.0;
             chart

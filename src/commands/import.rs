@@ -16,7 +16,8 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
-    let text = std::fs::read_to_string(&args.file).with_context(|| format!("cannot read {}", args.file.display()))?;
+    let text = std::fs::read_to_string(&args.file)
+        .with_context(|| format!("cannot read {}", args.file.display()))?;
     let genome = evolution::import_composer(&text, &args.file.display().to_string())?;
     match &args.output {
         None => println!("{}", genome.to_json_pretty()),

@@ -2,7 +2,7 @@
 
 pub mod bench;
 pub mod evaluate;
+pub mod field_plot;
 pub mod import;
 pub mod options;
 pub mod simulate;
-pub mod field_plot;

@@ -38,7 +38,8 @@ impl SimulationOptions {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .with_context(|| format!("cannot read settings file {}", path.display()))?;
-                toml::from_str(&text).with_context(|| format!("settings file {}", path.display()))?
+                toml::from_str(&text)
+                    .with_context(|| format!("settings file {}", path.display()))?
             }
         };
         if self.no_noise {

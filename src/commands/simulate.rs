@@ -25,9 +25,13 @@ impl FromStr for StimulusArg {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let parts: Vec<&str> = s.split(':').collect();
         if !(2..=4).contains(&parts.len()) {
-            return Err(format!("`{s}` is not FIELD:POS[:AMP[:SIGMA]] (for example 1:10 or 3:30:6:3)"));
+            return Err(format!(
+                "`{s}` is not FIELD:POS[:AMP[:SIGMA]] (for example 1:10 or 3:30:6:3)"
+            ));
         }
-        let field = parts[0].parse::<u32>().map_err(|_| format!("field id `{}` in `{s}` is not a whole number", parts[0]))?;
+        let field = parts[0]
+            .parse::<u32>()
+            .map_err(|_| format!("field id `{}` in `{s}` is not a whole number", parts[0]))?;
         let number = |i: usize, what: &str, default: f64| -> Result<f64, String> {
             match parts.get(i) {
                 None => Ok(default),
@@ -39,7 +43,11 @@ impl FromStr for StimulusArg {
         };
         let stimulus = Stimulus {
             position: number(1, "position", 0.0)?,
-            amplitude: number(2, "amplitude", controller::stimulus::DEFAULT_STIMULUS_AMPLITUDE)?,
+            amplitude: number(
+                2,
+                "amplitude",
+                controller::stimulus::DEFAULT_STIMULUS_AMPLITUDE,
+            )?,
             sigma: number(3, "sigma", controller::stimulus::DEFAULT_STIMULUS_SIGMA)?,
         };
         if stimulus.sigma <= 0.0 {
@@ -81,9 +89,14 @@ pub fn run(args: Args) -> Result<()> {
     let mut arch = Architecture::new(&genome.architecture(), settings, args.seed)?;
     let mut per_field: BTreeMap<usize, Vec<Stimulus>> = BTreeMap::new();
     for s in &args.stimuli {
-        let index = arch
-            .field_index(s.field)
-            .with_context(|| format!("--stimulus {}:{}: the genome has fields {:?}", s.field, s.stimulus.position, arch.field_ids()))?;
+        let index = arch.field_index(s.field).with_context(|| {
+            format!(
+                "--stimulus {}:{}: the genome has fields {:?}",
+                s.field,
+                s.stimulus.position,
+                arch.field_ids()
+            )
+        })?;
         per_field.entry(index).or_default().push(s.stimulus);
     }
     for (index, stimuli) in &per_field {
@@ -94,7 +107,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     arch.run(args.steps);
     if let Some(path) = &args.plot {
-        field_plot::draw(&arch, &genome, path).with_context(|| format!("cannot draw {}", path.display()))?;
+        field_plot::draw(&arch, &genome, path)
+            .with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {
         let fields: Vec<_> = (0..arch.field_count())
@@ -106,10 +120,18 @@ pub fn run(args: Args) -> Result<()> {
                 })
             })
             .collect();
-        println!("{}", serde_json::to_string(&json!({"steps": args.steps, "fields": fields}))?);
+        println!(
+            "{}",
+            serde_json::to_string(&json!({"steps": args.steps, "fields": fields}))?
+        );
         return Ok(());
     }
-    println!("{} steps from rest, seed {}{}", args.steps, args.seed, if settings.noise { "" } else { ", no noise" });
+    println!(
+        "{} steps from rest, seed {}{}",
+        args.steps,
+        args.seed,
+        if settings.noise { "" } else { ", no noise" }
+    );
     for i in 0..arch.field_count() {
         let id = arch.field_ids()[i];
         let role = evolution::ids::describe(id);
@@ -119,7 +141,12 @@ pub fn run(args: Args) -> Result<()> {
         } else {
             bumps
                 .iter()
-                .map(|b| format!("bump at {:.1} (amplitude {:.3}, width {:.0})", b.centroid, b.amplitude, b.width))
+                .map(|b| {
+                    format!(
+                        "bump at {:.1} (amplitude {:.3}, width {:.0})",
+                        b.centroid, b.amplitude, b.width
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("; ")
         };
