@@ -5,10 +5,7 @@ use std::sync::Arc;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 
-use crate::real::{Real, LANES};
-
-/// Outputs computed per register-blocked pass of the direct convolution.
-pub const BLOCK: usize = 4 * LANES;
+use crate::real::{Real, BLOCK};
 
 /// Length of a periodic extension buffer for a field of `n` samples and `npad` padded lanes:
 /// one whole period before the field (any r1 <= n/2 reaches into it) and enough after for r0 + npad.
@@ -30,6 +27,11 @@ pub fn extend_periodic(f: &[Real], ext: &mut [Real]) {
 /// `ext` the periodic extension of f (see [`extend_periodic`]); `out.len()` is a multiple of [`BLOCK`].
 #[inline(always)]
 pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &mut [Real]) {
+    debug_assert_eq!(
+        out.len() % BLOCK,
+        0,
+        "output length must be a whole number of blocks"
+    );
     let start = n + r0;
     for (b, chunk) in out.chunks_exact_mut(BLOCK).enumerate() {
         // Accumulate a block in registers; the sum over taps runs in the same order for every lane.

@@ -15,7 +15,10 @@ pub type Real = f64;
 /// Number of `Real` values that fill one 256-bit vector register.
 pub const LANES: usize = 32 / std::mem::size_of::<Real>();
 
-/// Rounds a field size up to a whole number of SIMD blocks, so hot loops need no remainder.
+/// Values processed per register-blocked pass of the hot loops (four vector registers).
+pub const BLOCK: usize = 4 * LANES;
+
+/// Rounds a field size up to a whole number of blocks, so hot loops need no remainder.
 pub fn padded_len(n: usize) -> usize {
-    n.div_ceil(LANES) * LANES
+    n.div_ceil(BLOCK) * BLOCK
 }
