@@ -15,10 +15,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Evolve DNF architectures with NEAT (the paper's configuration by default).
+    Evolve(commands::evolve::Args),
     /// Score a genome with the seven-objective evaluation (or another protocol).
     Evaluate(commands::evaluate::Args),
     /// Run a genome's architecture from rest under fixed stimuli and print every field.
     Simulate(commands::simulate::Args),
+    /// Print a genome's topology and parameters, or Graphviz DOT of its architecture.
+    Inspect(commands::inspect::Args),
     /// Convert the authors' dnf-composer JSON into the neatfield genome format.
     Import(commands::import::Args),
     /// Measure evaluations per second on one thread and on all cores.
@@ -28,6 +32,8 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Evolve(args) => commands::evolve::run(args),
+        Command::Inspect(args) => commands::inspect::run(args),
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Import(args) => commands::import::run(args),

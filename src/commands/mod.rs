@@ -2,7 +2,9 @@
 
 pub mod bench;
 pub mod evaluate;
+pub mod evolve;
 pub mod field_plot;
 pub mod import;
+pub mod inspect;
 pub mod options;
 pub mod simulate;

@@ -1,0 +1,62 @@
+//! The initial genome of a run: the three inputs and the output, no couplings.
+
+use rand::Rng;
+use serde_json::Map;
+
+use crate::config::EvolutionConfig;
+use crate::draw;
+use crate::genome::Genome;
+use crate::ids;
+
+/// A minimal genome: inputs 1-3 and output 4, no couplings, no hidden fields; every parameter
+/// uniform within its bounds, self-kernels Gaussian or Mexican hat by the configured probability,
+/// beta from `config.new_genome.beta`.
+pub fn minimal_genome(config: &EvolutionConfig, rng: &mut impl Rng) -> Genome {
+    let fields = ids::REQUIRED
+        .iter()
+        .map(|&id| {
+            // REQUIRED holds ids 1-4 only, each of which has a role.
+            let role = ids::role_for_id(id).unwrap_or(crate::genome::Role::Input);
+            draw::field(id, role, config, rng)
+        })
+        .collect();
+    Genome {
+        fields,
+        couplings: Vec::new(),
+        extra: Map::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::genome::Role;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn minimal_genomes_are_valid_and_within_bounds() {
+        let config = EvolutionConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut mexican_hats = 0;
+        for _ in 0..200 {
+            let g = minimal_genome(&config, &mut rng);
+            g.validate().unwrap();
+            assert!(g.couplings.is_empty());
+            let roles: Vec<Role> = g.fields.iter().map(|f| f.role).collect();
+            assert_eq!(roles, [Role::Input, Role::Input, Role::Input, Role::Output]);
+            for f in &g.fields {
+                assert!(config.bounds.tau.contains(f.tau));
+                assert!(config.bounds.h.contains(f.h));
+                assert_eq!(f.beta, 10.0);
+                assert!(f.kernel.global() <= 0.0);
+                assert!(f.kernel.amplitude() > 0.0);
+                if f.kernel.kind() == "mexican_hat" {
+                    mexican_hats += 1;
+                }
+            }
+        }
+        // 800 self-kernels at p = 0.2: about 160.
+        assert!((100..230).contains(&mexican_hats), "{mexican_hats}");
+    }
+}

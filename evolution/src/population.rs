@@ -1,0 +1,310 @@
+//! The population and one generation of NEAT for DNFs: evaluate, speciate, reproduce.
+
+use rand::Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::config::{EvolutionConfig, StopRule};
+use crate::crossover::crossover_with;
+use crate::genome::Genome;
+use crate::init::minimal_genome;
+use crate::innovation::InnovationTracker;
+use crate::mutation::mutate;
+use crate::reproduction::{allocate_offspring, eligible_species, keeps_champion, survivors};
+use crate::seeds::{self, Purpose};
+use crate::species::{choose_representatives, speciate, Species};
+
+/// The objectives of one evaluation and their mean (the fitness NEAT selects on).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fitness {
+    /// Objective scores in [0, 1].
+    pub objectives: Vec<f64>,
+    /// Weighted mean of the objectives.
+    pub total: f64,
+}
+
+impl Fitness {
+    /// Whether the stop rule of `config` holds for this fitness.
+    pub fn meets(&self, config: &EvolutionConfig) -> bool {
+        let threshold = config.stop.objective_threshold;
+        match config.stop.rule {
+            StopRule::EveryObjective => {
+                !self.objectives.is_empty() && self.objectives.iter().all(|&o| o >= threshold)
+            }
+            StopRule::Total => self.total >= threshold,
+        }
+    }
+
+    /// Orders fitnesses: meeting the stop rule first, then by total.
+    fn rank_key(&self, config: &EvolutionConfig) -> (bool, f64) {
+        (self.meets(config), self.total)
+    }
+}
+
+/// Scores genomes. The engine calls it in parallel; it must be a pure function of its inputs.
+pub trait Evaluator: Sync {
+    /// Evaluates `genome`, drawing any noise from `seed`.
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness;
+}
+
+impl<F: Fn(&Genome, u64) -> Fitness + Sync> Evaluator for F {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        self(genome, seed)
+    }
+}
+
+/// A member of the population.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Individual {
+    /// The genome.
+    pub genome: Genome,
+    /// Its fitness, once evaluated.
+    pub fitness: Option<Fitness>,
+    /// The species it belongs to, once speciated.
+    pub species: Option<u32>,
+    /// The species of its parents (none for the initial population).
+    pub parent_species: Option<u32>,
+}
+
+/// The best genome found so far.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Champion {
+    /// The genome.
+    pub genome: Genome,
+    /// Its fitness.
+    pub fitness: Fitness,
+    /// The generation it was evaluated in.
+    pub generation: usize,
+}
+
+/// The whole state of a run between generations (what a checkpoint holds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Population {
+    /// Seed every random draw of the run derives from.
+    pub seed: u64,
+    /// Current generation (0 = the initial population).
+    pub generation: usize,
+    /// Members of the current generation.
+    pub members: Vec<Individual>,
+    /// Species of the current generation.
+    pub species: Vec<Species>,
+    /// Next species id.
+    pub next_species_id: u32,
+    /// Innovation numbers and hidden field ids handed out so far.
+    pub innovations: InnovationTracker,
+    /// Best total fitness so far.
+    pub best_fitness: f64,
+    /// Generation in which `best_fitness` last improved.
+    pub last_improved: usize,
+    /// Evaluations run so far.
+    pub evaluations: u64,
+    /// The best genome so far.
+    pub champion: Option<Champion>,
+}
+
+impl Population {
+    /// The initial population: minimal genomes (3 inputs, 1 output, no couplings) drawn within bounds.
+    pub fn new(config: &EvolutionConfig, seed: u64) -> Population {
+        let members = (0..config.population.size)
+            .map(|i| Individual {
+                genome: minimal_genome(config, &mut seeds::rng(seed, 0, i, Purpose::Initial)),
+                fitness: None,
+                species: None,
+                parent_species: None,
+            })
+            .collect();
+        Population {
+            seed,
+            generation: 0,
+            members,
+            species: Vec::new(),
+            next_species_id: 1,
+            innovations: InnovationTracker::new(1),
+            best_fitness: -1.0,
+            last_improved: 0,
+            evaluations: 0,
+            champion: None,
+        }
+    }
+
+    /// Evaluates every member not yet evaluated, in parallel; each evaluation's seed is derived
+    /// from (run seed, generation, member index), so thread count never changes a result.
+    pub fn evaluate(&mut self, evaluator: &dyn Evaluator) {
+        let (seed, generation) = (self.seed, self.generation);
+        let done: u64 = self
+            .members
+            .par_iter_mut()
+            .enumerate()
+            .filter(|(_, m)| m.fitness.is_none())
+            .map(|(i, m)| {
+                m.fitness = Some(evaluator.evaluate(
+                    &m.genome,
+                    seeds::derive(seed, generation, i, Purpose::Evaluation),
+                ));
+                1
+            })
+            .sum();
+        self.evaluations += done;
+    }
+
+    fn total(&self, i: usize) -> f64 {
+        self.members[i].fitness.as_ref().map_or(0.0, |f| f.total)
+    }
+
+    /// Groups the evaluated members into species and updates species, population and champion
+    /// records.
+    pub fn speciate(&mut self, config: &EvolutionConfig) {
+        let genomes: Vec<&Genome> = self.members.iter().map(|m| &m.genome).collect();
+        let parents: Vec<Option<u32>> = self.members.iter().map(|m| m.parent_species).collect();
+        let mut rng = seeds::rng(self.seed, self.generation, 0, Purpose::Speciation);
+        let joined = speciate(
+            &genomes,
+            &parents,
+            &mut self.species,
+            &mut self.next_species_id,
+            self.generation,
+            config,
+            &mut rng,
+        );
+        for (m, id) in self.members.iter_mut().zip(joined) {
+            m.species = Some(id);
+        }
+        let generation = self.generation;
+        for s in 0..self.species.len() {
+            let best = self.species[s]
+                .members
+                .iter()
+                .map(|&i| self.total(i))
+                .fold(-1.0, f64::max);
+            let species = &mut self.species[s];
+            if best > species.best_fitness {
+                species.best_fitness = best;
+                species.last_improved = generation;
+            }
+        }
+        if let Some(best) = self.best_index(config) {
+            let fitness = self.members[best].fitness.clone().unwrap_or(Fitness {
+                objectives: vec![],
+                total: 0.0,
+            });
+            if fitness.total > self.best_fitness {
+                self.best_fitness = fitness.total;
+                self.last_improved = generation;
+            }
+            let better = match &self.champion {
+                None => true,
+                Some(c) => fitness.rank_key(config) > c.fitness.rank_key(config),
+            };
+            if better {
+                self.champion = Some(Champion {
+                    genome: self.members[best].genome.clone(),
+                    fitness,
+                    generation,
+                });
+            }
+        }
+    }
+
+    /// Index of this generation's best member: one meeting the stop rule first, then by total.
+    pub fn best_index(&self, config: &EvolutionConfig) -> Option<usize> {
+        let key = |i: usize| {
+            self.members[i]
+                .fitness
+                .as_ref()
+                .map(|f| f.rank_key(config))
+                .unwrap_or((false, -1.0))
+        };
+        (0..self.members.len()).reduce(|a, b| if key(b) > key(a) { b } else { a })
+    }
+
+    /// Whether the run is over: the champion meets the stop rule, or the last generation is done.
+    pub fn finished(&self, config: &EvolutionConfig) -> bool {
+        self.champion
+            .as_ref()
+            .is_some_and(|c| c.fitness.meets(config))
+            || self.generation + 1 >= config.population.generations
+    }
+
+    /// Whether the champion meets the stop rule.
+    pub fn succeeded(&self, config: &EvolutionConfig) -> bool {
+        self.champion
+            .as_ref()
+            .is_some_and(|c| c.fitness.meets(config))
+    }
+
+    /// Breeds the next generation from the speciated current one.
+    pub fn reproduce(&mut self, config: &EvolutionConfig) {
+        let generation = self.generation;
+        let mut ranked: Vec<Vec<usize>> = self.species.iter().map(|s| s.members.clone()).collect();
+        for members in &mut ranked {
+            members.sort_by(|&a, &b| self.total(b).total_cmp(&self.total(a)).then(a.cmp(&b)));
+        }
+        // Fitness sharing: a species' share is the sum of its members' fitness divided by its size.
+        let shares: Vec<f64> = ranked
+            .iter()
+            .map(|m| m.iter().map(|&i| self.total(i)).sum::<f64>() / m.len().max(1) as f64)
+            .collect();
+        let current_best: Vec<f64> = ranked
+            .iter()
+            .map(|m| m.first().map_or(0.0, |&i| self.total(i)))
+            .collect();
+        let eligible = eligible_species(
+            &self.species,
+            &current_best,
+            generation,
+            generation - self.last_improved,
+            config,
+        );
+        let counts = allocate_offspring(&shares, &eligible, config.population.size);
+        self.innovations.begin_generation();
+        let mut next = Vec::with_capacity(config.population.size);
+        for ((species, members), &count) in self.species.iter().zip(&ranked).zip(&counts) {
+            let mut count = count;
+            if count > 0 && keeps_champion(members.len(), config) {
+                next.push(Individual {
+                    genome: self.members[members[0]].genome.clone(),
+                    fitness: None,
+                    species: None,
+                    parent_species: Some(species.id),
+                });
+                count -= 1;
+            }
+            let parents = &members[..survivors(members.len(), config)];
+            for _ in 0..count {
+                let mut rng = seeds::rng(self.seed, generation, next.len(), Purpose::Offspring);
+                let mut child = if parents.len() == 1 {
+                    self.members[parents[0]].genome.clone()
+                } else {
+                    // Two distinct survivors at random.
+                    let ia = rng.random_range(0..parents.len());
+                    let mut ib = rng.random_range(0..parents.len() - 1);
+                    if ib >= ia {
+                        ib += 1;
+                    }
+                    let (a, b) = (parents[ia], parents[ib]);
+                    let (ga, gb) = (&self.members[a], &self.members[b]);
+                    crossover_with(
+                        &ga.genome,
+                        self.total(a),
+                        &gb.genome,
+                        self.total(b),
+                        &config.crossover,
+                        &mut rng,
+                    )
+                };
+                mutate(&mut child, config, &mut self.innovations, &mut rng);
+                next.push(Individual {
+                    genome: child,
+                    fitness: None,
+                    species: None,
+                    parent_species: Some(species.id),
+                });
+            }
+        }
+        let genomes: Vec<&Genome> = self.members.iter().map(|m| &m.genome).collect();
+        let mut rng = seeds::rng(self.seed, generation, 1, Purpose::Speciation);
+        choose_representatives(&mut self.species, &genomes, &mut rng);
+        self.members = next;
+        self.generation += 1;
+    }
+}

@@ -1,0 +1,190 @@
+//! The evolution configuration: defaults are the paper's file, unknown keys and out-of-range
+//! values are rejected with messages naming the key.
+
+use evolution::config::{
+    DisabledGenes, EvolutionConfig, Range, StopRule, CODE_SURVIVAL_FRACTION, PAPER_TOML,
+};
+use evolution::ConfigError;
+
+fn parse_error(text: &str) -> String {
+    match EvolutionConfig::from_toml(text, "test.toml") {
+        Ok(_) => panic!("expected the configuration to be rejected:\n{text}"),
+        Err(e) => {
+            let message = e.to_string();
+            assert!(message.starts_with("test.toml: "), "{message}");
+            message
+        }
+    }
+}
+
+fn problems(text: &str) -> Vec<String> {
+    match EvolutionConfig::from_toml(text, "test.toml") {
+        Err(ConfigError::Invalid { origin, problems }) => {
+            assert_eq!(origin, "test.toml");
+            problems
+        }
+        Err(e) => panic!("expected out-of-range values, got {e}"),
+        Ok(_) => panic!("expected the configuration to be rejected:\n{text}"),
+    }
+}
+
+#[test]
+fn paper_toml_is_exactly_the_default() {
+    let parsed = EvolutionConfig::from_toml(PAPER_TOML, "paper.toml").unwrap();
+    assert_eq!(parsed, EvolutionConfig::default());
+}
+
+#[test]
+fn paper_toml_on_disk_loads() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("paper.toml");
+    assert_eq!(
+        EvolutionConfig::load(&path).unwrap(),
+        EvolutionConfig::default()
+    );
+}
+
+#[test]
+fn default_is_valid_and_has_the_papers_values() {
+    let c = EvolutionConfig::default();
+    c.validate().unwrap();
+    assert_eq!(c.population.size, 1000);
+    assert_eq!(c.population.generations, 200);
+    assert_eq!(c.speciation.threshold, 4.0);
+    assert_eq!(c.speciation.small_genome_genes, 5);
+    assert_eq!(c.reproduction.survival_fraction, 0.2);
+    assert_eq!(c.stop.rule, StopRule::EveryObjective);
+    assert_eq!(c.new_genome.beta, 10.0);
+    assert_eq!(c.bounds.tau, Range::new(5.0, 50.0));
+    assert_eq!(c.bounds.mexican_hat.a_glob, Range::new(-0.2, 0.0));
+    assert_eq!(c.steps.mexican_hat.sigma_inh, 0.5);
+    assert_eq!(c.mutation.add_field, 0.001);
+    assert_eq!(c.crossover.disabled_genes, DisabledGenes::CopyChosen);
+    assert_eq!(c.quirks, Default::default());
+    assert_eq!(c.survival_fraction(), 0.2);
+}
+
+#[test]
+fn the_empty_file_is_the_default() {
+    assert_eq!(
+        EvolutionConfig::from_toml("", "test.toml").unwrap(),
+        EvolutionConfig::default()
+    );
+}
+
+#[test]
+fn to_toml_round_trips() {
+    let mut c = EvolutionConfig::default();
+    c.population.size = 50;
+    c.stop.rule = StopRule::Total;
+    c.quirks.signed_amplitude_clamp = true;
+    c.crossover.disabled_genes = DisabledGenes::NeatRule;
+    c.new_genome.beta = 5.0;
+    let text = c.to_toml();
+    assert_eq!(EvolutionConfig::from_toml(&text, "round trip").unwrap(), c);
+    let d = EvolutionConfig::default();
+    assert_eq!(
+        EvolutionConfig::from_toml(&d.to_toml(), "round trip").unwrap(),
+        d
+    );
+}
+
+#[test]
+fn partial_files_override_only_their_keys() {
+    let c = EvolutionConfig::from_toml(
+        "[population]\nsize = 30\n[bounds.gaussian]\nsigma = { min = 2, max = 4 }\n[quirks]\nsurvival_fraction_bug = true\n",
+        "test.toml",
+    )
+    .unwrap();
+    assert_eq!(c.population.size, 30);
+    assert_eq!(c.population.generations, 200);
+    assert_eq!(c.bounds.gaussian.sigma, Range::new(2.0, 4.0));
+    assert_eq!(c.bounds.gaussian.amplitude, Range::new(1.0, 30.0));
+    assert_eq!(c.survival_fraction(), CODE_SURVIVAL_FRACTION);
+}
+
+#[test]
+fn unknown_keys_are_rejected_by_name() {
+    let m = parse_error("[speciation]\nthreshhold = 3.0\n");
+    assert!(m.contains("threshhold"), "{m}");
+    let m = parse_error("[mutaton]\ntoggle = 0.1\n");
+    assert!(m.contains("mutaton"), "{m}");
+    let m = parse_error("[bounds]\ntau = { min = 1, max = 2, step = 3 }\n");
+    assert!(m.contains("step"), "{m}");
+    let m = parse_error("[quirks]\ncopy_everything = true\n");
+    assert!(m.contains("copy_everything"), "{m}");
+    let m = parse_error(
+        "[add_field.input_kernel]\ntype = \"gaussian\"\na = 5\nsigma = 2\na_glob = 0\nwidth = 3\n",
+    );
+    assert!(m.contains("width"), "{m}");
+}
+
+#[test]
+fn wrong_types_and_bad_enums_are_rejected() {
+    let m = parse_error("[population]\nsize = -3\n");
+    assert!(m.contains("size") || m.contains("line 2"), "{m}");
+    let m = parse_error("[stop]\nrule = \"most_objectives\"\n");
+    assert!(m.contains("most_objectives"), "{m}");
+    let m = parse_error("[population\n");
+    assert!(!m.is_empty());
+}
+
+#[test]
+fn out_of_range_values_are_rejected_by_key_path() {
+    let p = problems("[bounds]\ntau = { min = 50, max = 5 }\n");
+    assert_eq!(p, ["bounds.tau: min 50 > max 5"]);
+
+    let p = problems("[mutation]\ntoggle = 1.5\nadd_coupling = -0.1\n");
+    assert!(
+        p.iter()
+            .any(|m| m.starts_with("mutation.toggle:") && m.contains("1.5")),
+        "{p:?}"
+    );
+    assert!(
+        p.iter().any(|m| m.starts_with("mutation.add_coupling:")),
+        "{p:?}"
+    );
+
+    let p = problems("[population]\nsize = 0\n");
+    assert!(p[0].starts_with("population.size:"), "{p:?}");
+
+    let p = problems("[new_genome]\nbeta = 0\n");
+    assert!(p[0].starts_with("new_genome.beta:"), "{p:?}");
+
+    let p = problems("[bounds.gaussian]\nsigma = { min = 0, max = 5 }\n");
+    assert!(p[0].starts_with("bounds.gaussian.sigma:"), "{p:?}");
+
+    let p = problems("[bounds.mexican_hat]\na_exc = { min = -5, max = 20 }\n");
+    assert!(p[0].starts_with("bounds.mexican_hat.a_exc:"), "{p:?}");
+
+    let p = problems("[field_mutation]\nkernel = 0.5\n");
+    assert!(
+        p.iter()
+            .any(|m| m.starts_with("field_mutation:") && m.contains("sum to 1")),
+        "{p:?}"
+    );
+
+    let p = problems("[speciation]\nthreshold = nan\n");
+    assert!(p[0].starts_with("speciation.threshold:"), "{p:?}");
+
+    let p = problems("[steps]\ntau = inf\n");
+    assert!(p[0].starts_with("steps.tau:"), "{p:?}");
+
+    let p =
+        problems("[add_field.input_kernel]\ntype = \"gaussian\"\na = 5\nsigma = -2\na_glob = 0\n");
+    assert!(p[0].starts_with("add_field.input_kernel.sigma:"), "{p:?}");
+}
+
+#[test]
+fn every_problem_is_reported_at_once() {
+    let p = problems(
+        "[population]\nsize = 0\ngenerations = 0\n[crossover]\nequal_fitness_non_matching = 2\n",
+    );
+    assert_eq!(p.len(), 3, "{p:?}");
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let e = EvolutionConfig::load("/nonexistent/evolution.toml").unwrap_err();
+    assert!(matches!(e, ConfigError::Io { .. }));
+    assert!(e.to_string().contains("/nonexistent/evolution.toml"));
+}

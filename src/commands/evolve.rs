@@ -1,0 +1,211 @@
+//! `neatfield evolve`: a NEAT-for-DNF run with the paper's configuration by default.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use evolution::config::EvolutionConfig;
+use evolution::evolve::evolve;
+use evolution::population::{Fitness, Population};
+use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE};
+use evolution::Genome;
+use indicatif::{ProgressBar, ProgressStyle};
+use scenarios::Protocol;
+
+use super::options::SimulationOptions;
+
+/// Options of `neatfield evolve`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Evolution configuration TOML (default: the paper's, evolution/paper.toml); missing keys keep
+    /// the paper's values.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Seed of the run: the same seed gives the same run on any number of threads.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Population size (overrides the configuration).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Largest number of generations (overrides the configuration).
+    #[arg(long)]
+    pub generations: Option<usize>,
+    /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
+    #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
+    pub protocol: String,
+    /// Let the protocol's settles stop early (its named faster variant; changes scores slightly).
+    #[arg(long)]
+    pub settle_early: bool,
+    /// Worker threads for evaluations (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run folder (default: runs/<timestamp>-seed<N>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Continue the run in DIR from its last checkpoint (other options are taken from the run).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "out"])]
+    pub resume: Option<PathBuf>,
+    /// Print only the final summary.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub simulation: SimulationOptions,
+}
+
+/// UTC date and time as YYYYmmdd-HHMMSS, for default run folder names.
+fn timestamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (days, rest) = ((secs / 86_400) as i64, secs % 86_400);
+    // Howard Hinnant's civil-from-days.
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}",
+        rest / 3600,
+        rest % 3600 / 60,
+        rest % 60
+    )
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let (folder, config, info, mut population) = match &args.resume {
+        Some(dir) => {
+            RunFolder::open(dir).with_context(|| format!("cannot resume {}", dir.display()))?
+        }
+        None => {
+            let mut config = match &args.config {
+                Some(path) => EvolutionConfig::load(path)?,
+                None => EvolutionConfig::default(),
+            };
+            if let Some(n) = args.population {
+                config.population.size = n;
+            }
+            if let Some(n) = args.generations {
+                config.population.generations = n;
+            }
+            if let Err(problems) = config.validate() {
+                bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
+            }
+            let info = RunInfo {
+                seed: args.seed,
+                fitness: "abstract".to_string(),
+                protocol: args.protocol.clone(),
+                version: env!("CARGO_PKG_VERSION").to_string(),
+            };
+            let dir = args.out.clone().unwrap_or_else(|| {
+                PathBuf::from(format!("runs/{}-seed{}", timestamp(), args.seed))
+            });
+            let folder = RunFolder::create(&dir, &config, &info)?;
+            let population = Population::new(&config, args.seed);
+            (folder, config, info, population)
+        }
+    };
+    let mut protocol = Protocol::resolve(&info.protocol)?;
+    protocol.settle_early.enabled |= args.settle_early;
+    let settings = args.simulation.settings()?;
+    let evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
+        &genome.architecture(),
+        &protocol,
+        &settings,
+        seed,
+    ) {
+        Ok(e) => Fitness {
+            objectives: e.scores(),
+            total: e.total,
+        },
+        // Genomes of a run are valid by construction; a failure scores nothing rather than stopping the run.
+        Err(_) => Fitness {
+            objectives: vec![0.0; protocol.objective_names().len()],
+            total: 0.0,
+        },
+    };
+    let threads = args.threads.unwrap_or(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start worker threads")?;
+    let interactive = std::io::stderr().is_terminal() && !args.quiet;
+    let bar = interactive.then(|| {
+        let bar = ProgressBar::new(config.population.generations as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} gen {pos}/{len} {msg} [{elapsed_precise}]")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_position(population.generation as u64);
+        bar
+    });
+    if !args.quiet {
+        eprintln!(
+            "run {} (seed {}, population {}, up to {} generations, protocol `{}`, {} threads)",
+            folder.dir().display(),
+            info.seed,
+            config.population.size,
+            config.population.generations,
+            protocol.name,
+            pool.current_num_threads()
+        );
+    }
+    let start = Instant::now();
+    let quiet = args.quiet;
+    pool.install(|| {
+        evolve(
+            &mut population,
+            &config,
+            &evaluator,
+            Some(&folder),
+            |record, _| {
+                let rate = config.population.size as f64 / record.wall_time_s.max(1e-9);
+                let line = format!(
+                    "best {:.4} mean {:.4} species {:>3} hidden {} couplings {:>2} {:.0} eval/s",
+                    record.best_fitness,
+                    record.mean_fitness,
+                    record.species,
+                    record.champion_hidden_fields,
+                    record.champion_enabled_couplings,
+                    rate
+                );
+                match &bar {
+                    Some(bar) => {
+                        bar.set_position(record.generation as u64 + 1);
+                        bar.set_message(line);
+                    }
+                    None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
+                    None => {}
+                }
+            },
+        )
+    })?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let success = population.succeeded(&config);
+    let champion = population
+        .champion
+        .as_ref()
+        .context("the run produced no champion")?;
+    println!(
+        "{} after {} generations ({} evaluations, {:.1} s): champion of generation {} with {} hidden fields and {} enabled couplings, total {:.4}, objectives [{}]",
+        if success { "success" } else { "no success" },
+        population.generation + 1,
+        population.evaluations,
+        start.elapsed().as_secs_f64(),
+        champion.generation,
+        champion.genome.hidden_count(),
+        champion.genome.enabled_count(),
+        champion.fitness.total,
+        champion.fitness.objectives.iter().map(|o| format!("{o:.3}")).collect::<Vec<_>>().join(", ")
+    );
+    println!("champion: {}", folder.path(CHAMPION_FILE).display());
+    Ok(())
+}

@@ -1,0 +1,176 @@
+//! `neatfield evolve` and `neatfield inspect` from the command line: the run folder, identical
+//! records on one and two threads, resuming, and bad options.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn neatfield(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_neatfield"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run neatfield")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("neatfield-evolve-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// generations.jsonl without the wall-time fields.
+fn records(dir: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(dir.join("generations.jsonl"))
+        .expect("generations.jsonl")
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).expect("a JSON line");
+            v["wall_time_s"] = serde_json::Value::Null;
+            v
+        })
+        .collect()
+}
+
+fn evolve(dir: &Path, threads: &str, generations: &str) -> Output {
+    neatfield(&[
+        "evolve",
+        "--seed",
+        "3",
+        "--population",
+        "40",
+        "--generations",
+        generations,
+        "--threads",
+        threads,
+        "--quiet",
+        "--settle-early",
+        "--out",
+        dir.to_str().expect("path"),
+    ])
+}
+
+#[test]
+fn a_small_run_writes_its_folder_and_repeats_on_any_thread_count() {
+    let one = scratch("one");
+    let two = scratch("two");
+    let out = evolve(&one, "1", "3");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("champion:"));
+    for file in [
+        "config.toml",
+        "run.json",
+        "generations.jsonl",
+        "species.jsonl",
+        "champion.json",
+        "checkpoint.json",
+    ] {
+        assert!(one.join(file).exists(), "{file} missing");
+    }
+    assert!(evolve(&two, "2", "3").status.success());
+    let a = records(&one);
+    assert_eq!(a.len(), 3);
+    assert_eq!(a, records(&two));
+    // The champion is a genome that evaluate accepts.
+    let champion = one.join("champion.json");
+    let out = neatfield(&[
+        "evaluate",
+        "--genome",
+        champion.to_str().expect("path"),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // A folder holding a run is not overwritten by a new one.
+    let out = evolve(&one, "1", "3");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+    let _ = std::fs::remove_dir_all(&one);
+    let _ = std::fs::remove_dir_all(&two);
+}
+
+#[test]
+fn resuming_a_finished_part_continues_to_the_same_records() {
+    let whole = scratch("whole");
+    let part = scratch("part");
+    assert!(evolve(&whole, "2", "4").status.success());
+    assert!(evolve(&part, "2", "2").status.success());
+    // Raise the generation limit of the stopped run, as a user continuing it would.
+    let config = part.join("config.toml");
+    let text = std::fs::read_to_string(&config)
+        .expect("config")
+        .replace("generations = 2", "generations = 4");
+    std::fs::write(&config, text).expect("config");
+    let out = neatfield(&[
+        "evolve",
+        "--resume",
+        part.to_str().expect("path"),
+        "--quiet",
+        "--settle-early",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(records(&whole), records(&part));
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&part);
+}
+
+#[test]
+fn inspect_prints_topology_and_dot() {
+    let out = neatfield(&["inspect", "paper-fig5"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("5 fields (1 hidden), 6 couplings (5 enabled)"),
+        "{text}"
+    );
+    let out = neatfield(&["inspect", "paper-fig5", "--dot"]);
+    let dot = String::from_utf8_lossy(&out.stdout);
+    assert!(dot.starts_with("digraph"));
+    assert_eq!(dot.matches("->").count(), 6);
+    assert_eq!(
+        dot.matches("style=dashed").count(),
+        1,
+        "the disabled 2 -> 4 coupling"
+    );
+}
+
+#[test]
+fn bad_evolve_options_are_messages() {
+    for (args, needle) in [
+        (
+            vec![
+                "evolve",
+                "--population",
+                "0",
+                "--out",
+                "/tmp/neatfield-never",
+            ],
+            "population",
+        ),
+        (
+            vec!["evolve", "--config", "/no/such/config.toml"],
+            "/no/such/config.toml",
+        ),
+        (vec!["evolve", "--resume", "/no/such/run"], "/no/such/run"),
+        (vec!["evolve", "--threads", "many"], "many"),
+    ] {
+        let out = neatfield(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            matches!(out.status.code(), Some(1) | Some(2)),
+            "{args:?}: {stderr}"
+        );
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    assert!(!Path::new("/tmp/neatfield-never/checkpoint.json").exists());
+}
