@@ -112,7 +112,6 @@ fn resuming_a_finished_part_continues_to_the_same_records() {
         "--resume",
         part.to_str().expect("path"),
         "--quiet",
-        "--settle-early",
     ]);
     assert!(
         out.status.success(),
@@ -173,4 +172,70 @@ fn bad_evolve_options_are_messages() {
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
     assert!(!Path::new("/tmp/neatfield-never/checkpoint.json").exists());
+}
+
+#[test]
+fn a_run_killed_mid_generation_resumes_to_the_same_end() {
+    let whole = scratch("kill-whole");
+    let killed = scratch("kill-part");
+    let args = |dir: &Path| {
+        vec![
+            "evolve".to_string(),
+            "--seed".into(),
+            "8".into(),
+            "--population".into(),
+            "60".into(),
+            "--generations".into(),
+            "6".into(),
+            "--quiet".into(),
+            "--settle-early".into(),
+            "--out".into(),
+            dir.display().to_string(),
+        ]
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))
+        .args(args(&whole))
+        .output()
+        .expect("run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut child = Command::new(env!("CARGO_BIN_EXE_neatfield"))
+        .args(args(&killed))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    // SIGKILL once two generations are on disk, wherever the run then is.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    loop {
+        let lines = std::fs::read_to_string(killed.join("generations.jsonl"))
+            .map_or(0, |t| t.lines().count());
+        if lines >= 2 || std::time::Instant::now() > deadline {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().expect("kill");
+    let _ = child.wait();
+    let out = neatfield(&[
+        "evolve",
+        "--resume",
+        killed.to_str().expect("path"),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(records(&whole), records(&killed));
+    assert_eq!(
+        std::fs::read_to_string(whole.join("champion.json")).expect("champion"),
+        std::fs::read_to_string(killed.join("champion.json")).expect("champion")
+    );
+    let _ = std::fs::remove_dir_all(&whole);
+    let _ = std::fs::remove_dir_all(&killed);
 }

@@ -61,6 +61,12 @@ pub struct RunInfo {
     pub fitness: String,
     /// Protocol name or file.
     pub protocol: String,
+    /// Whether the protocol's settles may stop early.
+    #[serde(default)]
+    pub settle_early: bool,
+    /// Numerical settings of the field simulation.
+    #[serde(default)]
+    pub settings: controller::DnfSettings,
     /// neatfield version that started the run.
     pub version: String,
 }

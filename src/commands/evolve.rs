@@ -15,6 +15,9 @@ use scenarios::Protocol;
 
 use super::options::SimulationOptions;
 
+/// The protocol of a run, kept in its folder so that a resumed run scores as it started.
+const PROTOCOL_FILE: &str = "protocol.toml";
+
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -43,8 +46,9 @@ pub struct Args {
     /// Run folder (default: runs/<timestamp>-seed<N>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Continue the run in DIR from its last checkpoint (other options are taken from the run).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "out"])]
+    /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
+    /// settings are taken from the run folder).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "out", "protocol", "settle_early", "settings", "no_noise", "convolution"])]
     pub resume: Option<PathBuf>,
     /// Print only the final summary.
     #[arg(long)]
@@ -101,6 +105,8 @@ pub fn run(args: Args) -> Result<()> {
                 seed: args.seed,
                 fitness: "abstract".to_string(),
                 protocol: args.protocol.clone(),
+                settle_early: args.settle_early,
+                settings: args.simulation.settings()?,
                 version: env!("CARGO_PKG_VERSION").to_string(),
             };
             let dir = args.out.clone().unwrap_or_else(|| {
@@ -111,9 +117,20 @@ pub fn run(args: Args) -> Result<()> {
             (folder, config, info, population)
         }
     };
-    let mut protocol = Protocol::resolve(&info.protocol)?;
-    protocol.settle_early.enabled |= args.settle_early;
-    let settings = args.simulation.settings()?;
+    // A resumed run evaluates exactly as it started: the protocol is the copy kept in the run
+    // folder, settle-early and the settings come from run.json.
+    let kept = folder.path(PROTOCOL_FILE);
+    let mut protocol = if args.resume.is_some() && kept.exists() {
+        Protocol::load(&kept)?
+    } else {
+        Protocol::resolve(&info.protocol)?
+    };
+    if args.resume.is_none() {
+        let text = toml::to_string(&protocol).context("cannot write the protocol")?;
+        std::fs::write(&kept, text).with_context(|| format!("cannot write {}", kept.display()))?;
+    }
+    protocol.settle_early.enabled |= info.settle_early;
+    let settings = info.settings;
     let evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
         &genome.architecture(),
         &protocol,
