@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+use crate::error::{bullets, plural};
+
 /// Why an evolution configuration could not be loaded.
 #[derive(Debug, Error)]
 pub enum ConfigError {
@@ -16,7 +18,7 @@ pub enum ConfigError {
         message: String,
     },
     /// Well-formed but out of range; `problems` lists every problem, each naming its key path.
-    #[error("{origin}: invalid configuration ({} problem{}):{}", problems.len(), if problems.len() == 1 { "" } else { "s" }, problems.iter().map(|p| format!("\n  - {p}")).collect::<String>())]
+    #[error("{origin}: invalid configuration ({} problem{}):{}", problems.len(), plural(problems.len()), bullets(problems))]
     Invalid {
         /// File name, or whatever name the caller gave the text.
         origin: String,

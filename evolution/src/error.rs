@@ -68,7 +68,7 @@ impl ComposerError {
     }
 }
 
-fn plural(n: usize) -> &'static str {
+pub(crate) fn plural(n: usize) -> &'static str {
     if n == 1 {
         ""
     } else {
@@ -77,6 +77,6 @@ fn plural(n: usize) -> &'static str {
 }
 
 /// Every problem on its own line, so a long list stays readable in a terminal.
-fn bullets(problems: &[String]) -> String {
+pub(crate) fn bullets(problems: &[String]) -> String {
     problems.iter().map(|p| format!("\n  - {p}")).collect()
 }

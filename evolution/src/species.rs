@@ -70,7 +70,8 @@ pub fn speciate(
                     members: Vec::new(),
                     created: generation,
                     parent: parents.get(i).copied().flatten(),
-                    best_fitness: f64::NEG_INFINITY,
+                    // Below any fitness (scores lie in [0, 1]) and, unlike -inf, representable in JSON checkpoints.
+                    best_fitness: -1.0,
                     last_improved: generation,
                 });
                 *next_id += 1;
