@@ -4,11 +4,10 @@ use std::path::Path;
 
 use anyhow::{anyhow, Result};
 use controller::Architecture;
-use evolution::Genome;
 use plotters::prelude::*;
 
 /// Draws one panel per field into a PNG at `path`.
-pub fn draw(arch: &Architecture, genome: &Genome, path: &Path) -> Result<()> {
+pub fn draw(arch: &Architecture, path: &Path) -> Result<()> {
     let count = arch.field_count();
     let height = 220 * count as u32;
     let root = BitMapBackend::new(path, (900, height)).into_drawing_area();
@@ -23,10 +22,9 @@ pub fn draw(arch: &Architecture, genome: &Genome, path: &Path) -> Result<()> {
             .iter()
             .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         let pad = ((hi - lo) * 0.1).max(0.5);
-        let role = genome.field(id).map(|f| f.role.as_str()).unwrap_or("field");
         let mut chart = ChartBuilder::on(panel)
             .caption(
-                format!("nf{id} ({role}, {})", evolution::ids::describe(id)),
+                format!("nf{id}: {}", evolution::ids::describe(id)),
                 ("sans-serif", 18),
             )
             .margin(8)
@@ -39,6 +37,7 @@ pub fn draw(arch: &Architecture, genome: &Genome, path: &Path) -> Result<()> {
             .map_err(|e| anyhow!("{e}"))?;
         chart
             .configure_mesh()
+            .light_line_style(WHITE)
             .x_desc("position")
             .y_desc("u")
             .draw()

@@ -107,8 +107,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     arch.run(args.steps);
     if let Some(path) = &args.plot {
-        field_plot::draw(&arch, &genome, path)
-            .with_context(|| format!("cannot draw {}", path.display()))?;
+        field_plot::draw(&arch, path).with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {
         let fields: Vec<_> = (0..arch.field_count())
