@@ -156,3 +156,40 @@ fn settle_early_scores_match_full_settling_closely() {
     }
     assert!(saved > 0, "settle-early never stopped a settle");
 }
+
+#[test]
+fn random_evolved_genomes_evaluate_to_scores_in_the_unit_interval() {
+    use evolution::config::EvolutionConfig;
+    use evolution::seeds::{rng, Purpose};
+    let mut config = EvolutionConfig::default();
+    config.mutation.add_field = 0.2;
+    config.mutation.add_coupling = 0.6;
+    let mut protocol = Protocol::builtin("paper").expect("paper");
+    protocol.settle_early.enabled = true;
+    let mut innovations = evolution::InnovationTracker::new(1);
+    for i in 0..24 {
+        let mut r = rng(99, 0, i, Purpose::Initial);
+        let mut genome = evolution::init::minimal_genome(&config, &mut r);
+        for _ in 0..12 {
+            evolution::mutation::mutate(&mut genome, &config, &mut innovations, &mut r);
+        }
+        assert!(genome.validate().is_ok());
+        let e = evaluate(
+            &genome.architecture(),
+            &protocol,
+            &DnfSettings::default(),
+            i as u64,
+        )
+        .expect("evaluation");
+        assert_eq!(e.objectives.len(), 7);
+        for o in &e.objectives {
+            assert!(
+                (0.0..=1.0).contains(&o.score),
+                "genome {i}: {} = {}",
+                o.name,
+                o.score
+            );
+        }
+        assert!(e.total.is_finite());
+    }
+}
