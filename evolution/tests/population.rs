@@ -105,6 +105,8 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
         seed: 5,
         fitness: "toy".into(),
         protocol: "toy".into(),
+        settle_early: false,
+        settings: Default::default(),
         version: "test".into(),
     };
     // Uninterrupted.
