@@ -111,3 +111,9 @@ impl DnfSettings {
         self.size as f64 * self.dx
     }
 }
+
+/// Distance between two positions on a periodic field of length `period` (the shorter way round).
+pub fn circular_distance(a: f64, b: f64, period: f64) -> f64 {
+    let d = (a - b).rem_euclid(period);
+    d.min(period - d)
+}

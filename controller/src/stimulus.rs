@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::real::Real;
-use crate::settings::DnfSettings;
+use crate::settings::{circular_distance, DnfSettings};
 
 /// Reference stimulus amplitude (used in evolution and on the robot).
 pub const DEFAULT_STIMULUS_AMPLITUDE: f64 = 6.0;
@@ -36,8 +36,7 @@ impl Stimulus {
     pub fn add_to(&self, out: &mut [Real], settings: &DnfSettings) {
         let period = settings.period();
         for (i, v) in out.iter_mut().take(settings.size).enumerate() {
-            let d = (settings.coordinate(i) - self.position).rem_euclid(period);
-            let d = d.min(period - d);
+            let d = circular_distance(settings.coordinate(i), self.position, period);
             *v += (self.amplitude * (-d * d / (2.0 * self.sigma * self.sigma)).exp()) as Real;
         }
     }

@@ -1,5 +1,6 @@
 //! Scoring functions with partial credit, so that evolution has a gradient to climb.
 
+use controller::settings::circular_distance;
 use controller::Bump;
 use serde::{Deserialize, Serialize};
 
@@ -45,8 +46,7 @@ pub struct ShapeTargets {
 
 impl Scoring {
     fn error(&self, c: f64, p: f64, period: f64) -> f64 {
-        let d = (c - p).rem_euclid(period);
-        (d.min(period - d) - self.tolerance).max(0.0)
+        (circular_distance(c, p, period) - self.tolerance).max(0.0)
     }
 
     fn shape(&self, bump: &Bump, targets: ShapeTargets, share: f64) -> f64 {
@@ -148,8 +148,7 @@ pub fn trough_at(
         .min_by(|a, b| a.1.total_cmp(b.1))
         .map(|(i, _)| coordinate(i));
     let Some(lowest) = lowest else { return 0.0 };
-    let d = (lowest - position).rem_euclid(period);
-    let e = (d.min(period - d) - tolerance).max(0.0);
+    let e = (circular_distance(lowest, position, period) - tolerance).max(0.0);
     0.5 * no_bump(max_u) + 0.5 / (1.0 + e)
 }
 
