@@ -190,12 +190,13 @@ impl Run<'_> {
             amplitude: check.amplitude,
             width: check.width,
         };
-        let u: Vec<f64> = self
-            .arch
-            .activation(index)
-            .iter()
-            .map(|&v| v as f64)
-            .collect();
+        let u = || -> Vec<f64> {
+            self.arch
+                .activation(index)
+                .iter()
+                .map(|&v| v as f64)
+                .collect()
+        };
         let score = match check.kind {
             CheckKind::Bumps => {
                 scoring.bumps_at(&self.arch.bumps(index), &check.at, targets, period)
@@ -203,13 +204,13 @@ impl Run<'_> {
             CheckKind::OneOf => scoring.one_of(&self.arch.bumps(index), &check.at, targets, period),
             CheckKind::NoBump => scoring::no_bump(self.arch.max_activation(index)),
             CheckKind::Trough => scoring::trough_at(
-                &u,
+                &u(),
                 check.at[0],
                 |i| settings.coordinate(i),
                 scoring.tolerance,
                 period,
             ),
-            CheckKind::AtRest => scoring::at_rest(&u, self.arch.resting_level(index)),
+            CheckKind::AtRest => scoring::at_rest(&u(), self.arch.resting_level(index)),
         };
         Ok(score)
     }
