@@ -303,6 +303,26 @@ impl Protocol {
                 d.sigma
             ));
         }
+        const MAX_STEPS: usize = 10_000_000;
+        for (name, steps) in [
+            ("defaults.settle_steps", d.settle_steps),
+            ("defaults.steps_per_move", d.steps_per_move),
+        ] {
+            if steps > MAX_STEPS {
+                out.push(format!(
+                    "{name} = {steps} is more than {MAX_STEPS} Euler steps"
+                ));
+            }
+        }
+        for (p, phase) in self.phases.iter().enumerate() {
+            if let Some(steps) = phase.settle.filter(|&s| s > MAX_STEPS) {
+                out.push(format!(
+                    "phase {} ('{}'): settle = {steps} is more than {MAX_STEPS} Euler steps",
+                    p + 1,
+                    phase.name
+                ));
+            }
+        }
         if !finite_positive(d.move_step) {
             out.push(format!(
                 "defaults.move_step = {} must be a positive number",

@@ -69,3 +69,10 @@ fn unknown_names_and_missing_files_are_clear() {
         .to_string();
     assert!(e.contains("/nonexistent/p.toml"), "{e}");
 }
+
+#[test]
+fn absurd_step_counts_are_rejected() {
+    let e = problems(&format!("{HEAD}[defaults]\nsettle_steps = 99999999999\n[[phases]]\nname = \"p\"\nsettle = 99999999999\nchecks = [{{ name = \"f\", kind = \"no_bump\", field = 4 }}]\n"));
+    assert!(e.contains("defaults.settle_steps"), "{e}");
+    assert!(e.contains("phase 1 ('p'): settle"), "{e}");
+}
