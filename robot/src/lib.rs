@@ -1,0 +1,31 @@
+//! The KUKA LBR iiwa 14 R820 with an OnRobot RG2 gripper: neatfield's robot description, the
+//! robot model read from it, and the kinematics the scene and the controllers use.
+//!
+//! - [`description`]: the URDF (embedded, with its path) and the names of its joints and links;
+//! - [`model`]: the URDF read into a validated [`RobotModel`] (joints, limits, links, masses);
+//! - [`chain`]: serial [`Chain`]s of the model, forward kinematics and Jacobians;
+//! - [`ik`]: damped-least-squares inverse kinematics within the joint limits;
+//! - [`motion`]: joint targets moved toward a goal within the velocity limits;
+//! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
+
+#![warn(missing_docs)]
+
+pub mod chain;
+pub mod description;
+pub mod error;
+pub mod ik;
+pub mod model;
+pub mod motion;
+pub mod physics;
+
+pub use chain::Chain;
+pub use error::{IkError, RobotError};
+pub use ik::{IkOptions, IkSolution};
+pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
+
+/// A rigid transform (position and orientation), in metres; the frame it maps from is named where it is used.
+pub type Pose = nalgebra::Isometry3<f64>;
+
+/// The URDF parser this crate reads with: urdf-rs 0.9 as re-exported by rapier3d-urdf, so the
+/// types are the ones rapier3d-urdf accepts (a direct urdf-rs 0.10 would be a second, incompatible type).
+pub use rapier3d_urdf::urdf_rs;
