@@ -156,6 +156,9 @@ pub struct StopConfig {
     pub objective_threshold: f64,
     /// What must reach the threshold.
     pub rule: StopRule,
+    /// Extra evaluations, with other noise seeds, a genome meeting the rule must also pass before
+    /// the run counts it a success (paper: 0, one noisy evaluation decides).
+    pub confirmation_evaluations: usize,
 }
 
 impl Default for StopConfig {
@@ -163,6 +166,7 @@ impl Default for StopConfig {
         Self {
             objective_threshold: 0.9,
             rule: StopRule::EveryObjective,
+            confirmation_evaluations: 0,
         }
     }
 }
@@ -662,6 +666,12 @@ impl EvolutionConfig {
         c.positive_count("reproduction.plateau_species", r.plateau_species);
 
         c.finite("stop.objective_threshold", self.stop.objective_threshold);
+        if self.stop.confirmation_evaluations > 100 {
+            c.add(
+                "stop.confirmation_evaluations",
+                format!("{} is more than 100", self.stop.confirmation_evaluations),
+            );
+        }
         c.positive("new_genome.beta", self.new_genome.beta);
 
         let k = &self.new_kernels;

@@ -12,7 +12,7 @@ pub(crate) struct Checker(Vec<String>);
 const SUM_TOLERANCE: f64 = 1e-9;
 
 impl Checker {
-    fn add(&mut self, key: &str, message: String) {
+    pub(crate) fn add(&mut self, key: &str, message: String) {
         self.0.push(format!("{key}: {message}"));
     }
 

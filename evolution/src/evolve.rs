@@ -23,6 +23,7 @@ pub fn evolve(
             let start = Instant::now();
             population.evaluate(evaluator);
             population.speciate(config);
+            population.confirm_champion(evaluator, config);
             let (record, species) =
                 stats::record(population, config, start.elapsed().as_secs_f64());
             if let Some(folder) = folder {

@@ -75,6 +75,9 @@ pub struct Champion {
     pub fitness: Fitness,
     /// The generation it was evaluated in.
     pub generation: usize,
+    /// Whether it passed the stop rule on its confirmation evaluations too.
+    #[serde(default)]
+    pub confirmed: bool,
 }
 
 /// The whole state of a run between generations (what a checkpoint holds).
@@ -200,6 +203,7 @@ impl Population {
                     genome: self.members[best].genome.clone(),
                     fitness,
                     generation,
+                    confirmed: false,
                 });
             }
         }
@@ -217,19 +221,54 @@ impl Population {
         (0..self.members.len()).reduce(|a, b| if key(b) > key(a) { b } else { a })
     }
 
-    /// Whether the run is over: the champion meets the stop rule, or the last generation is done.
+    /// Whether the run is over: it succeeded, or the last generation is done.
     pub fn finished(&self, config: &EvolutionConfig) -> bool {
-        self.champion
-            .as_ref()
-            .is_some_and(|c| c.fitness.meets(config))
-            || self.generation + 1 >= config.population.generations
+        self.succeeded(config) || self.generation + 1 >= config.population.generations
     }
 
-    /// Whether the champion meets the stop rule.
+    /// Whether the champion meets the stop rule (and passed its confirmation evaluations, if any).
     pub fn succeeded(&self, config: &EvolutionConfig) -> bool {
-        self.champion
-            .as_ref()
-            .is_some_and(|c| c.fitness.meets(config))
+        self.champion.as_ref().is_some_and(|c| {
+            c.fitness.meets(config) && (config.stop.confirmation_evaluations == 0 || c.confirmed)
+        })
+    }
+
+    /// Re-evaluates a champion that meets the stop rule with `stop.confirmation_evaluations`
+    /// further noise seeds. If every one passes it is confirmed; otherwise its fitness becomes the
+    /// worst of its evaluations (objective by objective), so a lucky genome no longer ends the run.
+    pub fn confirm_champion(&mut self, evaluator: &dyn Evaluator, config: &EvolutionConfig) {
+        let extra = config.stop.confirmation_evaluations;
+        let seed = self.seed;
+        let Some(champion) = self.champion.as_mut() else {
+            return;
+        };
+        if extra == 0 || champion.confirmed || !champion.fitness.meets(config) {
+            return;
+        }
+        let genome = &champion.genome;
+        let generation = champion.generation;
+        let results: Vec<Fitness> = (0..extra)
+            .into_par_iter()
+            .map(|i| {
+                evaluator.evaluate(
+                    genome,
+                    seeds::derive(seed, generation, i, Purpose::Confirmation),
+                )
+            })
+            .collect();
+        self.evaluations += extra as u64;
+        if results.iter().all(|f| f.meets(config)) {
+            champion.confirmed = true;
+        } else {
+            let mut worst = champion.fitness.clone();
+            for f in &results {
+                for (w, &o) in worst.objectives.iter_mut().zip(&f.objectives) {
+                    *w = w.min(o);
+                }
+                worst.total = worst.total.min(f.total);
+            }
+            champion.fitness = worst;
+        }
     }
 
     /// Breeds the next generation from the speciated current one.

@@ -16,6 +16,8 @@ pub enum Purpose {
     Offspring = 3,
     /// Choosing species representatives.
     Speciation = 4,
+    /// The extra evaluations that confirm a champion.
+    Confirmation = 5,
 }
 
 /// SplitMix64's finaliser: a bijective mix, so distinct inputs give distinct, well-spread outputs.

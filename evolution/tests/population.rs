@@ -150,3 +150,63 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Passes the stop rule only under noise seeds whose lowest bit is clear: a lucky evaluation.
+fn lucky(_genome: &Genome, seed: u64) -> Fitness {
+    let score = if seed & 1 == 0 { 1.0 } else { 0.5 };
+    Fitness {
+        objectives: vec![score],
+        total: score,
+    }
+}
+
+#[test]
+fn without_confirmation_one_lucky_evaluation_ends_the_run() {
+    let mut c = config(20, 4);
+    c.stop.objective_threshold = 0.9;
+    let mut population = Population::new(&c, 2);
+    evolve(&mut population, &c, &lucky, None, |_, _| {}).expect("run");
+    assert!(population.succeeded(&c));
+    assert_eq!(
+        population.generation, 0,
+        "a lucky member of the first generation stops the run"
+    );
+}
+
+#[test]
+fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
+    let mut c = config(20, 4);
+    c.stop.objective_threshold = 0.9;
+    c.stop.confirmation_evaluations = 12;
+    let mut population = Population::new(&c, 2);
+    evolve(&mut population, &c, &lucky, None, |_, _| {}).expect("run");
+    assert!(
+        !population.succeeded(&c),
+        "twelve more coin flips all landing well is a 1 in 4096 chance"
+    );
+    assert_eq!(
+        population.generation, 3,
+        "the run goes on to its last generation"
+    );
+    let champion = population.champion.as_ref().expect("champion");
+    assert!(!champion.confirmed);
+    assert!(
+        champion.fitness.total < 0.9,
+        "the champion keeps its worst evaluation"
+    );
+    let confirmations = population.evaluations - 4 * 20;
+    assert!(
+        confirmations >= 12 && confirmations.is_multiple_of(12),
+        "{confirmations} confirmation evaluations"
+    );
+
+    let robust = |_: &Genome, _: u64| Fitness {
+        objectives: vec![1.0],
+        total: 1.0,
+    };
+    let mut population = Population::new(&c, 2);
+    evolve(&mut population, &c, &robust, None, |_, _| {}).expect("run");
+    assert!(population.succeeded(&c));
+    assert!(population.champion.as_ref().is_some_and(|ch| ch.confirmed));
+    assert_eq!(population.evaluations, 20 + 12);
+}

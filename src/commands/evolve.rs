@@ -34,6 +34,10 @@ pub struct Args {
     /// Largest number of generations (overrides the configuration).
     #[arg(long)]
     pub generations: Option<usize>,
+    /// Before a run counts as a success, its candidate must also pass N further evaluations with
+    /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0).
+    #[arg(long, value_name = "N")]
+    pub confirm: Option<usize>,
     /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
     #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
     pub protocol: String,
@@ -48,7 +52,7 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "out", "protocol", "settle_early", "settings", "no_noise", "convolution"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution"])]
     pub resume: Option<PathBuf>,
     /// Print only the final summary.
     #[arg(long)]
@@ -97,6 +101,9 @@ pub fn run(args: Args) -> Result<()> {
             }
             if let Some(n) = args.generations {
                 config.population.generations = n;
+            }
+            if let Some(n) = args.confirm {
+                config.stop.confirmation_evaluations = n;
             }
             if let Err(problems) = config.validate() {
                 bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
