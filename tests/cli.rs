@@ -2,15 +2,10 @@
 //! and exit status 1 or 2 (clap's usage errors), never a panic (101).
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn neatfield(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_neatfield"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run neatfield")
-}
+mod common;
+use common::neatfield;
 
 fn json(out: &Output) -> serde_json::Value {
     assert!(

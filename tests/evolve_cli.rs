@@ -4,13 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn neatfield(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_neatfield"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run neatfield")
-}
+mod common;
+use common::neatfield;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("neatfield-evolve-{}-{name}", std::process::id()));

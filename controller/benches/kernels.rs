@@ -55,9 +55,9 @@ fn convolution(c: &mut Criterion) {
         );
     }
     // Spectral: five fields and ten kernels (the deployed genome's shape) per call.
-    let kernels: Vec<Vec<Real>> = (0..10)
+    let kernels: Vec<(Vec<Real>, usize, usize)> = (0..10)
         .map(|k| {
-            Kernel::new(
+            let kernel = Kernel::new(
                 &KernelSpec::Gaussian {
                     a: 5.0,
                     sigma: 1.5 + 0.3 * k as f64,
@@ -65,10 +65,10 @@ fn convolution(c: &mut Criterion) {
                 },
                 &settings,
             )
-            .circular(n)
+            .circular(n);
+            (kernel, k % 5, (k * 3) % 5)
         })
         .collect();
-    let links: Vec<(usize, usize, usize)> = (0..10).map(|k| (k, k % 5, (k * 3) % 5)).collect();
     let outputs: Vec<Real> = (0..5)
         .flat_map(|_| {
             let mut v = f.clone();
@@ -80,7 +80,7 @@ fn convolution(c: &mut Criterion) {
     group.bench_function("fft: 5 fields, 10 kernels", |b| {
         let mut spectral = SpectralConvolution::new(n, 5, &kernels);
         let mut inputs = vec![0.0; 5 * npad];
-        b.iter(|| spectral.convolve(std::hint::black_box(&outputs), &links, &mut inputs, npad));
+        b.iter(|| spectral.convolve(std::hint::black_box(&outputs), &mut inputs, npad));
     });
     group.finish();
 }

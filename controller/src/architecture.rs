@@ -113,14 +113,16 @@ pub struct Architecture {
     output: Vec<Real>,
     ext: Vec<Real>,
     input: Vec<Real>,
+    /// Sum of each field's output after the last step.
     globals: Vec<Real>,
+    /// Global-term input of each field for the next step.
+    global_input: Vec<Real>,
     stimulus: Vec<Real>,
     stimuli: Vec<Vec<Stimulus>>,
     noise: NoiseSource,
     noise_scale: Real,
     noise_buf: Vec<Real>,
     spectral: Option<SpectralConvolution>,
-    links: Vec<(usize, usize, usize)>,
     steps: u64,
 }
 
@@ -155,15 +157,13 @@ impl Architecture {
         let spectral = match settings.convolution {
             ConvolutionMethod::Direct => None,
             ConvolutionMethod::Fft => {
-                let circular: Vec<Vec<Real>> = terms.iter().map(|t| t.kernel.circular(n)).collect();
-                Some(SpectralConvolution::new(n, count, &circular))
+                let kernels: Vec<(Vec<Real>, usize, usize)> = terms
+                    .iter()
+                    .map(|t| (t.kernel.circular(n), t.source, t.target))
+                    .collect();
+                Some(SpectralConvolution::new(n, count, &kernels))
             }
         };
-        let links = terms
-            .iter()
-            .enumerate()
-            .map(|(k, t)| (k, t.source, t.target))
-            .collect();
         let ext_len = convolution::extension_len(n, npad);
         let mut arch = Architecture {
             ids: spec.fields.iter().map(|f| f.id).collect(),
@@ -183,6 +183,7 @@ impl Architecture {
             ext: vec![0.0; count * ext_len],
             input: vec![0.0; count * npad],
             globals: vec![0.0; count],
+            global_input: vec![0.0; count],
             stimulus: vec![0.0; count * npad],
             stimuli: vec![Vec::new(); count],
             noise: NoiseSource::new(seed),
@@ -194,7 +195,6 @@ impl Architecture {
                 (count.saturating_sub(1) * n + npad).div_ceil(NOISE_BLOCK) * NOISE_BLOCK
             ],
             spectral,
-            links,
             steps: 0,
             settings,
         };
@@ -428,15 +428,14 @@ impl Architecture {
                     convolution::convolve_direct(t.kernel.taps(), t.kernel.r0(), ext, n, out);
                 }
             }
-            Some(spectral) => spectral.convolve(&self.output, &self.links, &mut self.input, npad),
+            Some(spectral) => spectral.convolve(&self.output, &mut self.input, npad),
         }
-        for (f, row) in self.input.chunks_exact_mut(npad).enumerate() {
-            let global: Real = self
-                .terms
-                .iter()
-                .filter(|t| t.target == f)
-                .map(|t| t.kernel.global() * self.globals[t.source])
-                .sum();
+        // Global terms: one pass over the kernels, summed per target in kernel order.
+        self.global_input.fill(0.0);
+        for t in &self.terms {
+            self.global_input[t.target] += t.kernel.global() * self.globals[t.source];
+        }
+        for (row, &global) in self.input.chunks_exact_mut(npad).zip(&self.global_input) {
             if global != 0.0 {
                 row.iter_mut().for_each(|v| *v += global);
             }

@@ -54,6 +54,7 @@ pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &m
 /// Spectral convolution: field outputs are transformed two at a time (one real signal in the real
 /// part, one in the imaginary), products with the kernels' spectra summed per target on the
 /// non-redundant half of the spectrum, and the targets transformed back two at a time.
+#[derive(Clone)]
 pub struct SpectralConvolution {
     n: usize,
     /// Bins 0..=n/2, the rest follow by Hermitian symmetry.
@@ -71,6 +72,8 @@ pub struct SpectralConvolution {
     buf: Vec<Complex<Real>>,
     spectrum: Vec<Complex<Real>>,
     scratch: Vec<Complex<Real>>,
+    /// (kernel index, source field, target field) of every kernel.
+    links: Vec<(usize, usize, usize)>,
 }
 
 impl std::fmt::Debug for SpectralConvolution {
@@ -82,29 +85,10 @@ impl std::fmt::Debug for SpectralConvolution {
     }
 }
 
-impl Clone for SpectralConvolution {
-    fn clone(&self) -> Self {
-        SpectralConvolution {
-            n: self.n,
-            bins: self.bins,
-            forward: Arc::clone(&self.forward),
-            inverse: Arc::clone(&self.inverse),
-            kernel_re: self.kernel_re.clone(),
-            kernel_im: self.kernel_im.clone(),
-            source_re: self.source_re.clone(),
-            source_im: self.source_im.clone(),
-            target_re: self.target_re.clone(),
-            target_im: self.target_im.clone(),
-            buf: self.buf.clone(),
-            spectrum: self.spectrum.clone(),
-            scratch: self.scratch.clone(),
-        }
-    }
-}
-
 impl SpectralConvolution {
-    /// Plans transforms of size `n` for `fields` fields and the given circular kernels.
-    pub fn new(n: usize, fields: usize, circular_kernels: &[Vec<Real>]) -> Self {
+    /// Plans transforms of size `n` for `fields` fields and the given kernels, each a circular
+    /// kernel with its source and target field.
+    pub fn new(n: usize, fields: usize, kernels: &[(Vec<Real>, usize, usize)]) -> Self {
         let mut planner = FftPlanner::<Real>::new();
         let forward = planner.plan_fft_forward(n);
         let inverse = planner.plan_fft_inverse(n);
@@ -114,9 +98,9 @@ impl SpectralConvolution {
             .max(forward.get_inplace_scratch_len());
         let mut scratch = vec![Complex::new(0.0, 0.0); scratch_len];
         let bins = n / 2 + 1;
-        let mut kernel_re = vec![0.0; circular_kernels.len() * bins];
-        let mut kernel_im = vec![0.0; circular_kernels.len() * bins];
-        for (k, c) in circular_kernels.iter().enumerate() {
+        let mut kernel_re = vec![0.0; kernels.len() * bins];
+        let mut kernel_im = vec![0.0; kernels.len() * bins];
+        for (k, (c, _, _)) in kernels.iter().enumerate() {
             let mut spec: Vec<Complex<Real>> = c.iter().map(|&v| Complex::new(v, 0.0)).collect();
             forward.process_with_scratch(&mut spec, &mut scratch);
             for b in 0..bins {
@@ -139,19 +123,17 @@ impl SpectralConvolution {
             buf: zero.clone(),
             spectrum: zero,
             scratch,
+            links: kernels
+                .iter()
+                .enumerate()
+                .map(|(k, &(_, s, t))| (k, s, t))
+                .collect(),
         }
     }
 
     /// Adds to each field's input the sum of its kernels applied to their sources' outputs.
     /// Field s's output is `outputs[s * stride..][..n]`, its input `inputs[s * stride..][..n]`;
-    /// `links` lists (kernel index, source field, target field).
-    pub fn convolve(
-        &mut self,
-        outputs: &[Real],
-        links: &[(usize, usize, usize)],
-        inputs: &mut [Real],
-        stride: usize,
-    ) {
+    pub fn convolve(&mut self, outputs: &[Real], inputs: &mut [Real], stride: usize) {
         let (n, bins) = (self.n, self.bins);
         let fields = self.source_re.len() / bins;
         let half = 0.5 as Real;
@@ -187,7 +169,7 @@ impl SpectralConvolution {
         }
         self.target_re.fill(0.0);
         self.target_im.fill(0.0);
-        for &(kernel, source, target) in links {
+        for &(kernel, source, target) in &self.links {
             let (wr, wi) = (
                 &self.kernel_re[kernel * bins..][..bins],
                 &self.kernel_im[kernel * bins..][..bins],
