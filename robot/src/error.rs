@@ -5,6 +5,9 @@ use std::path::PathBuf;
 /// What can go wrong reading a URDF into a [`crate::RobotModel`] or using its chains.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
+    /// Skill or motion settings are unusable.
+    #[error("robot settings: {0}")]
+    Settings(String),
     /// The URDF file could not be read.
     #[error("{}: cannot read: {source}", file.display())]
     Read {

@@ -6,6 +6,9 @@
 //! - [`chain`]: serial [`Chain`]s of the model, forward kinematics and Jacobians;
 //! - [`ik`]: damped-least-squares inverse kinematics within the joint limits;
 //! - [`motion`]: joint targets moved toward a goal within the velocity limits;
+//! - [`trajectory`]: joint motion within velocity and acceleration limits, goals changeable at any step;
+//! - [`skills`] and [`embodied`]: the skills (home, move_to, pick, place, hold_with, withdraw) as
+//!   state machines advanced every physics step;
 //! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
 
 #![warn(missing_docs)]
@@ -17,10 +20,15 @@ pub mod ik;
 pub mod model;
 pub mod motion;
 pub mod physics;
+pub mod trajectory;
+pub mod skills;
+pub mod embodied;
 
 pub use chain::Chain;
 pub use error::{IkError, RobotError};
+pub use embodied::Robot;
 pub use ik::{IkOptions, IkSolution};
+pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
 
 /// A rigid transform (position and orientation), in metres; the frame it maps from is named where it is used.

@@ -246,3 +246,119 @@ fn position(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
         .and_then(|(multibody, link)| multibody.link(link))
         .map_or(f64::NAN, |link| link.joint().coords()[index] as f64)
 }
+
+impl SimRobot {
+    /// Puts the arm at `q` (rad) and the gripper at `opening` (m) at once, motors targeting
+    /// them: the start of an episode (robot.md 3.4: settle the multibody, then displace it).
+    pub fn set_posture(&self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
+        let Some((multibody, _)) = world.multibody_joints.get_mut(self.arm[0].handle) else {
+            return;
+        };
+        multibody.forward_kinematics(&world.bodies, true);
+        let mut displacement = vec![0.0; multibody.ndofs()];
+        let each = (0.5 * opening).clamp(0.0, 0.055);
+        let goals = self
+            .arm
+            .iter()
+            .zip(q.iter().copied())
+            .chain(self.fingers.iter().map(|f| (f, each)));
+        for (joint, goal) in goals {
+            let Some(link) = world
+                .multibody_joints
+                .get(joint.handle)
+                .and_then(|(m, id)| m.link(id))
+            else {
+                continue;
+            };
+            let index = match joint.axis {
+                JointAxis::AngX => 3,
+                _ => 0,
+            };
+            let now = link.joint().coords()[index] as f64;
+            let dof = link.assembly_id();
+            if let Some(slot) = displacement.get_mut(dof) {
+                *slot = (goal - now) as f32;
+            }
+        }
+        if let Some((multibody, _)) = world.multibody_joints.get_mut(self.arm[0].handle) {
+            multibody.apply_displacements(&displacement);
+            multibody.forward_kinematics(&world.bodies, true);
+            multibody.update_rigid_bodies(&mut world.bodies, true);
+        }
+        let targets: Vec<f64> = q.to_vec();
+        self.set_arm_motion(world, &targets, &[0.0; 7]);
+        self.set_opening_target(world, opening);
+    }
+
+    /// Sets the arm's motor targets: positions (rad) and the velocities they move at (rad/s),
+    /// so the motors track a moving target without lagging behind it.
+    pub fn set_arm_motion(&self, world: &mut PhysicsWorld, q: &[f64], v: &[f64]) {
+        for ((joint, &target), &speed) in self.arm.iter().zip(q).zip(v) {
+            if let Some((multibody, link)) = world.multibody_joints.get_mut(joint.handle) {
+                if let Some(link) = multibody.link_mut(link) {
+                    let data = &mut link.joint.data;
+                    if let Some(motor) = data.motor(joint.axis).copied() {
+                        data.set_motor(
+                            joint.axis,
+                            target as f32,
+                            speed as f32,
+                            motor.stiffness,
+                            motor.damping,
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Caps the finger motors' force: the grip force once the pads are on an object.
+    pub fn set_grip_force(&self, world: &mut PhysicsWorld, force: f64) {
+        for joint in &self.fingers {
+            if let Some((multibody, link)) = world.multibody_joints.get_mut(joint.handle) {
+                if let Some(link) = multibody.link_mut(link) {
+                    link.joint
+                        .data
+                        .set_motor_max_force(joint.axis, force.min(joint.effort as f64) as f32);
+                }
+            }
+        }
+    }
+
+    /// The finger speeds (m/s, left and right) as simulated.
+    pub fn finger_speeds(&self, world: &PhysicsWorld) -> [f64; 2] {
+        let speed = |joint: &SimJoint| {
+            world
+                .multibody_joints
+                .get(joint.handle)
+                .and_then(|(multibody, id)| {
+                    multibody
+                        .link(id)
+                        .map(|link| multibody.joint_velocity(link).iter().next().copied().unwrap_or(0.0) as f64)
+                })
+                .unwrap_or(0.0)
+        };
+        [speed(&self.fingers[0]), speed(&self.fingers[1])]
+    }
+}
+
+/// A rapier (f32, glam) pose as the f64 nalgebra pose of the kinematics.
+pub fn pose_from_rapier(pose: &Pose) -> crate::Pose {
+    let t = pose.translation;
+    let q = pose.rotation;
+    crate::Pose::from_parts(
+        nalgebra::Translation3::new(t.x as f64, t.y as f64, t.z as f64),
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            q.w as f64, q.x as f64, q.y as f64, q.z as f64,
+        )),
+    )
+}
+
+/// The f64 nalgebra pose of the kinematics as a rapier (f32, glam) pose.
+pub fn pose_to_rapier(pose: &crate::Pose) -> Pose {
+    let t = pose.translation.vector;
+    let q = pose.rotation.quaternion();
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize(),
+    )
+}

@@ -4,10 +4,12 @@
 pub mod error;
 pub mod evaluation;
 pub mod genomes;
+pub mod layout;
 pub mod protocol;
 pub mod scoring;
 
 pub use error::ScenarioError;
+pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
 pub use evaluation::{evaluate, Evaluation, Objective};
 pub use protocol::{Check, CheckKind, Phase, Protocol};
 pub use scoring::Scoring;

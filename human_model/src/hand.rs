@@ -1,0 +1,324 @@
+//! The hand's state machine: plays a [`Script`] one physics step at a time against a [`HandView`].
+//!
+//! Every movement is a chain of minimum-jerk segments planned from where the hand is at the
+//! step it starts, so the position never jumps. A reach aims at the grasp point seen when it starts;
+//! if the object has moved more than `track_tolerance_m` by the end, a short corrective
+//! segment follows (at most `max_corrections`), which tracks slow targets without re-planning
+//! mid-flight. A reach whose object is gone stops where the hand is, and the grasp, carry and
+//! release after it are skipped.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::event::{HandEvent, HandEventKind, HandPhase, SkipReason};
+use crate::path::Path;
+use crate::script::{Action, Script};
+use crate::settings::HandSettings;
+use crate::view::{HandCommand, HandView};
+
+mod actions;
+
+/// What the hand is busy with between steps.
+#[derive(Debug, Clone)]
+enum Activity {
+    /// Start the next action on this step.
+    Start,
+    /// Moving to `object`'s grasp point, planned for `target` (without the offset).
+    Reach {
+        object: usize,
+        path: Path,
+        target: Point3<f64>,
+        offset: Vector3<f64>,
+        corrections: usize,
+    },
+    /// Still until `until`.
+    Dwell { until: f64 },
+    /// Attach asked for on the previous step.
+    Grasp { object: usize },
+    /// Holding `object` still since `since`, until the partner holds it too; then a carry of `duration`.
+    WaitPartner {
+        object: usize,
+        since: f64,
+        duration: f64,
+    },
+    /// Carrying `object` along `path`.
+    Carry { object: usize, path: Path },
+    /// Moving to the hover point above `p_cm`.
+    Hover { p_cm: f64, path: Path },
+    /// A `wait` action, until `until`.
+    Wait { until: f64 },
+    /// Moving to the rest point.
+    Leave { path: Path },
+    /// The script has ended.
+    Finished,
+}
+
+/// Whether an activity used up this step or ended on it (so the next one starts at once).
+enum Flow {
+    Stay,
+    Next,
+}
+
+/// The scripted human hand: call [`Hand::step`] once per physics step.
+#[derive(Debug, Clone)]
+pub struct Hand {
+    actions: Vec<Action>,
+    settings: HandSettings,
+    next: usize,
+    activity: Activity,
+    stepped: bool,
+    position: Point3<f64>,
+    /// The object last reached for: the one `grasp`, `carry_to_container` and `release` are about.
+    last_reached: Option<usize>,
+    /// The object the human attends to (set by a reach, cleared by release, hover, leave, skip).
+    focus: Option<usize>,
+    /// The object the hand holds, as last confirmed by the view.
+    held: Option<usize>,
+    /// A gone object whose remaining grasp, carry and release are skipped.
+    skipping: Option<usize>,
+    events: Vec<HandEvent>,
+}
+
+impl Hand {
+    /// A hand at `start` that will play `script` (validate both beforehand: objects that are out
+    /// of range are treated as gone, and an action before any reach is ignored).
+    pub fn new(script: Script, settings: HandSettings, start: Point3<f64>) -> Self {
+        Self {
+            actions: script.actions,
+            settings,
+            next: 0,
+            activity: Activity::Start,
+            stepped: false,
+            position: start,
+            last_reached: None,
+            focus: None,
+            held: None,
+            skipping: None,
+            events: Vec::new(),
+        }
+    }
+
+    /// Advances to simulation time `t` (seconds; `dt` is the step, used to end timed activities
+    /// within half a step) and says where the hand is and what the scene should do.
+    pub fn step(&mut self, t: f64, dt: f64, view: &impl HandView) -> HandCommand {
+        self.stepped = true;
+        let mut command = HandCommand {
+            position: self.position,
+            attach: None,
+            release: false,
+        };
+        // Each `Next` either starts the following action or moves to a later stage of the
+        // current one, so this ends after at most a few passes per action.
+        while let Flow::Next = self.advance(t, dt, view, &mut command) {}
+        command.position = self.position;
+        command
+    }
+
+    /// Where the hand's centre is (as of the last step).
+    pub fn position(&self) -> Point3<f64> {
+        self.position
+    }
+
+    /// The object the hand is reaching for or holding (the human's current target): set when a
+    /// reach starts and kept through waits, the grasp and the carry; None after a release or a
+    /// skip, and while hovering or leaving empty-handed.
+    pub fn target(&self) -> Option<usize> {
+        self.focus.or(self.held)
+    }
+
+    /// What the hand is doing now.
+    pub fn phase(&self) -> HandPhase {
+        match &self.activity {
+            Activity::Start if !self.stepped => HandPhase::Idle,
+            Activity::Start | Activity::Dwell { .. } => HandPhase::Dwelling,
+            Activity::Reach { object, .. } => HandPhase::Reaching { object: *object },
+            Activity::Grasp { object } => HandPhase::Grasping { object: *object },
+            Activity::WaitPartner { object, .. } => {
+                HandPhase::WaitingForPartner { object: *object }
+            }
+            Activity::Carry { object, .. } => HandPhase::Carrying { object: *object },
+            Activity::Hover { p_cm, .. } => HandPhase::Hovering { p_cm: *p_cm },
+            Activity::Wait { .. } => HandPhase::Waiting,
+            Activity::Leave { .. } => HandPhase::Leaving,
+            Activity::Finished => HandPhase::Finished,
+        }
+    }
+
+    /// Whether the whole script has been played.
+    pub fn is_finished(&self) -> bool {
+        matches!(self.activity, Activity::Finished)
+    }
+
+    /// Everything that happened so far, in order.
+    pub fn events(&self) -> &[HandEvent] {
+        &self.events
+    }
+
+    fn record(&mut self, t: f64, kind: HandEventKind) {
+        self.events.push(HandEvent { t, kind });
+    }
+
+    fn path_to(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
+        Path::through(
+            t,
+            self.position,
+            &[to],
+            duration,
+            self.settings.max_speed_m_s,
+        )
+    }
+
+    fn dwell(&mut self, t: f64) -> Flow {
+        self.activity = Activity::Dwell {
+            until: t + self.settings.dwell_s,
+        };
+        Flow::Next
+    }
+
+    fn skip(&mut self, t: f64, object: usize, reason: SkipReason) -> Flow {
+        if reason == SkipReason::Gone {
+            self.skipping = Some(object);
+        }
+        if self.held == Some(object) {
+            self.held = None;
+        }
+        self.focus = None;
+        self.record(t, HandEventKind::Skipped { object, reason });
+        self.activity = Activity::Start;
+        Flow::Next
+    }
+
+    /// Lifts the held object, moves it over the drop point and lowers it there, stopping at each via point.
+    fn begin_carry(&mut self, t: f64, object: usize, duration: f64, view: &impl HandView) {
+        self.record(t, HandEventKind::CarryStarted { object });
+        let drop = view.container_drop_point();
+        let lifted = self.position + Vector3::z() * self.settings.lift_height_m;
+        // Never lower before the transfer: a drop point above the lift height is approached level.
+        let over = Point3::new(drop.x, drop.y, lifted.z.max(drop.z));
+        let path = Path::through(
+            t,
+            self.position,
+            &[lifted, over, drop],
+            duration,
+            self.settings.max_speed_m_s,
+        );
+        self.activity = Activity::Carry { object, path };
+    }
+
+    fn release(&mut self, t: f64, object: usize, command: &mut HandCommand) -> Flow {
+        command.release = true;
+        self.held = None;
+        self.focus = None;
+        self.record(t, HandEventKind::Released { object });
+        self.dwell(t)
+    }
+
+    /// Follows `path` to time `t`; on its last step puts the hand exactly at its end.
+    fn follow(&mut self, path: &Path, t: f64, dt: f64) -> bool {
+        let done = path.is_done(t, dt);
+        self.position = if done { path.end() } else { path.position(t) };
+        done
+    }
+
+    fn advance(
+        &mut self,
+        t: f64,
+        dt: f64,
+        view: &impl HandView,
+        command: &mut HandCommand,
+    ) -> Flow {
+        let half_step = 0.5 * dt;
+        match self.activity.clone() {
+            Activity::Start => self.start_next(t, view, command),
+            Activity::Finished => Flow::Stay,
+            Activity::Dwell { until } | Activity::Wait { until } => {
+                if t + half_step >= until {
+                    self.activity = Activity::Start;
+                    Flow::Next
+                } else {
+                    Flow::Stay
+                }
+            }
+            Activity::Reach {
+                object,
+                path,
+                target,
+                offset,
+                corrections,
+            } => {
+                let Some(now) = view.grasp_point(object) else {
+                    return self.skip(t, object, SkipReason::Gone);
+                };
+                if !self.follow(&path, t, dt) {
+                    return Flow::Stay;
+                }
+                if (now - target).norm() > self.settings.track_tolerance_m
+                    && corrections < self.settings.max_corrections
+                {
+                    let path = self.path_to(t, now + offset, self.settings.correction_duration_s);
+                    self.activity = Activity::Reach {
+                        object,
+                        path,
+                        target: now,
+                        offset,
+                        corrections: corrections + 1,
+                    };
+                    return Flow::Stay;
+                }
+                self.dwell(t)
+            }
+            Activity::Grasp { object } => {
+                if view.holding() == Some(object) {
+                    self.held = Some(object);
+                    self.record(t, HandEventKind::Grasped { object });
+                } else {
+                    self.record(t, HandEventKind::GraspMissed { object });
+                }
+                self.dwell(t)
+            }
+            Activity::WaitPartner {
+                object,
+                since,
+                duration,
+            } => {
+                if view.holding() != Some(object) {
+                    return self.skip(t, object, SkipReason::Dropped);
+                }
+                if view.partner_holds(object) {
+                    self.begin_carry(t, object, duration, view);
+                    Flow::Stay
+                } else if t - since + half_step >= self.settings.partner_timeout_s {
+                    self.record(t, HandEventKind::PartnerTimeout { object });
+                    self.release(t, object, command)
+                } else {
+                    Flow::Stay
+                }
+            }
+            Activity::Carry { object, path } => {
+                if view.holding() != Some(object) {
+                    return self.skip(t, object, SkipReason::Dropped);
+                }
+                if self.follow(&path, t, dt) {
+                    self.activity = Activity::Start;
+                    return Flow::Next;
+                }
+                Flow::Stay
+            }
+            Activity::Hover { p_cm, path } => {
+                if self.follow(&path, t, dt) {
+                    self.record(t, HandEventKind::Hovered { p_cm });
+                    self.activity = Activity::Start;
+                    return Flow::Next;
+                }
+                Flow::Stay
+            }
+            Activity::Leave { path } => {
+                if self.follow(&path, t, dt) {
+                    self.record(t, HandEventKind::Left);
+                    self.activity = Activity::Start;
+                    return Flow::Next;
+                }
+                Flow::Stay
+            }
+        }
+    }
+}

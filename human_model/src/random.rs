@@ -1,0 +1,133 @@
+//! Random scripts of a plausible human packing frames, reproducible from a seed.
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::script::{Action, Script};
+use crate::settings::HandSettings;
+
+/// What a random script needs to know about one object of the layout.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ScriptObject {
+    /// Whether it is a large frame, which the human carries together with the robot.
+    pub large: bool,
+    /// Its task position, in cm along the task axis.
+    pub p_cm: f64,
+}
+
+impl Script {
+    /// A random script over `objects` (indices into that slice), using the `random_*` and
+    /// `jitter_m` settings, which are assumed valid. Objects are visited in a random order,
+    /// each episode perhaps preceded by a hover over a random task position: a large frame is
+    /// reached, grasped, carried and released (the robot co-carries); a small one is either
+    /// packed the same way or only reached toward, followed by leaving or hovering elsewhere.
+    /// Episodes are separated by waits and the script ends by leaving.
+    pub fn random(seed: u64, objects: &[ScriptObject], settings: &HandSettings) -> Script {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (low, high) = objects
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), o| {
+                (lo.min(o.p_cm), hi.max(o.p_cm))
+            });
+        let mut order: Vec<usize> = (0..objects.len()).collect();
+        order.shuffle(&mut rng);
+        let mut actions = Vec::new();
+        for object in order {
+            let mut draw = Draw {
+                rng: &mut rng,
+                settings,
+            };
+            if draw.chance(settings.random_hover_probability) {
+                let p_cm = draw.between(low, high);
+                actions.push(draw.hover(p_cm));
+                actions.push(draw.wait());
+            }
+            actions.push(Action::Reach {
+                object,
+                duration_s: Some(draw.reach_duration()),
+                offset_m: draw.offset(),
+            });
+            if objects[object].large || draw.chance(settings.random_take_small_probability) {
+                actions.push(Action::Grasp {});
+                actions.push(Action::CarryToContainer { duration_s: None });
+                actions.push(Action::Release {});
+            } else if draw.chance(settings.random_leave_probability) {
+                actions.push(draw.leave());
+            } else {
+                let p_cm = draw.between(low, high);
+                actions.push(draw.hover(p_cm));
+            }
+            actions.push(draw.wait());
+        }
+        actions.push(
+            Draw {
+                rng: &mut rng,
+                settings,
+            }
+            .leave(),
+        );
+        Script {
+            actions,
+            origin: format!("random script (seed {seed})"),
+        }
+    }
+}
+
+/// The random draws of one script, all from one generator in a fixed order.
+struct Draw<'a> {
+    rng: &'a mut ChaCha8Rng,
+    settings: &'a HandSettings,
+}
+
+impl Draw<'_> {
+    fn unit(&mut self) -> f64 {
+        self.rng.random::<f64>()
+    }
+
+    fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+
+    fn between(&mut self, low: f64, high: f64) -> f64 {
+        low + (high - low) * self.unit()
+    }
+
+    fn reach_duration(&mut self) -> f64 {
+        let u = self.unit();
+        self.settings.random_reach_duration_s.lerp(u)
+    }
+
+    fn wait(&mut self) -> Action {
+        let u = self.unit();
+        Action::Wait {
+            seconds: self.settings.random_dwell_s.lerp(u),
+        }
+    }
+
+    /// A uniformly random offset within a ball of radius `jitter_m` (by rejection from the cube).
+    fn offset(&mut self) -> [f64; 3] {
+        loop {
+            let v = [0; 3].map(|_| 2.0 * self.unit() - 1.0);
+            if v.iter().map(|x| x * x).sum::<f64>() <= 1.0 {
+                return v.map(|x| x * self.settings.jitter_m);
+            }
+        }
+    }
+
+    fn hover(&mut self, p_cm: f64) -> Action {
+        Action::Hover {
+            p_cm,
+            duration_s: Some(self.reach_duration()),
+            offset_m: self.offset(),
+        }
+    }
+
+    fn leave(&mut self) -> Action {
+        Action::Leave {
+            duration_s: Some(self.reach_duration()),
+            offset_m: self.offset(),
+        }
+    }
+}

@@ -1,0 +1,592 @@
+//! The robot in a physics world running its skills: each skill is a state machine advanced once
+//! per physics step, so a new skill can replace the current one at any step and the arm bends its
+//! motion toward the new goal without stopping first.
+
+use rapier3d::prelude::*;
+
+use crate::description::{FINGER_LINKS, GRIPPER_MAX_OPENING};
+use crate::error::RobotError;
+use crate::ik::{self, IkOptions};
+use crate::model::RobotModel;
+use crate::physics::{insert_robot, pose_to_rapier, MotorGains, SimRobot};
+use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
+use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
+use crate::{Chain, Pose};
+
+/// The phases the skills move through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Moving,
+    Approach,
+    Descend,
+    Close,
+    Lift,
+    Transfer,
+    Release,
+    Retreat,
+    AwaitPartner,
+    Follow,
+    Backoff,
+    GoHome,
+    Finished,
+}
+
+impl Phase {
+    fn name(self) -> &'static str {
+        match self {
+            Phase::Moving => "moving",
+            Phase::Approach => "approach",
+            Phase::Descend => "descend",
+            Phase::Close => "close",
+            Phase::Lift => "lift",
+            Phase::Transfer => "transfer",
+            Phase::Release => "release",
+            Phase::Retreat => "retreat",
+            Phase::AwaitPartner => "await_partner",
+            Phase::Follow => "follow",
+            Phase::Backoff => "backoff",
+            Phase::GoHome => "go_home",
+            Phase::Finished => "finished",
+        }
+    }
+}
+
+/// The skill under way and its progress.
+#[derive(Debug, Clone)]
+struct Active {
+    skill: Skill,
+    phase: Phase,
+    /// Seconds in the current phase.
+    phase_time: f64,
+    /// The grasp pose the current plan aims at (re-planned when the object moves).
+    aim: Option<Pose>,
+    /// Consecutive steps the fingers have been still on the object.
+    still_steps: u32,
+    /// Tool pose relative to the partner's hand, fixed when a joint carry starts.
+    offset: Option<Pose>,
+}
+
+/// The iiwa with its RG2 in a world, with its skills.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    sim: SimRobot,
+    chain: Chain,
+    limits: Vec<AxisLimits>,
+    base: Pose,
+    settings: SkillSettings,
+    motion: JointMotion,
+    goal: Vec<f64>,
+    opening: f64,
+    /// The opening the finger motors are given: it follows `opening` at the RG2's speed, since
+    /// rapier would snap the pads shut fast enough to tunnel into a thin bar.
+    opening_command: f64,
+    opening_rate: f64,
+    active: Option<Active>,
+    status: SkillStatus,
+    held: Option<RigidBodyHandle>,
+    pads: [Vec<ColliderHandle>; 2],
+    bodies: Vec<RigidBodyHandle>,
+    dt: f64,
+}
+
+impl Robot {
+    /// Inserts the robot with its base at `base` (world frame), in its home posture with the
+    /// gripper open; `dt` is the physics step the skills are advanced at.
+    pub fn new(
+        model: &RobotModel,
+        world: &mut PhysicsWorld,
+        base: Pose,
+        gains: MotorGains,
+        settings: SkillSettings,
+        dt: f64,
+    ) -> Result<Self, RobotError> {
+        let problems = settings.problems();
+        if !problems.is_empty() {
+            return Err(RobotError::Settings(problems.join("; ")));
+        }
+        let chain = model.arm_to_tcp()?;
+        let limits: Vec<AxisLimits> = chain
+            .limits()
+            .iter()
+            .zip(IIWA14_ACCELERATIONS)
+            .map(|(l, a)| AxisLimits::new(l, a))
+            .collect();
+        let sim = insert_robot(model, world, pose_to_rapier(&base), gains)?;
+        let home: Vec<f64> = settings.home.to_vec();
+        // The RG2's width changes at 0.127 m/s (the URDF's finger velocity).
+        let opening_rate = model
+            .joint(crate::description::FINGER_JOINTS[0])
+            .and_then(|j| j.limits)
+            .map_or(0.127, |l| l.velocity);
+        sim.set_posture(world, &home, settings.open_width_m);
+        let pads = FINGER_LINKS.map(|name| {
+            sim.link(name)
+                .map(|h| world.bodies[h].colliders().to_vec())
+                .unwrap_or_default()
+        });
+        let bodies = sim.links.iter().map(|(_, h)| *h).collect();
+        let robot = Self {
+            chain,
+            limits,
+            base,
+            motion: JointMotion::at_rest(&home),
+            goal: home,
+            opening: settings.open_width_m,
+            opening_command: settings.open_width_m,
+            opening_rate,
+            settings,
+            active: None,
+            status: SkillStatus::Idle,
+            held: None,
+            pads,
+            bodies,
+            sim,
+            dt,
+        };
+        robot.apply(world);
+        Ok(robot)
+    }
+
+    /// Replaces whatever the robot is doing with `skill`, from this step on.
+    pub fn command(&mut self, skill: Skill) {
+        let phase = match skill {
+            Skill::Home => Phase::GoHome,
+            Skill::MoveTo(_) => Phase::Moving,
+            Skill::Pick(_) => Phase::Approach,
+            Skill::Place => Phase::Transfer,
+            Skill::HoldWith(_) => Phase::AwaitPartner,
+            Skill::Withdraw => Phase::Backoff,
+        };
+        self.active = Some(Active {
+            skill,
+            phase,
+            phase_time: 0.0,
+            aim: None,
+            still_steps: 0,
+            offset: None,
+        });
+        self.status = SkillStatus::Running(phase.name());
+    }
+
+    /// The skill given last, if any.
+    pub fn skill(&self) -> Option<&Skill> {
+        self.active.as_ref().map(|a| &a.skill)
+    }
+
+    /// How the current skill is doing.
+    pub fn status(&self) -> &SkillStatus {
+        &self.status
+    }
+
+    /// The body the gripper holds (both pads on it), as of the last step.
+    pub fn held(&self) -> Option<RigidBodyHandle> {
+        self.held
+    }
+
+    /// The inserted robot's handles.
+    pub fn sim(&self) -> &SimRobot {
+        &self.sim
+    }
+
+    /// Every body of the robot.
+    pub fn bodies(&self) -> &[RigidBodyHandle] {
+        &self.bodies
+    }
+
+    /// The skill settings.
+    pub fn settings(&self) -> &SkillSettings {
+        &self.settings
+    }
+
+    /// The base pose in the world.
+    pub fn base(&self) -> &Pose {
+        &self.base
+    }
+
+    /// The commanded joint motion (targets and velocities).
+    pub fn motion(&self) -> &JointMotion {
+        &self.motion
+    }
+
+    /// The tool-centre pose in the world at the simulated joint angles.
+    pub fn tcp(&self, world: &PhysicsWorld) -> Pose {
+        let q = self.sim.arm_positions(world);
+        self.base * self.chain.forward(&q).unwrap_or_else(|_| Pose::identity())
+    }
+
+    /// The gripper opening as simulated, m.
+    pub fn opening(&self, world: &PhysicsWorld) -> f64 {
+        let [l, r] = self.sim.finger_positions(world);
+        l + r
+    }
+
+    /// Whether both pads touch `body` now.
+    pub fn pads_touch(&self, world: &PhysicsWorld, body: RigidBodyHandle) -> bool {
+        self.pads.iter().all(|pad| {
+            pad.iter().any(|&c| {
+                world.narrow_phase.contact_pairs_with(c).any(|pair| {
+                    let other = if pair.collider1 == c {
+                        pair.collider2
+                    } else {
+                        pair.collider1
+                    };
+                    pair.has_any_active_contact()
+                        && world.colliders.get(other).and_then(|o| o.parent()) == Some(body)
+                })
+            })
+        })
+    }
+
+    /// Advances the current skill by one physics step and sets the motors; call before the
+    /// world steps. `context` tells the skill where its object, the container and the partner are.
+    pub fn step(&mut self, world: &mut PhysicsWorld, context: &SkillContext) -> &SkillStatus {
+        if let Some(held) = self.held {
+            if !self.pads_touch(world, held) {
+                self.held = None;
+            }
+        }
+        if let Some(mut active) = self.active.take() {
+            active.phase_time += self.dt;
+            let outcome = self.advance(world, context, &mut active);
+            self.status = match outcome {
+                Ok(true) => {
+                    active.phase = Phase::Finished;
+                    SkillStatus::Done
+                }
+                // A finished or failed skill keeps its outcome until the next command.
+                Ok(false) if active.phase == Phase::Finished => self.status.clone(),
+                Ok(false) => {
+                    if active.phase_time > self.settings.phase_timeout_s {
+                        self.stop_here();
+                        SkillStatus::Failed(format!(
+                            "{}: phase {} took over {} s",
+                            active.skill.name(),
+                            active.phase.name(),
+                            self.settings.phase_timeout_s
+                        ))
+                    } else {
+                        SkillStatus::Running(active.phase.name())
+                    }
+                }
+                Err(reason) => {
+                    self.stop_here();
+                    active.phase = Phase::Finished;
+                    SkillStatus::Failed(reason)
+                }
+            };
+            // A failed or finished skill holds its last goal until the next command.
+            if matches!(self.status, SkillStatus::Failed(_)) {
+                active.phase = Phase::Finished;
+            }
+            self.active = Some(active);
+        }
+        self.motion.step(&self.goal, &self.limits, self.settings.speed, self.dt);
+        let most = self.opening_rate * self.dt;
+        self.opening_command += (self.opening - self.opening_command).clamp(-most, most);
+        self.apply(world);
+        &self.status
+    }
+
+    /// Sets the motors to the commanded motion and opening.
+    fn apply(&self, world: &mut PhysicsWorld) {
+        self.sim.set_arm_motion(world, &self.motion.q, &self.motion.v);
+        self.sim.set_opening_target(world, self.opening_command);
+        self.sim
+            .set_grip_force(world, self.settings.grip_force_n.min(crate::description::GRIPPER_MAX_FORCE));
+    }
+
+    /// Freezes the goal where the commanded motion is now.
+    fn stop_here(&mut self) {
+        self.goal = self.motion.q.clone();
+    }
+
+    /// One step of the active skill: Ok(true) when it has just finished.
+    fn advance(
+        &mut self,
+        world: &PhysicsWorld,
+        context: &SkillContext,
+        active: &mut Active,
+    ) -> Result<bool, String> {
+        let s = self.settings.clone();
+        let next = |active: &mut Active, phase: Phase| {
+            active.phase = phase;
+            active.phase_time = 0.0;
+            active.still_steps = 0;
+        };
+        match (active.skill.clone(), active.phase) {
+            (_, Phase::Finished) => Ok(false),
+            (Skill::Home, Phase::GoHome) | (Skill::Withdraw, Phase::GoHome) => {
+                self.opening = s.open_width_m;
+                self.goal = s.home.to_vec();
+                Ok(self.settled(world))
+            }
+            (Skill::MoveTo(pose), Phase::Moving) => {
+                if active.aim.is_none() {
+                    self.check_free(world, &pose)?;
+                    self.goal = self.solve(&pose, &self.motion.q.clone(), 300)?;
+                    active.aim = Some(pose);
+                }
+                Ok(self.settled(world))
+            }
+            (Skill::Pick(k), phase) => {
+                let object = context
+                    .object
+                    .clone()
+                    .ok_or_else(|| format!("pick: object {k} is not there"))?;
+                self.pick(world, k, &object, active, phase, &s, next)
+            }
+            (Skill::Place, Phase::Transfer) => {
+                if self.held.is_none() {
+                    return Err("place: the gripper holds nothing".to_string());
+                }
+                if active.aim.is_none() {
+                    self.goal = self.solve(&context.drop, &self.motion.q.clone(), 300)?;
+                    active.aim = Some(context.drop);
+                }
+                if self.settled(world) {
+                    next(active, Phase::Release);
+                }
+                Ok(false)
+            }
+            (Skill::Place, Phase::Release) | (Skill::HoldWith(_), Phase::Release) => {
+                self.opening = s.open_width_m;
+                if self.opening(world) >= s.open_width_m - 0.01 {
+                    self.held = None;
+                    let up = raised(&self.tcp(world), s.retreat_height_m);
+                    self.goal = self.solve_near(&up, 100);
+                    next(active, Phase::Retreat);
+                }
+                Ok(false)
+            }
+            (_, Phase::Retreat) => Ok(self.settled(world)),
+            (Skill::HoldWith(k), Phase::AwaitPartner) => {
+                let object = context
+                    .object
+                    .clone()
+                    .ok_or_else(|| format!("hold_with: object {k} is not there"))?;
+                if self.held != Some(object.body) {
+                    return Err(format!("hold_with: the gripper does not hold object {k}"));
+                }
+                if active.phase_time > s.partner_timeout_s {
+                    return Err(format!(
+                        "hold_with: the partner did not take object {k} within {} s",
+                        s.partner_timeout_s
+                    ));
+                }
+                if let (true, Some(partner)) = (object.partner_holds, context.partner) {
+                    active.offset = Some(partner.inverse() * self.tcp(world));
+                    next(active, Phase::Follow);
+                }
+                Ok(false)
+            }
+            (Skill::HoldWith(k), Phase::Follow) => {
+                let object = context.object.clone();
+                let partner_holds = object.as_ref().is_some_and(|o| o.partner_holds);
+                if !partner_holds {
+                    next(active, Phase::Release);
+                    return Ok(false);
+                }
+                if self.held.is_none() {
+                    return Err(format!("hold_with: lost the grip on object {k}"));
+                }
+                if let (Some(partner), Some(offset)) = (context.partner, active.offset) {
+                    let target = partner * offset;
+                    self.goal = self.solve_near(&target, 30);
+                }
+                // Following lasts as long as the partner carries: no phase timeout.
+                active.phase_time = 0.0;
+                Ok(false)
+            }
+            (Skill::Withdraw, Phase::Backoff) => {
+                self.opening = s.open_width_m;
+                if active.aim.is_none() {
+                    let up = raised(&self.tcp(world), s.retreat_height_m);
+                    self.goal = self.solve_near(&up, 100);
+                    active.aim = Some(up);
+                }
+                if self.settled(world) {
+                    next(active, Phase::GoHome);
+                }
+                Ok(false)
+            }
+            (skill, phase) => Err(format!(
+                "{}: no phase {} (internal state error)",
+                skill.name(),
+                phase.name()
+            )),
+        }
+    }
+
+    /// The pick state machine: approach over the grasp, descend, close until both pads are on
+    /// the object, then lift a small frame or hold a large one where it lies.
+    #[allow(clippy::too_many_arguments)]
+    fn pick(
+        &mut self,
+        world: &PhysicsWorld,
+        k: usize,
+        object: &ObjectView,
+        active: &mut Active,
+        phase: Phase,
+        s: &SkillSettings,
+        next: impl Fn(&mut Active, Phase),
+    ) -> Result<bool, String> {
+        let moved = active.aim.is_none_or(|aim| {
+            (aim.translation.vector - object.grasp.translation.vector).norm() > s.replan_distance_m
+        });
+        match phase {
+            Phase::Approach => {
+                self.opening = s.open_width_m;
+                if moved {
+                    let above = raised(&object.grasp, s.approach_height_m);
+                    self.check_free(world, &above)?;
+                    self.goal = self.solve(&above, &self.motion.q.clone(), 300)?;
+                    // The grasp itself must be reachable too, or the approach is pointless.
+                    self.solve(&object.grasp, &self.goal.clone(), 300)?;
+                    active.aim = Some(object.grasp);
+                }
+                if self.settled(world) && self.opening(world) >= s.open_width_m - 0.005 {
+                    next(active, Phase::Descend);
+                    active.aim = None;
+                }
+                Ok(false)
+            }
+            Phase::Descend => {
+                if moved {
+                    self.goal = self.solve(&object.grasp, &self.motion.q.clone(), 300)?;
+                    active.aim = Some(object.grasp);
+                }
+                if self.settled(world) {
+                    next(active, Phase::Close);
+                }
+                Ok(false)
+            }
+            Phase::Close => {
+                self.opening = 0.0;
+                let opening = self.opening(world);
+                if opening < s.closed_on_nothing_m {
+                    return Err(format!("pick: the gripper closed on nothing at object {k}"));
+                }
+                if active.phase_time > s.close_timeout_s {
+                    return Err(format!(
+                        "pick: no grasp of object {k} within {} s",
+                        s.close_timeout_s
+                    ));
+                }
+                let still = self.finger_speed(world) < 0.002;
+                if self.pads_touch(world, object.body) && still {
+                    active.still_steps += 1;
+                } else {
+                    active.still_steps = 0;
+                }
+                if active.still_steps >= s.grasp_settle_steps {
+                    self.held = Some(object.body);
+                    if object.needs_partner {
+                        // A large frame stays where it lies until the partner holds it too.
+                        return Ok(true);
+                    }
+                    let aim = active.aim.unwrap_or(object.grasp);
+                    self.goal = self.solve_near(&raised(&aim, s.lift_height_m), 300);
+                    next(active, Phase::Lift);
+                }
+                Ok(false)
+            }
+            Phase::Lift => {
+                if self.held != Some(object.body) {
+                    return Err(format!("pick: dropped object {k} while lifting"));
+                }
+                Ok(self.settled(world))
+            }
+            other => Err(format!("pick: no phase {}", other.name())),
+        }
+    }
+
+    /// Whether the commanded motion has reached its goal and the simulated joints have followed.
+    fn settled(&self, world: &PhysicsWorld) -> bool {
+        if !self.motion.has_arrived(&self.goal, 1e-6) {
+            return false;
+        }
+        let q = self.sim.arm_positions(world);
+        q.iter()
+            .zip(&self.goal)
+            .all(|(a, b)| (a - b).abs() <= self.settings.settle_tolerance_rad)
+    }
+
+    /// Finger speed as simulated, m/s (largest of the two).
+    fn finger_speed(&self, world: &PhysicsWorld) -> f64 {
+        self.sim.finger_speeds(world).iter().fold(0.0, |a, v| a.max(v.abs()))
+    }
+
+    /// Joint angles that put the tool at `target` (world frame), or why not.
+    fn solve(&self, target: &Pose, seed: &[f64], iterations: usize) -> Result<Vec<f64>, String> {
+        let local = self.base.inverse() * target;
+        let options = IkOptions {
+            max_iterations: iterations,
+            rest_posture: Some(self.settings.home.to_vec()),
+            ..IkOptions::default()
+        };
+        let p = target.translation.vector;
+        match ik::solve(&self.chain, &local, seed, &options) {
+            Ok(solution) => Ok(solution.q),
+            Err(crate::IkError::NotConverged { best })
+                if best.position_error <= self.settings.reach_tolerance_m
+                    && best.orientation_error <= 0.02 =>
+            {
+                Ok(best.q)
+            }
+            Err(e) => Err(format!(
+                "pose ({:.3}, {:.3}, {:.3}) m is out of reach: {e}",
+                p.x, p.y, p.z
+            )),
+        }
+    }
+
+    /// The best joint angles toward `target` from the current goal; used while moving with an
+    /// object, where stopping on a failed solve would be worse than getting close.
+    fn solve_near(&self, target: &Pose, iterations: usize) -> Vec<f64> {
+        let local = self.base.inverse() * target;
+        let options = IkOptions {
+            max_iterations: iterations,
+            rest_posture: Some(self.settings.home.to_vec()),
+            ..IkOptions::default()
+        };
+        match ik::solve(&self.chain, &local, &self.goal, &options) {
+            Ok(solution) => solution.q,
+            Err(crate::IkError::NotConverged { best }) => best.q,
+            Err(_) => self.goal.clone(),
+        }
+    }
+
+    /// Fails if the gripper at tool pose `tcp` would overlap a fixed part of the scene (table,
+    /// container, pedestal): such a request is refused before the arm moves.
+    fn check_free(&self, world: &PhysicsWorld, tcp: &Pose) -> Result<(), String> {
+        // The RG2 body and the open pads as one box: from the flange to 2 cm past the tool centre.
+        let half = Vector::new(0.0375, 0.5 * GRIPPER_MAX_OPENING as f32, 0.11);
+        let shape = Cuboid::new(half);
+        let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, -0.09);
+        let own = &self.bodies;
+        let predicate = |_: ColliderHandle, c: &Collider| c.parent().is_none_or(|p| !own.contains(&p));
+        let filter = QueryFilter::only_fixed().predicate(&predicate);
+        let hit = world
+            .intersect_shape(pose_to_rapier(&centre), &shape, filter)
+            .next()
+            .map(|(handle, _)| handle);
+        match hit {
+            Some(handle) => {
+                let p = tcp.translation.vector;
+                Err(format!(
+                    "pose ({:.3}, {:.3}, {:.3}) m puts the gripper into a fixed part of the scene (collider {:?})",
+                    p.x,
+                    p.y,
+                    p.z,
+                    handle.into_raw_parts()
+                ))
+            }
+            None => Ok(()),
+        }
+    }
+}
+
+/// `pose` moved up by `height` along the world z axis.
+fn raised(pose: &Pose, height: f64) -> Pose {
+    nalgebra::Translation3::new(0.0, 0.0, height) * pose
+}

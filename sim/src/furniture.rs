@@ -1,0 +1,74 @@
+//! The fixed parts of the scene: floor, table, the robot's pedestal and the open container.
+
+use rapier3d::prelude::*;
+
+use crate::settings::SceneSettings;
+
+/// The fixed colliders, by role (for reports and contact checks).
+#[derive(Debug, Clone)]
+pub struct Furniture {
+    /// The floor.
+    pub floor: ColliderHandle,
+    /// The table top.
+    pub table: ColliderHandle,
+    /// The robot's pedestal.
+    pub pedestal: ColliderHandle,
+    /// The container's floor and walls.
+    pub container: Vec<ColliderHandle>,
+}
+
+fn cuboid(world: &mut PhysicsWorld, centre: [f64; 3], half: [f64; 3], friction: f64) -> ColliderHandle {
+    world.colliders.insert(
+        ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
+            .translation(Vector::new(centre[0] as f32, centre[1] as f32, centre[2] as f32))
+            .friction(friction as f32),
+    )
+}
+
+/// Inserts the furniture as fixed colliders without bodies.
+pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furniture {
+    let mu = s.physics.furniture_friction;
+    let floor = cuboid(world, [0.0, 0.0, -0.05], [5.0, 5.0, 0.05], mu);
+    let t = &s.table;
+    let table = cuboid(
+        world,
+        [
+            0.5 * (t.x_range[0] + t.x_range[1]),
+            0.5 * (t.y_range[0] + t.y_range[1]),
+            t.top_z - 0.5 * t.thickness,
+        ],
+        [
+            0.5 * (t.x_range[1] - t.x_range[0]),
+            0.5 * (t.y_range[1] - t.y_range[0]),
+            0.5 * t.thickness,
+        ],
+        mu,
+    );
+    let base = s.robot.base;
+    // The pedestal ends 1 mm under the mounting face so it never touches the base link.
+    let height = (base[2] - 0.001).max(0.01);
+    let pedestal = world.colliders.insert(
+        ColliderBuilder::cylinder((0.5 * height) as f32, s.robot.pedestal_radius as f32)
+            .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
+            .translation(Vector::new(base[0] as f32, base[1] as f32, (0.5 * height) as f32))
+            .friction(mu as f32),
+    );
+    let c = &s.container;
+    let [cx, cy] = c.centre_xy;
+    let [ix, iy] = c.inner;
+    let (w, h, z0) = (c.wall, c.wall_height, t.top_z);
+    let container = vec![
+        // Floor, then the four walls (near, far, right, left).
+        cuboid(world, [cx, cy, z0 + 0.5 * w], [0.5 * ix + w, 0.5 * iy + w, 0.5 * w], mu),
+        cuboid(world, [cx - 0.5 * (ix + w), cy, z0 + 0.5 * h], [0.5 * w, 0.5 * iy + w, 0.5 * h], mu),
+        cuboid(world, [cx + 0.5 * (ix + w), cy, z0 + 0.5 * h], [0.5 * w, 0.5 * iy + w, 0.5 * h], mu),
+        cuboid(world, [cx, cy - 0.5 * (iy + w), z0 + 0.5 * h], [0.5 * ix, 0.5 * w, 0.5 * h], mu),
+        cuboid(world, [cx, cy + 0.5 * (iy + w), z0 + 0.5 * h], [0.5 * ix, 0.5 * w, 0.5 * h], mu),
+    ];
+    Furniture {
+        floor,
+        table,
+        pedestal,
+        container,
+    }
+}

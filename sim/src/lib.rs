@@ -1,0 +1,26 @@
+//! The packaging scene in rapier3d: the iiwa 14 with its RG2 (from our URDF), a table with the
+//! 60 cm task section, window frames, a container and a scripted human hand, stepped together.
+//!
+//! - [`settings`]: every number of the scene, as data;
+//! - [`furniture`], [`frames`]: the fixed parts and the frames;
+//! - [`scene`]: the world, stepped with the robot's skills and the hand's script;
+//! - [`robot_script`], [`scripted`]: controller-less episodes and their reports;
+//! - [`events`]: what happened, when.
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod events;
+pub mod frames;
+pub mod furniture;
+pub mod robot_script;
+pub mod scene;
+pub mod scripted;
+pub mod settings;
+
+pub use error::SceneError;
+pub use events::{SceneEvent, SceneEventKind};
+pub use robot_script::RobotScript;
+pub use scene::{FrameState, Scene};
+pub use scripted::{run_scripted, SceneReport, ScriptedOptions};
+pub use settings::SceneSettings;

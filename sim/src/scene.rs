@@ -1,0 +1,559 @@
+//! The packaging scene: furniture, the layout's frames, the robot with its skills and the
+//! scripted hand in one rapier3d world, stepped together, with what happened recorded as events.
+
+use human_model::{Hand, HandCommand, HandView, Script};
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::parry::query;
+use rapier3d::prelude::*;
+use robot::physics::{pose_from_rapier, MotorGains};
+use robot::{ObjectView, Robot, RobotModel, Skill, SkillContext, SkillStatus};
+use scenarios::{FrameKind, Layout};
+
+use crate::error::SceneError;
+use crate::events::{SceneEvent, SceneEventKind};
+use crate::frames::{insert_frames, Frame};
+use crate::furniture::{insert_furniture, Furniture};
+use crate::settings::SceneSettings;
+
+/// Where a frame is, as the task sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameState {
+    /// On the table, held by nobody.
+    OnTable,
+    /// In the gripper only.
+    HeldByRobot,
+    /// In the hand only.
+    HeldByHand,
+    /// Carried by both.
+    HeldByBoth,
+    /// Resting in the container.
+    InContainer,
+    /// Fallen off the table (or out of the container).
+    Dropped,
+}
+
+/// The hand in the world: its kinematic capsule, its script, and the frame joined to it.
+#[derive(Debug)]
+struct HandBody {
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+    hand: Hand,
+    attached: Option<(usize, ImpulseJointHandle)>,
+}
+
+/// The scene and everything in it.
+pub struct Scene {
+    world: PhysicsWorld,
+    settings: SceneSettings,
+    furniture: Furniture,
+    robot: Robot,
+    frames: Vec<Frame>,
+    states: Vec<FrameState>,
+    hand: HandBody,
+    time: f64,
+    steps: u64,
+    events: Vec<SceneEvent>,
+    robot_held: Option<usize>,
+    touching: bool,
+    contacts: usize,
+    min_distance: f64,
+    failure: Option<String>,
+}
+
+impl Scene {
+    /// Builds the scene for `layout` with the hand following `script`.
+    pub fn new(layout: &Layout, script: Script, settings: SceneSettings) -> Result<Self, SceneError> {
+        let problems = settings.problems();
+        if !problems.is_empty() {
+            return Err(SceneError::Settings {
+                origin: "scene settings".to_string(),
+                message: problems.join("; "),
+            });
+        }
+        script
+            .validate(layout.objects.len())
+            .map_err(|e| SceneError::Script(e.to_string()))?;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -settings.physics.gravity as f32);
+        world.integration_parameters.dt = settings.physics.dt_s as f32;
+        world.integration_parameters.num_solver_iterations = settings.physics.solver_iterations;
+        world.integration_parameters.normalized_prediction_distance =
+            settings.physics.prediction_distance_m as f32;
+        let furniture = insert_furniture(&mut world, &settings);
+        let model = RobotModel::iiwa14_rg2().map_err(|e| SceneError::Robot(e.to_string()))?;
+        let base = robot::Pose::from_parts(
+            Translation3::from(settings.robot_base()),
+            UnitQuaternion::identity(),
+        );
+        let robot = Robot::new(
+            &model,
+            &mut world,
+            base,
+            MotorGains::default(),
+            settings.skills.clone(),
+            settings.physics.dt_s,
+        )
+        .map_err(|e| SceneError::Robot(e.to_string()))?;
+        let frames = insert_frames(&mut world, layout, &settings);
+        let rest = settings.hand_rest();
+        let half = settings.hand.half_segment_m() as f32;
+        let body = world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .translation(Vector::new(rest.x as f32, rest.y as f32, rest.z as f32)),
+        );
+        // The capsule lies along x: the hand reaches toward the robot from across the table.
+        let collider = world.insert_collider(
+            ColliderBuilder::capsule_x(half, settings.hand.radius_m as f32)
+                .active_events(ActiveEvents::COLLISION_EVENTS),
+            Some(body),
+        );
+        let hand = HandBody {
+            body,
+            collider,
+            hand: Hand::new(script, settings.hand, rest),
+            attached: None,
+        };
+        let states = vec![FrameState::OnTable; frames.len()];
+        Ok(Self {
+            world,
+            settings,
+            furniture,
+            robot,
+            frames,
+            states,
+            hand,
+            time: 0.0,
+            steps: 0,
+            events: Vec::new(),
+            robot_held: None,
+            touching: false,
+            contacts: 0,
+            min_distance: f64::INFINITY,
+            failure: None,
+        })
+    }
+
+    /// Gives the robot a new skill from this step on.
+    pub fn command(&mut self, skill: Skill) {
+        if let Some(k) = skill.object() {
+            if let Some(frame) = self.frames.get(k) {
+                self.world.wake_up(frame.body, true);
+            }
+        }
+        self.events.push(SceneEvent {
+            t: self.time,
+            kind: SceneEventKind::SkillStarted {
+                skill: skill.name().to_string(),
+                object: skill.object(),
+            },
+        });
+        self.robot.command(skill);
+    }
+
+    /// Advances the whole scene by one physics step; after a blow-up it does nothing.
+    pub fn step(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        let dt = self.settings.physics.dt_s;
+        let before = self.robot.status().clone();
+        let context = self.skill_context();
+        self.robot.step(&mut self.world, &context);
+        let after = self.robot.status().clone();
+        if after != before {
+            let skill = self.robot.skill().map(|s| s.name().to_string()).unwrap_or_default();
+            match &after {
+                SkillStatus::Done => self.push(SceneEventKind::SkillDone { skill }),
+                SkillStatus::Failed(reason) => self.push(SceneEventKind::SkillFailed {
+                    skill,
+                    reason: reason.clone(),
+                }),
+                _ => {}
+            }
+        }
+        let view = View {
+            world: &self.world,
+            frames: &self.frames,
+            states: &self.states,
+            settings: &self.settings,
+            robot_held: self.robot_held,
+            attached: self.hand.attached.map(|(k, _)| k),
+        };
+        let command = self.hand.hand.step(self.time, dt, &view);
+        self.move_hand(&command);
+        self.world.step();
+        self.time += dt;
+        self.steps += 1;
+        self.observe();
+    }
+
+    /// Steps until `seconds` of simulated time have passed (or the physics blew up).
+    pub fn run_for(&mut self, seconds: f64) {
+        let steps = (seconds / self.settings.physics.dt_s).round() as u64;
+        for _ in 0..steps {
+            if self.failure.is_some() {
+                break;
+            }
+            self.step();
+        }
+    }
+
+    /// The skill context the robot needs this step.
+    fn skill_context(&self) -> SkillContext {
+        let object = self.robot.skill().and_then(|s| s.object()).and_then(|k| {
+            let frame = self.frames.get(k)?;
+            if matches!(self.states[k], FrameState::InContainer | FrameState::Dropped) {
+                return None;
+            }
+            Some(ObjectView {
+                grasp: frame.grasp_pose(&self.world),
+                body: frame.body,
+                needs_partner: frame.kind == FrameKind::Large,
+                partner_holds: self.hand.attached.is_some_and(|(a, _)| a == k),
+            })
+        });
+        let s = &self.settings;
+        let drop = robot::Pose::from_parts(
+            Translation3::new(
+                s.section.near_edge_x + 0.5 * s.small_frame.bar,
+                s.container.centre_xy[1],
+                s.table.top_z + s.container.drop_height,
+            ),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
+                * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI),
+        );
+        let partner = Some(pose_from_rapier(self.world.bodies[self.hand.body].position()));
+        SkillContext { object, drop, partner }
+    }
+
+    /// Moves the kinematic hand and joins or frees its frame as commanded.
+    fn move_hand(&mut self, command: &HandCommand) {
+        let p = command.position;
+        if let Some(body) = self.world.bodies.get_mut(self.hand.body) {
+            body.set_next_kinematic_translation(Vector::new(p.x as f32, p.y as f32, p.z as f32));
+        }
+        if command.release {
+            if let Some((k, joint)) = self.hand.attached.take() {
+                self.world.remove_impulse_joint(joint);
+                self.world.wake_up(self.frames[k].body, true);
+                self.push(SceneEventKind::HandReleased { object: k });
+            }
+        }
+        if let Some(k) = command.attach {
+            let Some(frame) = self.frames.get(k) else {
+                return;
+            };
+            let reach = frame.hand_point(&self.world, self.settings.hand.radius_m, self.settings.human.grip_gap);
+            let near = (reach - p).norm() <= self.settings.hand.grasp_distance_m;
+            if near && self.hand.attached.is_none() {
+                // Join at the current relative pose, so the frame does not jump to the hand.
+                let hand_pose = *self.world.bodies[self.hand.body].position();
+                let frame_pose = *self.world.bodies[frame.body].position();
+                let hand_pose = Pose::from_parts(Vector::new(p.x as f32, p.y as f32, p.z as f32), hand_pose.rotation);
+                let relative = hand_pose.inv_mul(&frame_pose);
+                let joint = FixedJointBuilder::new()
+                    .local_frame1(relative)
+                    .local_frame2(Pose::IDENTITY)
+                    .contacts_enabled(false);
+                let handle = self.world.insert_impulse_joint(self.hand.body, frame.body, joint);
+                self.world.wake_up(frame.body, true);
+                self.hand.attached = Some((k, handle));
+                self.push(SceneEventKind::HandGrasped { object: k });
+            }
+        }
+    }
+
+    /// After a step: frame states, grasps, contacts, distances and blow-ups.
+    fn observe(&mut self) {
+        let held_body = self.robot.held();
+        let held = held_body.and_then(|b| self.frames.iter().position(|f| f.body == b));
+        if held != self.robot_held {
+            if let Some(k) = self.robot_held {
+                self.push(SceneEventKind::RobotReleased { object: k });
+            }
+            if let Some(k) = held {
+                self.push(SceneEventKind::RobotGrasped { object: k });
+            }
+            self.robot_held = held;
+        }
+        let hand_holds = self.hand.attached.map(|(k, _)| k);
+        for k in 0..self.frames.len() {
+            let state = self.frame_state(k, held, hand_holds);
+            if state != self.states[k] {
+                if state == FrameState::InContainer {
+                    self.push(SceneEventKind::FrameInContainer { object: k });
+                }
+                if state == FrameState::Dropped {
+                    self.push(SceneEventKind::FrameDropped { object: k });
+                }
+                self.states[k] = state;
+            }
+        }
+        self.observe_hand_safety();
+        if let Some(reason) = self.blow_up() {
+            self.push(SceneEventKind::BlowUp {
+                reason: reason.clone(),
+            });
+            self.failure = Some(reason);
+        }
+    }
+
+    fn frame_state(&self, k: usize, robot: Option<usize>, hand: Option<usize>) -> FrameState {
+        match (robot == Some(k), hand == Some(k)) {
+            (true, true) => return FrameState::HeldByBoth,
+            (true, false) => return FrameState::HeldByRobot,
+            (false, true) => return FrameState::HeldByHand,
+            _ => {}
+        }
+        let c = self.frames[k].centre(&self.world);
+        let s = &self.settings;
+        let [cx, cy] = s.container.centre_xy;
+        let [ix, iy] = s.container.inner;
+        let inside = (c.x - cx).abs() <= 0.5 * ix
+            && (c.y - cy).abs() <= 0.5 * iy
+            && c.z < s.table.top_z + s.container.wall_height;
+        if inside {
+            FrameState::InContainer
+        } else if c.z < s.table.top_z - 0.05 {
+            FrameState::Dropped
+        } else {
+            FrameState::OnTable
+        }
+    }
+
+    /// Counts new robot-hand contacts and tracks their least distance.
+    fn observe_hand_safety(&mut self) {
+        let robot_bodies = self.robot.bodies();
+        let hand_collider = self.hand.collider;
+        let touching = self.world.narrow_phase.contact_pairs_with(hand_collider).any(|pair| {
+            let other = if pair.collider1 == hand_collider {
+                pair.collider2
+            } else {
+                pair.collider1
+            };
+            pair.has_any_active_contact()
+                && self
+                    .world
+                    .colliders
+                    .get(other)
+                    .and_then(|c| c.parent())
+                    .is_some_and(|b| robot_bodies.contains(&b))
+        });
+        if touching && !self.touching {
+            self.contacts += 1;
+            let t = self.time;
+            self.events.push(SceneEvent { t, kind: SceneEventKind::RobotHandContact });
+        }
+        self.touching = touching;
+        let hand = &self.world.colliders[hand_collider];
+        for &body in robot_bodies {
+            for &c in self.world.bodies[body].colliders() {
+                let other = &self.world.colliders[c];
+                if let Ok(d) = query::distance(hand.position(), hand.shape(), other.position(), other.shape()) {
+                    self.min_distance = self.min_distance.min(d.distance as f64);
+                }
+            }
+        }
+    }
+
+    /// A reason if any body's pose or speed is not finite, too fast or too far.
+    fn blow_up(&self) -> Option<String> {
+        let safety = &self.settings.safety;
+        for (handle, body) in self.world.bodies.iter() {
+            if !body.is_dynamic() {
+                continue;
+            }
+            let p = body.translation();
+            let v = body.linvel();
+            let w = body.angvel();
+            let name = self.body_name(handle);
+            if !(p.is_finite() && v.is_finite() && w.is_finite()) {
+                return Some(format!("physics blow-up: {name} has a non-finite state at t = {:.3} s", self.time));
+            }
+            if v.length() as f64 > safety.max_speed {
+                return Some(format!(
+                    "physics blow-up: {name} moves at {:.1} m/s (limit {}) at t = {:.3} s",
+                    v.length(),
+                    safety.max_speed,
+                    self.time
+                ));
+            }
+            if p.length() as f64 > safety.max_distance {
+                return Some(format!(
+                    "physics blow-up: {name} is {:.1} m from the origin (limit {}) at t = {:.3} s",
+                    p.length(),
+                    safety.max_distance,
+                    self.time
+                ));
+            }
+        }
+        None
+    }
+
+    /// A readable name of a body: a robot link, a frame, or the hand.
+    fn body_name(&self, handle: RigidBodyHandle) -> String {
+        if let Some((name, _)) = self.robot.sim().links.iter().find(|(_, h)| *h == handle) {
+            return format!("robot link {name}");
+        }
+        if let Some(k) = self.frames.iter().position(|f| f.body == handle) {
+            return format!("frame {k} (p = {} cm)", self.frames[k].p_cm);
+        }
+        "hand".to_string()
+    }
+
+    fn push(&mut self, kind: SceneEventKind) {
+        self.events.push(SceneEvent { t: self.time, kind });
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Physics steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// What happened so far.
+    pub fn events(&self) -> &[SceneEvent] {
+        &self.events
+    }
+
+    /// The physics failure, if the scene blew up.
+    pub fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+
+    /// Marks the episode failed (a blow-up found by a caller, or injected by a test).
+    pub fn fail(&mut self, reason: String) {
+        self.push(SceneEventKind::BlowUp {
+            reason: reason.clone(),
+        });
+        self.failure = Some(reason);
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The frames, in layout order.
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Each frame's state, in layout order.
+    pub fn frame_states(&self) -> &[FrameState] {
+        &self.states
+    }
+
+    /// The hand's script runner.
+    pub fn hand(&self) -> &Hand {
+        &self.hand.hand
+    }
+
+    /// The hand's centre.
+    pub fn hand_position(&self) -> Point3<f64> {
+        let t = self.world.bodies[self.hand.body].translation();
+        Point3::new(t.x as f64, t.y as f64, t.z as f64)
+    }
+
+    /// The frame the hand holds.
+    pub fn hand_holds(&self) -> Option<usize> {
+        self.hand.attached.map(|(k, _)| k)
+    }
+
+    /// The physics world (read only).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The physics world, for tests that disturb it.
+    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
+    /// The settings the scene was built with.
+    pub fn settings(&self) -> &SceneSettings {
+        &self.settings
+    }
+
+    /// The fixed colliders.
+    pub fn furniture(&self) -> &Furniture {
+        &self.furniture
+    }
+
+    /// Robot-hand contacts begun so far.
+    pub fn robot_hand_contacts(&self) -> usize {
+        self.contacts
+    }
+
+    /// The least distance between the hand and any robot link so far, m.
+    pub fn min_robot_hand_distance(&self) -> f64 {
+        self.min_distance
+    }
+
+    /// The frame nearest task position `p_cm` within `tolerance_cm`, as laid out.
+    pub fn frame_at(&self, p_cm: f64, tolerance_cm: f64) -> Option<usize> {
+        self.frames
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| (f.p_cm - p_cm).abs() <= tolerance_cm)
+            .min_by(|a, b| (a.1.p_cm - p_cm).abs().total_cmp(&(b.1.p_cm - p_cm).abs()))
+            .map(|(k, _)| k)
+    }
+}
+
+/// The scene as the hand sees it (the parts of it that are not the hand).
+struct View<'a> {
+    world: &'a PhysicsWorld,
+    frames: &'a [Frame],
+    states: &'a [FrameState],
+    settings: &'a SceneSettings,
+    robot_held: Option<usize>,
+    attached: Option<usize>,
+}
+
+impl HandView for View<'_> {
+    fn grasp_point(&self, object: usize) -> Option<Point3<f64>> {
+        let frame = self.frames.get(object)?;
+        let gone = match self.states[object] {
+            FrameState::InContainer | FrameState::Dropped => true,
+            // A small frame in the gripper is the robot's: the human leaves it.
+            FrameState::HeldByRobot => frame.kind == FrameKind::Small,
+            _ => false,
+        };
+        (!gone).then(|| frame.hand_point(self.world, self.settings.hand.radius_m, self.settings.human.grip_gap))
+    }
+
+    fn needs_partner(&self, object: usize) -> bool {
+        self.frames.get(object).is_some_and(|f| f.kind == FrameKind::Large)
+    }
+
+    fn partner_holds(&self, object: usize) -> bool {
+        self.robot_held == Some(object)
+    }
+
+    fn holding(&self) -> Option<usize> {
+        self.attached
+    }
+
+    fn container_drop_point(&self) -> Point3<f64> {
+        let s = self.settings;
+        Point3::new(
+            s.human.drop_x,
+            s.container.centre_xy[1],
+            s.table.top_z + s.container.drop_height + s.large_frame.height + s.hand.radius_m,
+        )
+    }
+
+    fn hover_point(&self, p_cm: f64) -> Point3<f64> {
+        let s = self.settings;
+        Point3::new(s.human.hover_x, s.section.y(p_cm), s.table.top_z + s.human.hover_height)
+    }
+
+    fn rest_point(&self) -> Point3<f64> {
+        self.settings.hand_rest()
+    }
+}

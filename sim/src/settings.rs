@@ -1,0 +1,350 @@
+//! Every number of the scene as data: physics, furniture, the task section, the frames, the
+//! container, where the robot and the human stand, and when a simulation counts as blown up.
+//! World frame: z up, floor at z = 0, the robot facing +x, the human across the table at +x,
+//! the task axis along +y (p = 0 cm at the section's right edge as the robot sees it).
+
+use human_model::HandSettings;
+use nalgebra::{Point3, Vector3};
+use robot::SkillSettings;
+use serde::{Deserialize, Serialize};
+
+/// The whole scene's settings; `SceneSettings::default()` is the packaging scene of task.md.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneSettings {
+    /// Physics step and solver.
+    pub physics: PhysicsSettings,
+    /// The table.
+    pub table: TableSettings,
+    /// The 60 cm task section on the table.
+    pub section: SectionSettings,
+    /// Small frames.
+    pub small_frame: FrameSettings,
+    /// Large frames.
+    pub large_frame: FrameSettings,
+    /// The container the frames go into.
+    pub container: ContainerSettings,
+    /// Where the robot stands.
+    pub robot: RobotPlacement,
+    /// The robot's skills.
+    pub skills: SkillSettings,
+    /// The human hand's shape and timing.
+    pub hand: HandSettings,
+    /// Where the human's hand goes.
+    pub human: HumanPlacement,
+    /// When the physics counts as blown up.
+    pub safety: SafetySettings,
+}
+
+impl Default for SceneSettings {
+    fn default() -> Self {
+        Self {
+            physics: PhysicsSettings::default(),
+            table: TableSettings::default(),
+            section: SectionSettings::default(),
+            small_frame: FrameSettings::small(),
+            large_frame: FrameSettings::large(),
+            container: ContainerSettings::default(),
+            robot: RobotPlacement::default(),
+            skills: SkillSettings::default(),
+            hand: HandSettings::default(),
+            human: HumanPlacement::default(),
+            safety: SafetySettings::default(),
+        }
+    }
+}
+
+/// The physics step and solver.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsSettings {
+    /// Physics step, s (robot.md: force-based motors are stable at 1/240).
+    pub dt_s: f64,
+    /// Solver iterations per step (robot.md 3.6: 8 keeps a gripped bar from slipping).
+    pub solver_iterations: usize,
+    /// Gravity along -z, m/s^2.
+    pub gravity: f64,
+    /// Friction of the table, container and floor.
+    pub furniture_friction: f64,
+    /// Distance at which contacts are predicted, m (rapier's default 2 cm lets a pad that sits
+    /// inside a frame's ring feel its side bars from a centimetre away).
+    pub prediction_distance_m: f64,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        Self {
+            dt_s: 1.0 / 240.0,
+            solver_iterations: 8,
+            gravity: 9.81,
+            furniture_friction: 0.6,
+            prediction_distance_m: 0.005,
+        }
+    }
+}
+
+/// The table: a box whose top the frames lie on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TableSettings {
+    /// Height of the top, m.
+    pub top_z: f64,
+    /// Near edge (robot side) and far edge (human side) along x, m.
+    pub x_range: [f64; 2],
+    /// Right and left edges along y, m.
+    pub y_range: [f64; 2],
+    /// Thickness of the top, m.
+    pub thickness: f64,
+}
+
+impl Default for TableSettings {
+    fn default() -> Self {
+        Self {
+            top_z: 0.75,
+            x_range: [0.40, 1.25],
+            y_range: [-0.55, 0.75],
+            thickness: 0.04,
+        }
+    }
+}
+
+/// The task section: where field position p (cm) lies on the table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SectionSettings {
+    /// World y of p = 0 cm (the right edge as the robot sees it), m.
+    pub y_at_zero: f64,
+    /// Width of the section, cm (the field's 60 positions).
+    pub width_cm: f64,
+    /// World x of every frame's near (robot-side) edge, m.
+    pub near_edge_x: f64,
+}
+
+impl Default for SectionSettings {
+    fn default() -> Self {
+        Self {
+            y_at_zero: -0.30,
+            width_cm: 60.0,
+            near_edge_x: 0.55,
+        }
+    }
+}
+
+impl SectionSettings {
+    /// World y of task position `p_cm`.
+    pub fn y(&self, p_cm: f64) -> f64 {
+        self.y_at_zero + 0.01 * p_cm
+    }
+
+    /// Task position (cm) of world y.
+    pub fn p_cm(&self, y: f64) -> f64 {
+        (y - self.y_at_zero) * 100.0
+    }
+}
+
+/// A window frame: a rectangular ring of four bars lying flat, long along x (away from the robot).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameSettings {
+    /// Outer length along x, m (task.md: 40 cm small, 50 cm large).
+    pub length: f64,
+    /// Outer width along the task axis, m (must stay below the layouts' 12 cm spacing).
+    pub width: f64,
+    /// Bar thickness in the plane, m (what the gripper closes across).
+    pub bar: f64,
+    /// Bar height, m.
+    pub height: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Friction coefficient.
+    pub friction: f64,
+}
+
+impl FrameSettings {
+    /// The small frame: light, one partner carries it.
+    pub fn small() -> Self {
+        Self {
+            length: 0.40,
+            width: 0.10,
+            bar: 0.02,
+            height: 0.03,
+            mass: 0.3,
+            friction: 0.5,
+        }
+    }
+
+    /// The large frame: glazed, 3 kg, over the RG2's 2 kg payload, so the robot alone cannot lift it.
+    pub fn large() -> Self {
+        Self {
+            length: 0.50,
+            mass: 3.0,
+            ..Self::small()
+        }
+    }
+}
+
+impl Default for FrameSettings {
+    fn default() -> Self {
+        Self::small()
+    }
+}
+
+/// An open box on the table to the robot's left.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContainerSettings {
+    /// Centre of the floor of the inside, on the table top (x, y), m.
+    pub centre_xy: [f64; 2],
+    /// Inner size (x, y), m.
+    pub inner: [f64; 2],
+    /// Wall height above the table, m.
+    pub wall_height: f64,
+    /// Wall thickness, m.
+    pub wall: f64,
+    /// Height above the table top at which frames are let go, m.
+    pub drop_height: f64,
+}
+
+impl Default for ContainerSettings {
+    fn default() -> Self {
+        Self {
+            centre_xy: [0.80, 0.46],
+            inner: [0.68, 0.20],
+            wall_height: 0.10,
+            wall: 0.01,
+            drop_height: 0.22,
+        }
+    }
+}
+
+/// Where the robot's base stands (on its pedestal).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotPlacement {
+    /// Base (mounting face) position, m; the base faces +x.
+    pub base: [f64; 3],
+    /// Pedestal radius, m (a cylinder from the floor to the base).
+    pub pedestal_radius: f64,
+}
+
+impl Default for RobotPlacement {
+    fn default() -> Self {
+        Self {
+            base: [0.0, 0.0, 0.67],
+            pedestal_radius: 0.15,
+        }
+    }
+}
+
+/// Where the human's hand goes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HumanPlacement {
+    /// Hand rest point outside the workspace (the human's side), m.
+    pub rest: [f64; 3],
+    /// Height of hover points above the table top, m.
+    pub hover_height: f64,
+    /// World x of hover points, m.
+    pub hover_x: f64,
+    /// Gap between a frame's top and the hand capsule when holding it, m.
+    pub grip_gap: f64,
+    /// World x of the hand when it lets a frame go over the container, m.
+    pub drop_x: f64,
+}
+
+impl Default for HumanPlacement {
+    fn default() -> Self {
+        Self {
+            rest: [1.45, 0.0, 1.0],
+            hover_height: 0.20,
+            hover_x: 0.85,
+            grip_gap: 0.002,
+            drop_x: 1.02,
+        }
+    }
+}
+
+/// When an episode counts as a physics blow-up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SafetySettings {
+    /// Speed above which a body has exploded, m/s.
+    pub max_speed: f64,
+    /// Distance from the world origin beyond which a body has flown off, m.
+    pub max_distance: f64,
+}
+
+impl Default for SafetySettings {
+    fn default() -> Self {
+        Self {
+            max_speed: 20.0,
+            max_distance: 5.0,
+        }
+    }
+}
+
+impl SceneSettings {
+    /// Reads settings from TOML text (missing keys keep their defaults).
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, crate::SceneError> {
+        let settings: Self = toml::from_str(text).map_err(|e| crate::SceneError::Settings {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        let problems = settings.problems();
+        if problems.is_empty() {
+            Ok(settings)
+        } else {
+            Err(crate::SceneError::Settings {
+                origin: origin.to_string(),
+                message: problems.join("; "),
+            })
+        }
+    }
+
+    /// Every problem with the settings.
+    pub fn problems(&self) -> Vec<String> {
+        let mut problems = self.skills.problems();
+        if let Err(e) = self.hand.validate() {
+            problems.push(e.to_string());
+        }
+        let mut positive = |name: &str, v: f64| {
+            if !(v.is_finite() && v > 0.0) {
+                problems.push(format!("{name} must be a positive number, not {v}"));
+            }
+        };
+        positive("physics.dt_s", self.physics.dt_s);
+        positive("physics.gravity", self.physics.gravity);
+        positive("physics.prediction_distance_m", self.physics.prediction_distance_m);
+        for (name, f) in [("small_frame", &self.small_frame), ("large_frame", &self.large_frame)] {
+            positive(&format!("{name}.length"), f.length);
+            positive(&format!("{name}.width"), f.width);
+            positive(&format!("{name}.bar"), f.bar);
+            positive(&format!("{name}.height"), f.height);
+            positive(&format!("{name}.mass"), f.mass);
+        }
+        positive("safety.max_speed", self.safety.max_speed);
+        positive("safety.max_distance", self.safety.max_distance);
+        if self.physics.solver_iterations == 0 {
+            problems.push("physics.solver_iterations must be at least 1".to_string());
+        }
+        problems
+    }
+
+    /// The robot base position in the world.
+    pub fn robot_base(&self) -> Vector3<f64> {
+        Vector3::from(self.robot.base)
+    }
+
+    /// The hand's rest point.
+    pub fn hand_rest(&self) -> Point3<f64> {
+        Point3::from(self.human.rest)
+    }
+
+    /// The frame settings of a kind.
+    pub fn frame(&self, kind: scenarios::FrameKind) -> &FrameSettings {
+        match kind {
+            scenarios::FrameKind::Small => &self.small_frame,
+            scenarios::FrameKind::Large => &self.large_frame,
+        }
+    }
+}
