@@ -62,8 +62,8 @@ struct Active {
     aim: Option<Pose>,
     /// Consecutive steps the fingers have been still on the object.
     still_steps: u32,
-    /// Tool pose relative to the partner's hand, fixed when a joint carry starts.
-    offset: Option<Pose>,
+    /// The opening at the previous step, m (how fast the pads still close).
+    last_opening: f64,
 }
 
 /// The iiwa with its RG2 in a world, with its skills.
@@ -84,6 +84,8 @@ pub struct Robot {
     active: Option<Active>,
     status: SkillStatus,
     held: Option<RigidBodyHandle>,
+    /// Seconds the held body has been out of touch with a pad.
+    untouched: f64,
     pads: [Vec<ColliderHandle>; 2],
     bodies: Vec<RigidBodyHandle>,
     dt: f64,
@@ -138,6 +140,7 @@ impl Robot {
             active: None,
             status: SkillStatus::Idle,
             held: None,
+            untouched: 0.0,
             pads,
             bodies,
             sim,
@@ -163,7 +166,7 @@ impl Robot {
             phase_time: 0.0,
             aim: None,
             still_steps: 0,
-            offset: None,
+            last_opening: f64::NAN,
         });
         self.status = SkillStatus::Running(phase.name());
     }
@@ -241,8 +244,15 @@ impl Robot {
     /// world steps. `context` tells the skill where its object, the container and the partner are.
     pub fn step(&mut self, world: &mut PhysicsWorld, context: &SkillContext) -> &SkillStatus {
         if let Some(held) = self.held {
-            if !self.pads_touch(world, held) {
-                self.held = None;
+            // Contacts flicker for a step now and then; a grip is lost only when it stays lost.
+            if self.pads_touch(world, held) {
+                self.untouched = 0.0;
+            } else {
+                self.untouched += self.dt;
+                if self.untouched >= self.settings.grip_lost_s {
+                    self.held = None;
+                    self.untouched = 0.0;
+                }
             }
         }
         if let Some(mut active) = self.active.take() {
@@ -280,7 +290,17 @@ impl Robot {
             }
             self.active = Some(active);
         }
-        self.motion.step(&self.goal, &self.limits, self.settings.speed, self.dt);
+        // Carrying with the partner, the arm keeps up with the human at its full speed.
+        let following = self
+            .active
+            .as_ref()
+            .is_some_and(|a| a.phase == Phase::Follow);
+        let speed = if following {
+            self.settings.follow_speed
+        } else {
+            self.settings.speed
+        };
+        self.motion.step(&self.goal, &self.limits, speed, self.dt);
         let most = self.opening_rate * self.dt;
         self.opening_command += (self.opening - self.opening_command).clamp(-most, most);
         self.apply(world);
@@ -373,9 +393,17 @@ impl Robot {
                         s.partner_timeout_s
                     ));
                 }
-                if let (true, Some(partner)) = (object.partner_holds, context.partner) {
-                    active.offset = Some(partner.inverse() * self.tcp(world));
+                if object.partner_holds {
+                    self.opening = 0.0;
                     next(active, Phase::Follow);
+                } else {
+                    // Squeezing a frame that lies on the table for long lets the contact
+                    // correction work its bar up between the pads: hold the pads where they
+                    // closed instead of pressing on.
+                    if active.last_opening.is_nan() {
+                        active.last_opening = self.opening(world);
+                    }
+                    self.opening = active.last_opening;
                 }
                 Ok(false)
             }
@@ -389,9 +417,11 @@ impl Robot {
                 if self.held.is_none() {
                     return Err(format!("hold_with: lost the grip on object {k}"));
                 }
-                if let (Some(partner), Some(offset)) = (context.partner, active.offset) {
-                    let target = partner * offset;
-                    self.goal = self.solve_near(&target, 30);
+                // The partner moves the frame; the gripper goes where its grasp now is (the
+                // hand's pose plus a fixed offset would ignore the frame turning in the grip,
+                // and the disagreement would be fought out through the pads).
+                if let Some(object) = object {
+                    self.goal = self.solve_near(&object.grasp, 30);
                 }
                 // Following lasts as long as the partner carries: no phase timeout.
                 active.phase_time = 0.0;
@@ -472,13 +502,17 @@ impl Robot {
                         s.close_timeout_s
                     ));
                 }
-                let still = self.finger_speed(world) < 0.002;
+                // The pads sink slowly into a held bar (soft contacts), so "still" means
+                // closing far slower than the free closing speed, not stopped.
+                let rate = (opening - active.last_opening).abs() / self.dt;
+                active.last_opening = opening;
+                let still = rate < 0.1 * self.opening_rate;
                 if self.pads_touch(world, object.body) && still {
                     active.still_steps += 1;
                 } else {
                     active.still_steps = 0;
                 }
-                if active.still_steps >= s.grasp_settle_steps {
+                if active.still_steps as f64 * self.dt >= s.grasp_settle_s {
                     self.held = Some(object.body);
                     if object.needs_partner {
                         // A large frame stays where it lies until the partner holds it too.
@@ -511,10 +545,6 @@ impl Robot {
             .all(|(a, b)| (a - b).abs() <= self.settings.settle_tolerance_rad)
     }
 
-    /// Finger speed as simulated, m/s (largest of the two).
-    fn finger_speed(&self, world: &PhysicsWorld) -> f64 {
-        self.sim.finger_speeds(world).iter().fold(0.0, |a, v| a.max(v.abs()))
-    }
 
     /// Joint angles that put the tool at `target` (world frame), or why not.
     fn solve(&self, target: &Pose, seed: &[f64], iterations: usize) -> Result<Vec<f64>, String> {

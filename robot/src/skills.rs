@@ -91,6 +91,9 @@ pub enum SkillStatus {
 pub struct SkillSettings {
     /// Fraction (0..1] of the joint velocity and acceleration limits used by every motion.
     pub speed: f64,
+    /// Fraction of the limits used while carrying with the partner (the human sets the pace;
+    /// below 1 because the motors overshoot a commanded speed by a few per cent).
+    pub follow_speed: f64,
     /// Home posture, rad (A1..A7): tool down, clear of the table.
     pub home: [f64; 7],
     /// Height of the pre-grasp pose above the grasp pose, m.
@@ -105,8 +108,10 @@ pub struct SkillSettings {
     pub grip_force_n: f64,
     /// Opening below which a closing gripper has missed (it holds nothing), m.
     pub closed_on_nothing_m: f64,
-    /// Steps the fingers must be still on the object before a grasp counts.
-    pub grasp_settle_steps: u32,
+    /// Seconds both pads must stay on the object, barely moving, before a grasp counts.
+    pub grasp_settle_s: f64,
+    /// Seconds both pads must be off a held object before the grip counts as lost.
+    pub grip_lost_s: f64,
     /// Seconds a closing gripper may take.
     pub close_timeout_s: f64,
     /// Seconds to wait for the partner before a joint carry fails.
@@ -125,6 +130,7 @@ impl Default for SkillSettings {
     fn default() -> Self {
         Self {
             speed: 0.5,
+            follow_speed: 0.9,
             home: [0.0, 0.2, 0.0, -1.6, 0.0, 1.3416, 0.0],
             approach_height_m: 0.10,
             lift_height_m: 0.15,
@@ -132,7 +138,8 @@ impl Default for SkillSettings {
             open_width_m: 0.08,
             grip_force_n: 40.0,
             closed_on_nothing_m: 0.004,
-            grasp_settle_steps: 24,
+            grasp_settle_s: 0.1,
+            grip_lost_s: 0.05,
             close_timeout_s: 1.5,
             partner_timeout_s: 10.0,
             replan_distance_m: 0.01,
@@ -153,19 +160,24 @@ impl SkillSettings {
             }
         };
         positive("speed", self.speed);
+        positive("follow_speed", self.follow_speed);
         positive("approach_height_m", self.approach_height_m);
         positive("lift_height_m", self.lift_height_m);
         positive("retreat_height_m", self.retreat_height_m);
         positive("open_width_m", self.open_width_m);
         positive("grip_force_n", self.grip_force_n);
         positive("close_timeout_s", self.close_timeout_s);
+        positive("grasp_settle_s", self.grasp_settle_s);
+        positive("grip_lost_s", self.grip_lost_s);
         positive("partner_timeout_s", self.partner_timeout_s);
         positive("replan_distance_m", self.replan_distance_m);
         positive("reach_tolerance_m", self.reach_tolerance_m);
         positive("settle_tolerance_rad", self.settle_tolerance_rad);
         positive("phase_timeout_s", self.phase_timeout_s);
-        if self.speed > 1.0 {
-            problems.push(format!("skills.speed must be at most 1, not {}", self.speed));
+        for (name, value) in [("speed", self.speed), ("follow_speed", self.follow_speed)] {
+            if value > 1.0 {
+                problems.push(format!("skills.{name} must be at most 1, not {value}"));
+            }
         }
         if self.open_width_m > crate::description::GRIPPER_MAX_OPENING {
             problems.push(format!(

@@ -32,6 +32,7 @@ pub struct RobotScript {
     waiting_until: Option<f64>,
     failure: Option<String>,
     started: bool,
+    completed: bool,
 }
 
 impl RobotScript {
@@ -97,9 +98,9 @@ impl RobotScript {
         Ok(())
     }
 
-    /// Whether every action has run (or one failed).
+    /// Whether every action has run to its end (or one failed), as seen by [`Self::advance`].
     pub fn is_finished(&self) -> bool {
-        self.failure.is_some() || (self.next >= self.actions.len() && self.waiting_until.is_none())
+        self.failure.is_some() || self.completed
     }
 
     /// The first failed action's reason.
@@ -131,6 +132,7 @@ impl RobotScript {
             }
         }
         let Some(action) = self.actions.get(self.next).cloned() else {
+            self.completed = true;
             return;
         };
         self.next += 1;

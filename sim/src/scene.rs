@@ -79,6 +79,11 @@ impl Scene {
         world.integration_parameters.num_solver_iterations = settings.physics.solver_iterations;
         world.integration_parameters.normalized_prediction_distance =
             settings.physics.prediction_distance_m as f32;
+        world.integration_parameters.contact_softness.natural_frequency =
+            settings.physics.contact_frequency_hz as f32;
+        world.integration_parameters.contact_softness.damping_ratio =
+            settings.physics.contact_damping_ratio as f32;
+        world.integration_parameters.friction_in_bias_pass = settings.physics.friction_in_bias_pass;
         let furniture = insert_furniture(&mut world, &settings);
         let model = RobotModel::iiwa14_rg2().map_err(|e| SceneError::Robot(e.to_string()))?;
         let base = robot::Pose::from_parts(
@@ -309,9 +314,11 @@ impl Scene {
         let s = &self.settings;
         let [cx, cy] = s.container.centre_xy;
         let [ix, iy] = s.container.inner;
+        // Frames stack in the container, so a frame resting on others still counts while its
+        // centre is within the walls' height.
         let inside = (c.x - cx).abs() <= 0.5 * ix
             && (c.y - cy).abs() <= 0.5 * iy
-            && c.z < s.table.top_z + s.container.wall_height;
+            && c.z < s.table.top_z + s.container.wall_height + 0.5 * self.frames[k].spec.height;
         if inside {
             FrameState::InContainer
         } else if c.z < s.table.top_z - 0.05 {
@@ -359,6 +366,22 @@ impl Scene {
     /// A reason if any body's pose or speed is not finite, too fast or too far.
     fn blow_up(&self) -> Option<String> {
         let safety = &self.settings.safety;
+        // rapier disables a body whose state went NaN or infinite and reports it here.
+        let quarantine = self.world.quarantine();
+        if let Some(&handle) = quarantine.bodies().first() {
+            return Some(format!(
+                "physics blow-up: {} had a non-finite state at t = {:.3} s (rapier quarantined it)",
+                self.body_name(handle),
+                self.time
+            ));
+        }
+        if !quarantine.colliders().is_empty() {
+            return Some(format!(
+                "physics blow-up: {} collider(s) went non-finite at t = {:.3} s",
+                quarantine.colliders().len(),
+                self.time
+            ));
+        }
         for (handle, body) in self.world.bodies.iter() {
             if !body.is_dynamic() {
                 continue;

@@ -58,9 +58,12 @@ impl Default for SceneSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PhysicsSettings {
-    /// Physics step, s (robot.md: force-based motors are stable at 1/240).
+    /// Physics step, s. Each solver iteration is a substep that rebuilds the arm's mass matrix,
+    /// the bulk of the cost, so the cost follows steps x iterations per simulated second:
+    /// 120 Hz x 4 (substeps of 1/480 s) holds the grasps of every scripted scene at about
+    /// 65x real time, where robot.md's 240 Hz x 8 runs at 20x.
     pub dt_s: f64,
-    /// Solver iterations per step (robot.md 3.6: 8 keeps a gripped bar from slipping).
+    /// Solver iterations (substeps) per step.
     pub solver_iterations: usize,
     /// Gravity along -z, m/s^2.
     pub gravity: f64,
@@ -69,16 +72,28 @@ pub struct PhysicsSettings {
     /// Distance at which contacts are predicted, m (rapier's default 2 cm lets a pad that sits
     /// inside a frame's ring feel its side bars from a centimetre away).
     pub prediction_distance_m: f64,
+    /// Natural frequency of contacts between moving bodies, Hz (rapier's default 30 lets the
+    /// pads sink millimetres into a bar; robot.md 3.6 measured 60 as a clear gain).
+    pub contact_frequency_hz: f64,
+    /// Damping ratio of those contacts (rapier's default 10).
+    pub contact_damping_ratio: f64,
+    /// Solve friction in the penetration-correction pass too (rapier's default: off). On, a
+    /// squeezed bar no longer creeps out of the pads, but a frame hanging from the gripper turns
+    /// in it and falls; off, with the robot easing its grip while it waits for a partner, both hold.
+    pub friction_in_bias_pass: bool,
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
         Self {
-            dt_s: 1.0 / 240.0,
-            solver_iterations: 8,
+            dt_s: 1.0 / 120.0,
+            solver_iterations: 4,
             gravity: 9.81,
             furniture_friction: 0.6,
             prediction_distance_m: 0.005,
+            contact_frequency_hz: 30.0,
+            contact_damping_ratio: 10.0,
+            friction_in_bias_pass: false,
         }
     }
 }
@@ -210,7 +225,7 @@ impl Default for ContainerSettings {
         Self {
             centre_xy: [0.80, 0.46],
             inner: [0.68, 0.20],
-            wall_height: 0.10,
+            wall_height: 0.15,
             wall: 0.01,
             drop_height: 0.22,
         }
@@ -315,6 +330,8 @@ impl SceneSettings {
         positive("physics.dt_s", self.physics.dt_s);
         positive("physics.gravity", self.physics.gravity);
         positive("physics.prediction_distance_m", self.physics.prediction_distance_m);
+        positive("physics.contact_frequency_hz", self.physics.contact_frequency_hz);
+        positive("physics.contact_damping_ratio", self.physics.contact_damping_ratio);
         for (name, f) in [("small_frame", &self.small_frame), ("large_frame", &self.large_frame)] {
             positive(&format!("{name}.length"), f.length);
             positive(&format!("{name}.width"), f.width);

@@ -1,0 +1,198 @@
+//! The scene's acceptance: the robot picks and places small frames over the whole section, a
+//! large frame rises only when the hand holds it too, motion stays within the joint limits,
+//! bad requests and blow-ups fail with reasons, and episodes repeat exactly.
+
+use human_model::{Action, Script};
+use robot::{ik, IkOptions, RobotModel, Skill, SkillStatus};
+use scenarios::{Layout, LayoutRules};
+use sim::{run_scripted, FrameState, RobotScript, Scene, SceneSettings, ScriptedOptions};
+
+fn layout(text: &str) -> Layout {
+    Layout::parse(text, &LayoutRules::default()).expect("layout")
+}
+
+/// Runs a robot script on a scene for at most `seconds`, calling `each` after every step.
+fn run(scene: &mut Scene, robot: &str, seconds: f64, mut each: impl FnMut(&Scene)) -> RobotScript {
+    let mut script = RobotScript::parse(robot).expect("robot script");
+    script.check(scene, 3.0).expect("script names frames");
+    while scene.time() < seconds && scene.failure().is_none() {
+        script.advance(scene, 3.0);
+        scene.step();
+        each(scene);
+        if script.is_finished() && !matches!(scene.robot().status(), SkillStatus::Running(_)) {
+            break;
+        }
+    }
+    script
+}
+
+fn co_carry_script(object: usize) -> Script {
+    Script::new(vec![
+        Action::Reach {
+            object,
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+        Action::Grasp {},
+        Action::CarryToContainer { duration_s: None },
+        Action::Release {},
+        Action::Leave {
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+    ])
+}
+
+#[test]
+fn the_robot_packs_a_small_frame_from_either_end_and_the_middle_and_it_stays_packed() {
+    for p in [5.0, 30.0, 55.0] {
+        let mut scene = Scene::new(&layout(&format!("s:{p}")), Script::none(), SceneSettings::default()).unwrap();
+        let script = run(&mut scene, &format!("pick:{p},place"), 30.0, |_| {});
+        assert_eq!(script.failure(), None, "p = {p}");
+        assert_eq!(scene.frame_states(), &[FrameState::InContainer], "p = {p}");
+        scene.run_for(3.0);
+        assert_eq!(scene.frame_states(), &[FrameState::InContainer], "p = {p}: it did not stay");
+        assert!(scene.failure().is_none());
+    }
+}
+
+#[test]
+fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
+    let settings = SceneSettings::default();
+    let table = settings.table.top_z;
+    // Alone: the robot grasps it but never lifts it, and the joint carry waits for a partner in vain.
+    let mut scene = Scene::new(&layout("l:30"), Script::none(), settings.clone()).unwrap();
+    let mut highest = f64::MIN;
+    let script = run(&mut scene, "pick:30,hold:30", 30.0, |s| {
+        highest = highest.max(s.frames()[0].centre(s.world()).z);
+    });
+    assert!(scene.events().iter().any(|e| matches!(e.kind, sim::SceneEventKind::RobotGrasped { object: 0 })));
+    assert!(highest < table + 0.03, "lifted alone to {highest}");
+    let failure = script.failure().unwrap_or_default();
+    assert!(failure.contains("partner"), "{failure}");
+
+    // With the hand on its far edge: carried together into the container.
+    let mut scene = Scene::new(&layout("l:30"), co_carry_script(0), settings).unwrap();
+    let mut highest = f64::MIN;
+    let script = run(&mut scene, "pick:30,hold:30", 30.0, |s| {
+        highest = highest.max(s.frames()[0].centre(s.world()).z);
+    });
+    assert_eq!(script.failure(), None);
+    assert!(highest > table + 0.10, "only rose to {highest}");
+    assert_eq!(scene.frame_states(), &[FrameState::InContainer]);
+}
+
+#[test]
+fn motion_stays_within_every_joint_position_and_velocity_limit() {
+    let model = RobotModel::iiwa14_rg2().unwrap();
+    let limits = model.arm_to_tcp().unwrap().limits();
+    let mut scene = Scene::new(&layout("s:5,l:30,s:55"), co_carry_script(1), SceneSettings::default()).unwrap();
+    let dt = scene.settings().physics.dt_s;
+    let mut previous = scene.robot().sim().arm_positions(scene.world());
+    let mut fastest = [0.0_f64; 7];
+    let script = run(&mut scene, "pick:30,hold:30,pick:55,place,pick:5,place", 60.0, |s| {
+        let q = s.robot().sim().arm_positions(s.world());
+        for i in 0..7 {
+            assert!(limits[i].contains(q[i], 1e-3), "A{} at {}", i + 1, q[i]);
+            fastest[i] = fastest[i].max((q[i] - previous[i]).abs() / dt);
+        }
+        previous = q;
+    });
+    assert_eq!(script.failure(), None);
+    for (i, l) in limits.iter().enumerate() {
+        assert!(fastest[i] <= l.velocity, "A{}: {} rad/s, limit {}", i + 1, fastest[i], l.velocity);
+    }
+    assert!(scene.frame_states().iter().all(|s| *s == FrameState::InContainer));
+}
+
+#[test]
+fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
+    let model = RobotModel::iiwa14_rg2().unwrap();
+    let chain = model.arm_to_tcp().unwrap();
+    let settings = SceneSettings::default();
+    for p in 0..=60 {
+        let scene = Scene::new(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
+        let grasp = scene.frames()[0].grasp_pose(scene.world());
+        let local = scene.robot().base().inverse() * grasp;
+        let options = IkOptions {
+            rest_posture: Some(settings.skills.home.to_vec()),
+            ..IkOptions::default()
+        };
+        let solution = ik::solve(&chain, &local, &settings.skills.home, &options)
+            .unwrap_or_else(|e| panic!("p = {p}: {e}"));
+        assert!(solution.position_error <= 0.005, "p = {p}: {}", solution.position_error);
+        for (q, l) in solution.q.iter().zip(chain.limits()) {
+            assert!(l.contains(*q, 1e-9));
+        }
+    }
+}
+
+#[test]
+fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
+    let mut scene = Scene::new(&layout("s:30"), Script::none(), SceneSettings::default()).unwrap();
+    let table = scene.settings().table.top_z;
+    let down = scene.frames()[0].grasp_pose(scene.world()).rotation;
+    let at = |x: f64, y: f64, z: f64| robot::Pose::from_parts(nalgebra::Translation3::new(x, y, z), down);
+    let cases = [
+        (Skill::MoveTo(at(2.5, 0.0, 1.0)), "out of reach"),
+        (Skill::MoveTo(at(0.7, 0.0, table - 0.05)), "fixed part"),
+        (Skill::Pick(7), "not there"),
+        (Skill::Place, "holds nothing"),
+    ];
+    for (skill, expected) in cases {
+        scene.command(skill.clone());
+        scene.step();
+        scene.step();
+        match scene.robot().status() {
+            SkillStatus::Failed(reason) => assert!(reason.contains(expected), "{skill:?}: {reason}"),
+            other => panic!("{skill:?}: {other:?}"),
+        }
+    }
+    assert!(scene.failure().is_none());
+}
+
+#[test]
+fn a_physics_blow_up_ends_the_episode_as_a_failure() {
+    for poison in ["speed", "nan"] {
+        let mut scene = Scene::new(&layout("s:10,s:40"), Script::none(), SceneSettings::default()).unwrap();
+        scene.run_for(0.2);
+        let body = scene.frames()[1].body;
+        let rb = &mut scene.world_mut().bodies[body];
+        match poison {
+            "speed" => rb.set_linvel(rapier3d::prelude::Vector::new(0.0, 0.0, 500.0), true),
+            _ => rb.set_linvel(rapier3d::prelude::Vector::new(f32::NAN, 0.0, 0.0), true),
+        }
+        scene.step();
+        let failure = scene.failure().unwrap_or_else(|| panic!("{poison}: not detected")).to_string();
+        assert!(failure.contains("blow-up") && failure.contains("frame 1"), "{failure}");
+        let steps = scene.steps();
+        scene.run_for(1.0);
+        assert_eq!(scene.steps(), steps, "a failed scene must not step on");
+        let report = sim::scripted::report(&scene, None, 0.0);
+        assert_eq!(report.failure.as_deref(), Some(failure.as_str()));
+    }
+}
+
+#[test]
+fn the_same_layout_script_and_seed_give_the_same_episode() {
+    let layout = layout("s:10,l:30,s:50");
+    let objects: Vec<human_model::ScriptObject> = layout
+        .objects
+        .iter()
+        .map(|o| human_model::ScriptObject {
+            large: o.kind == scenarios::FrameKind::Large,
+            p_cm: o.p,
+        })
+        .collect();
+    let settings = SceneSettings::default();
+    let script = Script::random(3, &objects, &settings.hand);
+    let options = ScriptedOptions::default();
+    let once = || {
+        let mut report = run_scripted(&layout, script.clone(), "pick:30,hold:30,pick:50,place", settings.clone(), &options).unwrap();
+        report.wall_time_s = 0.0;
+        serde_json::to_string(&report).unwrap()
+    };
+    let first = once();
+    assert_eq!(first, once());
+    assert!(first.contains("hand_grasps"));
+}
