@@ -99,6 +99,13 @@ impl JointMotion {
         } else {
             0.0
         };
+        // Stopping at once is within the acceleration limits only if every joint was already
+        // as slow as one step of braking.
+        let slow = self
+            .v
+            .iter()
+            .zip(limits)
+            .all(|(v, l)| v.abs() <= l.acceleration * speed * dt * (1.0 + 1e-9));
         for i in 0..self.q.len() {
             let l = &limits[i];
             let wanted = if distance > 0.0 {
@@ -117,12 +124,7 @@ impl JointMotion {
         }
         // Within a step's worth of braking of the goal: arrive and stop (no endless creep).
         let close = self.distance_to(&goal);
-        let slow = self
-            .v
-            .iter()
-            .zip(limits)
-            .all(|(v, l)| v.abs() <= l.acceleration * speed * dt * (1.0 + 1e-9));
-        if close <= 1e-6 || (slow && close <= 1e-4) {
+        if slow && close <= 1e-4 {
             self.q = goal;
             self.v.iter_mut().for_each(|v| *v = 0.0);
         }
