@@ -27,6 +27,8 @@ enum Command {
     Import(commands::import::Args),
     /// Measure evaluations per second on one thread and on all cores.
     Bench(commands::bench::Args),
+    /// Run one scripted episode in the physics scene (no controller) and report what happened.
+    Scene(commands::scene::Args),
 }
 
 fn main() {
@@ -38,6 +40,7 @@ fn main() {
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Import(args) => commands::import::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Scene(args) => commands::scene::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error:#}");

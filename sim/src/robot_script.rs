@@ -28,6 +28,7 @@ pub enum RobotAction {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RobotScript {
     actions: Vec<RobotAction>,
+    texts: Vec<String>,
     next: usize,
     waiting_until: Option<f64>,
     failure: Option<String>,
@@ -39,6 +40,7 @@ impl RobotScript {
     /// Reads a comma-separated script; an empty text or `none` is no script.
     pub fn parse(text: &str) -> Result<Self, SceneError> {
         let mut actions = Vec::new();
+        let mut texts = Vec::new();
         let text = text.trim();
         if text.is_empty() || text == "none" {
             return Ok(Self::default());
@@ -75,9 +77,11 @@ impl RobotScript {
                 }
             };
             actions.push(action);
+            texts.push(item.to_string());
         }
         Ok(Self {
             actions,
+            texts,
             ..Self::default()
         })
     }
@@ -89,7 +93,7 @@ impl RobotScript {
                 if scene.frame_at(*p, tolerance_cm).is_none() {
                     return Err(SceneError::RobotScript {
                         index,
-                        item: format!("{action:?}"),
+                        item: self.texts[index].clone(),
                         message: format!("no frame within {tolerance_cm} cm of p = {p} cm"),
                     });
                 }

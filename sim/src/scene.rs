@@ -187,8 +187,9 @@ impl Scene {
         let command = self.hand.hand.step(self.time, dt, &view);
         self.move_hand(&command);
         self.world.step();
-        self.time += dt;
         self.steps += 1;
+        // Counted, not summed, so a long episode's clock does not drift.
+        self.time = self.steps as f64 * dt;
         self.observe();
     }
 

@@ -7,4 +7,5 @@ pub mod field_plot;
 pub mod import;
 pub mod inspect;
 pub mod options;
+pub mod scene;
 pub mod simulate;
