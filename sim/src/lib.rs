@@ -5,10 +5,12 @@
 //! - [`furniture`], [`frames`]: the fixed parts and the frames;
 //! - [`scene`]: the world, stepped with the robot's skills and the hand's script;
 //! - [`robot_script`], [`scripted`]: controller-less episodes and their reports;
-//! - [`events`]: what happened, when.
+//! - [`events`]: what happened, when;
+//! - [`benchmark`]: the reference episode the speed figures are measured on.
 
 #![warn(missing_docs)]
 
+pub mod benchmark;
 pub mod error;
 pub mod events;
 pub mod frames;

@@ -1,4 +1,5 @@
-//! `neatfield bench`: evaluations per second under the paper protocol.
+//! `neatfield bench`: evaluations per second under the paper protocol, or the physics scene's
+//! speed on its reference episode (`--scene`).
 
 use std::time::Instant;
 
@@ -21,12 +22,21 @@ pub struct Args {
     /// Let settles stop early (the protocol's named faster variant).
     #[arg(long)]
     pub settle_early: bool,
+    /// Measure the physics scene instead: the 20 s reference episode on one thread.
+    #[arg(long)]
+    pub scene: bool,
+    /// Runs of the reference episode (the fastest is reported).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
     #[command(flatten)]
     pub simulation: SimulationOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    if args.scene {
+        return scene(args.runs);
+    }
     let mut protocol = Protocol::resolve(&args.protocol)?;
     protocol.settle_early.enabled |= args.settle_early;
     let settings = args.simulation.settings()?;
@@ -61,5 +71,24 @@ pub fn run(args: Args) -> Result<()> {
             n / parallel
         );
     }
+    Ok(())
+}
+
+/// The scene's speed on the reference episode.
+fn scene(runs: usize) -> Result<()> {
+    let settings = sim::SceneSettings::default();
+    let speed = sim::benchmark::measure_benchmark_episode(&settings, runs)?;
+    println!(
+        "reference episode ({} s: arm, RG2, three frames, hand; {:.0} Hz x {} substeps), fastest of {runs}:",
+        sim::benchmark::BENCHMARK_SECONDS,
+        1.0 / settings.physics.dt_s,
+        settings.physics.solver_iterations
+    );
+    println!(
+        "  {:.0} physics steps/s, {:.1} us/step, {:.1}x real time on one thread",
+        speed.steps_per_second,
+        1e6 * speed.seconds_per_step,
+        speed.real_time_factor
+    );
     Ok(())
 }

@@ -1,0 +1,82 @@
+//! The reference episode the speed figures are measured on: the arm, the gripper, three frames
+//! and the hand, 20 simulated seconds, with a joint carry and two pick-and-place actions.
+
+use std::time::Instant;
+
+use human_model::{Action, Script};
+use scenarios::{Layout, LayoutRules};
+
+use crate::error::SceneError;
+use crate::scripted::{run_scripted, SceneReport, ScriptedOptions};
+use crate::settings::SceneSettings;
+
+/// Simulated length of the reference episode, s.
+pub const BENCHMARK_SECONDS: f64 = 20.0;
+
+/// Layout, hand script and robot script of the reference episode.
+pub fn benchmark_episode() -> (Layout, Script, &'static str) {
+    let layout = Layout::parse("s:10,l:30,s:50", &LayoutRules::default())
+        .unwrap_or_else(|e| unreachable!("the reference layout is valid: {e}"));
+    let script = Script::new(vec![
+        Action::Hover {
+            p_cm: 20.0,
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+        Action::Reach {
+            object: 1,
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+        Action::Grasp {},
+        Action::CarryToContainer { duration_s: None },
+        Action::Release {},
+        Action::Leave {
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+    ]);
+    (layout, script, "pick:30,hold:30,pick:10,place,pick:50,place")
+}
+
+/// Runs the reference episode for exactly [`BENCHMARK_SECONDS`] on this thread.
+pub fn run_benchmark_episode(settings: &SceneSettings) -> Result<SceneReport, SceneError> {
+    let (layout, script, robot) = benchmark_episode();
+    let options = ScriptedOptions {
+        max_time_s: BENCHMARK_SECONDS,
+        // Never end early: the figure is for a full 20 s.
+        settle_s: 2.0 * BENCHMARK_SECONDS,
+        ..ScriptedOptions::default()
+    };
+    run_scripted(&layout, script, robot, settings.clone(), &options)
+}
+
+/// Speed of the reference episode: physics steps per second, time per step and real-time factor.
+#[derive(Debug, Clone, Copy)]
+pub struct EpisodeSpeed {
+    /// Physics steps per wall-clock second.
+    pub steps_per_second: f64,
+    /// Wall-clock time per physics step, s.
+    pub seconds_per_step: f64,
+    /// Simulated seconds per wall-clock second.
+    pub real_time_factor: f64,
+}
+
+/// Measures the reference episode `runs` times and keeps the fastest run (the least disturbed).
+pub fn measure_benchmark_episode(settings: &SceneSettings, runs: usize) -> Result<EpisodeSpeed, SceneError> {
+    let mut best: Option<EpisodeSpeed> = None;
+    for _ in 0..runs.max(1) {
+        let start = Instant::now();
+        let report = run_benchmark_episode(settings)?;
+        let wall = start.elapsed().as_secs_f64();
+        let speed = EpisodeSpeed {
+            steps_per_second: report.steps as f64 / wall,
+            seconds_per_step: wall / report.steps as f64,
+            real_time_factor: report.sim_time_s / wall,
+        };
+        if best.is_none_or(|b| speed.real_time_factor > b.real_time_factor) {
+            best = Some(speed);
+        }
+    }
+    best.ok_or_else(|| SceneError::Robot("no benchmark run".to_string()))
+}
