@@ -196,3 +196,83 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
     assert_eq!(first, once());
     assert!(first.contains("hand_grasps"));
 }
+
+#[test]
+fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
+    let model = RobotModel::iiwa14_rg2().unwrap();
+    let limits = model.arm_to_tcp().unwrap().limits();
+    let mut scene = Scene::new(&layout("s:10,s:50"), Script::none(), SceneSettings::default()).unwrap();
+    let dt = scene.settings().physics.dt_s;
+    let mut previous = scene.robot().sim().arm_positions(scene.world());
+    let mut check = |s: &Scene| {
+        let q = s.robot().sim().arm_positions(s.world());
+        for i in 0..7 {
+            let v = (q[i] - previous[i]).abs() / dt;
+            assert!(v <= limits[i].velocity, "A{} at {v} rad/s at t = {}: {:?} -> {:?}, status {:?}", i + 1, s.time(), previous, q, s.robot().status());
+        }
+        previous = q;
+    };
+    // Change of mind mid-approach: the other frame instead, then abandon that too.
+    scene.command(Skill::Pick(0));
+    for _ in 0..60 {
+        scene.step();
+        check(&scene);
+    }
+    scene.command(Skill::Pick(1));
+    for _ in 0..90 {
+        scene.step();
+        check(&scene);
+    }
+    scene.command(Skill::Withdraw);
+    while scene.time() < 12.0 && scene.robot().status() != &SkillStatus::Done {
+        scene.step();
+        check(&scene);
+    }
+    assert_eq!(scene.robot().status(), &SkillStatus::Done);
+    assert!(scene.robot().held().is_none());
+    assert_eq!(scene.frame_states(), &[FrameState::OnTable, FrameState::OnTable]);
+    let home = scene.settings().skills.home;
+    let q = scene.robot().sim().arm_positions(scene.world());
+    assert!(q.iter().zip(home).all(|(a, b)| (a - b).abs() < 0.02), "{q:?}");
+    // And a replaced pick still grasps the new frame.
+    scene.command(Skill::Pick(0));
+    for _ in 0..60 {
+        scene.step();
+        check(&scene);
+    }
+    scene.command(Skill::Pick(1));
+    while scene.time() < 25.0 && scene.robot().status() != &SkillStatus::Done {
+        scene.step();
+        check(&scene);
+    }
+    assert_eq!(scene.robot().status(), &SkillStatus::Done);
+    assert_eq!(scene.robot().held(), Some(scene.frames()[1].body));
+}
+
+#[test]
+fn a_hand_that_runs_into_the_robot_is_counted() {
+    let mut settings = SceneSettings::default();
+    // Hover points where the gripper waits at home.
+    let home_tcp = {
+        let scene = Scene::new(&layout("s:30"), Script::none(), settings.clone()).unwrap();
+        scene.robot().tcp(scene.world()).translation.vector
+    };
+    settings.human.hover_x = home_tcp.x;
+    settings.human.hover_height = home_tcp.z - settings.table.top_z;
+    let p = settings.section.p_cm(home_tcp.y);
+    let script = Script::new(vec![
+        Action::Hover {
+            p_cm: p,
+            duration_s: Some(1.0),
+            offset_m: [0.0; 3],
+        },
+        Action::Leave {
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+    ]);
+    let report = run_scripted(&layout("s:30"), script, "none", settings, &ScriptedOptions::default()).unwrap();
+    assert!(report.robot_hand_contacts >= 1, "{report:?}");
+    assert!(report.min_robot_hand_distance_m < 1e-3, "{}", report.min_robot_hand_distance_m);
+    assert!(report.events.iter().any(|e| e.kind == sim::SceneEventKind::RobotHandContact));
+}
