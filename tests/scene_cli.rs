@@ -7,7 +7,11 @@ mod common;
 use common::neatfield;
 
 fn json(out: &Output) -> serde_json::Value {
-    assert!(out.status.success(), "failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("JSON on stdout")
 }
 
@@ -63,17 +67,32 @@ fn a_scripted_episode_reports_the_documented_fields_and_repeats_across_processes
 #[test]
 fn bad_scene_input_gets_a_message_not_a_panic() {
     let cases: [(&[&str], &str); 5] = [
-        (&["scene", "--layout", "s:10,q:30"], "unknown frame type `q`"),
+        (
+            &["scene", "--layout", "s:10,q:30"],
+            "unknown frame type `q`",
+        ),
         (&["scene", "--layout", "s:10,s:15"], "at least 12 cm"),
-        (&["scene", "--layout", "s:10", "--script", "/no/such.json"], "no such file"),
-        (&["scene", "--layout", "s:10", "--robot-script", "pick:40"], "no frame within 3 cm"),
-        (&["scene", "--layout", "s:10", "--robot-script", "fly:3"], "unknown action"),
+        (
+            &["scene", "--layout", "s:10", "--script", "/no/such.json"],
+            "no such file",
+        ),
+        (
+            &["scene", "--layout", "s:10", "--robot-script", "pick:40"],
+            "no frame within 3 cm",
+        ),
+        (
+            &["scene", "--layout", "s:10", "--robot-script", "fly:3"],
+            "unknown action",
+        ),
     ];
     for (args, needle) in cases {
         let out = neatfield(args);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: `{needle}` not in {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{needle}` not in {stderr}"
+        );
     }
 }

@@ -309,10 +309,15 @@ impl Robot {
 
     /// Sets the motors to the commanded motion and opening.
     fn apply(&self, world: &mut PhysicsWorld) {
-        self.sim.set_arm_motion(world, &self.motion.q, &self.motion.v);
-        self.sim.set_opening_target(world, self.opening_command);
         self.sim
-            .set_grip_force(world, self.settings.grip_force_n.min(crate::description::GRIPPER_MAX_FORCE));
+            .set_arm_motion(world, &self.motion.q, &self.motion.v);
+        self.sim.set_opening_target(world, self.opening_command);
+        self.sim.set_grip_force(
+            world,
+            self.settings
+                .grip_force_n
+                .min(crate::description::GRIPPER_MAX_FORCE),
+        );
     }
 
     /// Freezes the goal where the commanded motion is now.
@@ -545,7 +550,6 @@ impl Robot {
             .all(|(a, b)| (a - b).abs() <= self.settings.settle_tolerance_rad)
     }
 
-
     /// Joint angles that put the tool at `target` (world frame), or why not.
     fn solve(&self, target: &Pose, seed: &[f64], iterations: usize) -> Result<Vec<f64>, String> {
         let local = self.base.inverse() * target;
@@ -594,7 +598,8 @@ impl Robot {
         let shape = Cuboid::new(half);
         let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, -0.09);
         let own = &self.bodies;
-        let predicate = |_: ColliderHandle, c: &Collider| c.parent().is_none_or(|p| !own.contains(&p));
+        let predicate =
+            |_: ColliderHandle, c: &Collider| c.parent().is_none_or(|p| !own.contains(&p));
         let filter = QueryFilter::only_fixed().predicate(&predicate);
         let hit = world
             .intersect_shape(pose_to_rapier(&centre), &shape, filter)

@@ -15,21 +15,21 @@
 
 pub mod chain;
 pub mod description;
+pub mod embodied;
 pub mod error;
 pub mod ik;
 pub mod model;
 pub mod motion;
 pub mod physics;
-pub mod trajectory;
 pub mod skills;
-pub mod embodied;
+pub mod trajectory;
 
 pub use chain::Chain;
-pub use error::{IkError, RobotError};
 pub use embodied::Robot;
+pub use error::{IkError, RobotError};
 pub use ik::{IkOptions, IkSolution};
-pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
+pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 
 /// A rigid transform (position and orientation), in metres; the frame it maps from is named where it is used.
 pub type Pose = nalgebra::Isometry3<f64>;

@@ -331,9 +331,14 @@ impl SimRobot {
                 .multibody_joints
                 .get(joint.handle)
                 .and_then(|(multibody, id)| {
-                    multibody
-                        .link(id)
-                        .map(|link| multibody.joint_velocity(link).iter().next().copied().unwrap_or(0.0) as f64)
+                    multibody.link(id).map(|link| {
+                        multibody
+                            .joint_velocity(link)
+                            .iter()
+                            .next()
+                            .copied()
+                            .unwrap_or(0.0) as f64
+                    })
                 })
                 .unwrap_or(0.0)
         };

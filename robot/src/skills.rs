@@ -156,7 +156,9 @@ impl SkillSettings {
         let mut problems = Vec::new();
         let mut positive = |name: &str, value: f64| {
             if !(value.is_finite() && value > 0.0) {
-                problems.push(format!("skills.{name} must be a positive number, not {value}"));
+                problems.push(format!(
+                    "skills.{name} must be a positive number, not {value}"
+                ));
             }
         };
         positive("speed", self.speed);

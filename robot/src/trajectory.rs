@@ -155,12 +155,22 @@ mod tests {
         let mut v_prev = m.v.clone();
         for step in 0..2400 {
             // Change of mind half-way: the motion bends without breaking the limits.
-            let g: Vec<f64> = if step < 100 { vec![-1.0; 7] } else { goal.to_vec() };
+            let g: Vec<f64> = if step < 100 {
+                vec![-1.0; 7]
+            } else {
+                goal.to_vec()
+            };
             m.step(&g, &limits, 0.8, dt);
             for i in 0..7 {
                 assert!(m.v[i].abs() <= limits[i].velocity * 0.8 + 1e-9);
                 let a = (m.v[i] - v_prev[i]).abs() / dt;
-                assert!(a <= limits[i].acceleration * 0.8 + 1e-6, "joint {i}: {a} at step {step}, v {} -> {}, q {:?}", v_prev[i], m.v[i], m.q);
+                assert!(
+                    a <= limits[i].acceleration * 0.8 + 1e-6,
+                    "joint {i}: {a} at step {step}, v {} -> {}, q {:?}",
+                    v_prev[i],
+                    m.v[i],
+                    m.q
+                );
             }
             v_prev = m.v.clone();
         }

@@ -74,7 +74,9 @@ impl Default for LayoutRules {
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum LayoutError {
     /// An item is not `kind:position`.
-    #[error("layout item {index} `{item}`: expected `s:P` or `l:P` (small or large frame at P cm)")]
+    #[error(
+        "layout item {index} `{item}`: expected `s:P` or `l:P` (small or large frame at P cm)"
+    )]
     Syntax { index: usize, item: String },
     /// An item's kind is neither small nor large.
     #[error("layout item {index} `{item}`: unknown frame type `{kind}` (use s/small or l/large)")]
@@ -91,7 +93,9 @@ pub enum LayoutError {
         section: f64,
     },
     /// Two frames overlap.
-    #[error("layout items {first} and {second} are {distance} cm apart; frames need at least {min} cm")]
+    #[error(
+        "layout items {first} and {second} are {distance} cm apart; frames need at least {min} cm"
+    )]
     TooClose {
         first: usize,
         second: usize,
@@ -188,7 +192,13 @@ impl Layout {
     pub fn random(seed: u64, rules: &LayoutRules) -> Result<Self, LayoutError> {
         let (lo, hi) = (rules.random_min_p, rules.random_max_p);
         let (min_n, max_n) = (rules.random_min_objects.max(1), rules.random_max_objects);
-        if min_n > max_n || !(lo <= hi) || lo < 0.0 || hi > rules.section_cm {
+        if min_n > max_n
+            || !lo.is_finite()
+            || !hi.is_finite()
+            || lo > hi
+            || lo < 0.0
+            || hi > rules.section_cm
+        {
             return Err(LayoutError::Rules(format!(
                 "random objects {min_n}..={max_n} at [{lo}, {hi}] cm do not fit a {} cm section",
                 rules.section_cm
@@ -313,6 +323,9 @@ mod tests {
             random_max_objects: 6,
             ..LayoutRules::default()
         };
-        assert!(matches!(Layout::random(0, &rules), Err(LayoutError::Rules(_))));
+        assert!(matches!(
+            Layout::random(0, &rules),
+            Err(LayoutError::Rules(_))
+        ));
     }
 }

@@ -9,7 +9,7 @@ pub mod protocol;
 pub mod scoring;
 
 pub use error::ScenarioError;
-pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
 pub use evaluation::{evaluate, Evaluation, Objective};
+pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
 pub use protocol::{Check, CheckKind, Phase, Protocol};
 pub use scoring::Scoring;

@@ -12,7 +12,16 @@ fn main() {
             let w = scene.world();
             let tcp = scene.robot().tcp(w);
             let g = scene.frames()[0].grasp_pose(w);
-            println!("{:.2} {:?} open {:.4} touch {} tcp {:.3?} grasp {:.3?} frame {:.3?}", scene.time(), scene.robot().status(), scene.robot().opening(w), scene.robot().pads_touch(w, scene.frames()[0].body), tcp.translation.vector.as_slice(), g.translation.vector.as_slice(), scene.frames()[0].centre(w).coords.as_slice());
+            println!(
+                "{:.2} {:?} open {:.4} touch {} tcp {:.3?} grasp {:.3?} frame {:.3?}",
+                scene.time(),
+                scene.robot().status(),
+                scene.robot().opening(w),
+                scene.robot().pads_touch(w, scene.frames()[0].body),
+                tcp.translation.vector.as_slice(),
+                g.translation.vector.as_slice(),
+                scene.frames()[0].centre(w).coords.as_slice()
+            );
         }
     }
 }

@@ -11,9 +11,20 @@ fn main() {
     let mut scene = Scene::new(&layout, Script::none(), st).unwrap();
     scene.run_for(1.0);
     let w = scene.world_mut();
-    w.integration_parameters.num_internal_stabilization_iterations = args.get(4).map_or(1, |a| a.parse().unwrap());
+    w.integration_parameters
+        .num_internal_stabilization_iterations = args.get(4).map_or(1, |a| a.parse().unwrap());
     let t = Instant::now();
-    for _ in 0..1200 { w.step(); }
+    for _ in 0..1200 {
+        w.step();
+    }
     let per = t.elapsed().as_secs_f64() / 1200.0;
-    println!("{} it {} rate {} stab {:?}: {:.1} us/step, {:.0}x real time", args[1], args[2], args[3], args.get(4), per * 1e6, 1.0 / args[3].parse::<f64>().unwrap() / per);
+    println!(
+        "{} it {} rate {} stab {:?}: {:.1} us/step, {:.0}x real time",
+        args[1],
+        args[2],
+        args[3],
+        args.get(4),
+        per * 1e6,
+        1.0 / args[3].parse::<f64>().unwrap() / per
+    );
 }

@@ -36,7 +36,11 @@ pub fn benchmark_episode() -> (Layout, Script, &'static str) {
             offset_m: [0.0; 3],
         },
     ]);
-    (layout, script, "pick:30,hold:30,pick:10,place,pick:50,place")
+    (
+        layout,
+        script,
+        "pick:30,hold:30,pick:10,place,pick:50,place",
+    )
 }
 
 /// Runs the reference episode for exactly [`BENCHMARK_SECONDS`] on this thread.
@@ -63,7 +67,10 @@ pub struct EpisodeSpeed {
 }
 
 /// Measures the reference episode `runs` times and keeps the fastest run (the least disturbed).
-pub fn measure_benchmark_episode(settings: &SceneSettings, runs: usize) -> Result<EpisodeSpeed, SceneError> {
+pub fn measure_benchmark_episode(
+    settings: &SceneSettings,
+    runs: usize,
+) -> Result<EpisodeSpeed, SceneError> {
     let mut best: Option<EpisodeSpeed> = None;
     for _ in 0..runs.max(1) {
         let start = Instant::now();

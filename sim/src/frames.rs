@@ -24,7 +24,11 @@ pub struct Frame {
 }
 
 /// Creates the layout's frames on the table, in layout order.
-pub fn insert_frames(world: &mut PhysicsWorld, layout: &Layout, settings: &SceneSettings) -> Vec<Frame> {
+pub fn insert_frames(
+    world: &mut PhysicsWorld,
+    layout: &Layout,
+    settings: &SceneSettings,
+) -> Vec<Frame> {
     layout
         .objects
         .iter()
@@ -50,15 +54,19 @@ pub fn insert_frames(world: &mut PhysicsWorld, layout: &Layout, settings: &Scene
                 ([0.0, -0.5 * (w - b)], [0.5 * (l - 2.0 * b), 0.5 * b]),
                 ([0.0, 0.5 * (w - b)], [0.5 * (l - 2.0 * b), 0.5 * b]),
             ];
-            let volume: f64 = bars.iter().map(|(_, half)| 8.0 * half[0] * half[1] * 0.5 * h).sum();
+            let volume: f64 = bars
+                .iter()
+                .map(|(_, half)| 8.0 * half[0] * half[1] * 0.5 * h)
+                .sum();
             let density = spec.mass / volume;
             let colliders = bars
                 .iter()
                 .map(|(at, half)| {
-                    let collider = ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, (0.5 * h) as f32)
-                        .translation(Vector::new(at[0] as f32, at[1] as f32, 0.0))
-                        .density(density as f32)
-                        .friction(spec.friction as f32);
+                    let collider =
+                        ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, (0.5 * h) as f32)
+                            .translation(Vector::new(at[0] as f32, at[1] as f32, 0.0))
+                            .density(density as f32)
+                            .friction(spec.friction as f32);
                     world.insert_collider(collider, Some(body))
                 })
                 .collect();
@@ -94,8 +102,10 @@ impl Frame {
         let x_axis = pose.rotation * Vector3::x();
         let heading = x_axis.y.atan2(x_axis.x);
         // Tool y (the finger axis) along the frame's x; tool z pointing down.
-        let tool = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading + std::f64::consts::FRAC_PI_2)
-            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI);
+        let tool = UnitQuaternion::from_axis_angle(
+            &Vector3::z_axis(),
+            heading + std::f64::consts::FRAC_PI_2,
+        ) * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI);
         let at = pose * Point3::from(local.vector);
         robot::Pose::from_parts(Translation3::from(at.coords), tool)
     }
@@ -103,7 +113,11 @@ impl Frame {
     /// Where the hand's centre holds the far bar: above it, the capsule along x.
     pub fn hand_point(&self, world: &PhysicsWorld, hand_radius: f64, gap: f64) -> Point3<f64> {
         let s = &self.spec;
-        let local = Point3::new(0.5 * (s.length - s.bar), 0.0, 0.5 * s.height + hand_radius + gap);
+        let local = Point3::new(
+            0.5 * (s.length - s.bar),
+            0.0,
+            0.5 * s.height + hand_radius + gap,
+        );
         let pose = self.pose(world);
         let mut p = pose * local;
         // Hold from above whatever the frame's tilt.

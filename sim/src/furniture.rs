@@ -17,10 +17,19 @@ pub struct Furniture {
     pub container: Vec<ColliderHandle>,
 }
 
-fn cuboid(world: &mut PhysicsWorld, centre: [f64; 3], half: [f64; 3], friction: f64) -> ColliderHandle {
+fn cuboid(
+    world: &mut PhysicsWorld,
+    centre: [f64; 3],
+    half: [f64; 3],
+    friction: f64,
+) -> ColliderHandle {
     world.colliders.insert(
         ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
-            .translation(Vector::new(centre[0] as f32, centre[1] as f32, centre[2] as f32))
+            .translation(Vector::new(
+                centre[0] as f32,
+                centre[1] as f32,
+                centre[2] as f32,
+            ))
             .friction(friction as f32),
     )
 }
@@ -50,7 +59,11 @@ pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furnitur
     let pedestal = world.colliders.insert(
         ColliderBuilder::cylinder((0.5 * height) as f32, s.robot.pedestal_radius as f32)
             .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
-            .translation(Vector::new(base[0] as f32, base[1] as f32, (0.5 * height) as f32))
+            .translation(Vector::new(
+                base[0] as f32,
+                base[1] as f32,
+                (0.5 * height) as f32,
+            ))
             .friction(mu as f32),
     );
     let c = &s.container;
@@ -59,11 +72,36 @@ pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furnitur
     let (w, h, z0) = (c.wall, c.wall_height, t.top_z);
     let container = vec![
         // Floor, then the four walls (near, far, right, left).
-        cuboid(world, [cx, cy, z0 + 0.5 * w], [0.5 * ix + w, 0.5 * iy + w, 0.5 * w], mu),
-        cuboid(world, [cx - 0.5 * (ix + w), cy, z0 + 0.5 * h], [0.5 * w, 0.5 * iy + w, 0.5 * h], mu),
-        cuboid(world, [cx + 0.5 * (ix + w), cy, z0 + 0.5 * h], [0.5 * w, 0.5 * iy + w, 0.5 * h], mu),
-        cuboid(world, [cx, cy - 0.5 * (iy + w), z0 + 0.5 * h], [0.5 * ix, 0.5 * w, 0.5 * h], mu),
-        cuboid(world, [cx, cy + 0.5 * (iy + w), z0 + 0.5 * h], [0.5 * ix, 0.5 * w, 0.5 * h], mu),
+        cuboid(
+            world,
+            [cx, cy, z0 + 0.5 * w],
+            [0.5 * ix + w, 0.5 * iy + w, 0.5 * w],
+            mu,
+        ),
+        cuboid(
+            world,
+            [cx - 0.5 * (ix + w), cy, z0 + 0.5 * h],
+            [0.5 * w, 0.5 * iy + w, 0.5 * h],
+            mu,
+        ),
+        cuboid(
+            world,
+            [cx + 0.5 * (ix + w), cy, z0 + 0.5 * h],
+            [0.5 * w, 0.5 * iy + w, 0.5 * h],
+            mu,
+        ),
+        cuboid(
+            world,
+            [cx, cy - 0.5 * (iy + w), z0 + 0.5 * h],
+            [0.5 * ix, 0.5 * w, 0.5 * h],
+            mu,
+        ),
+        cuboid(
+            world,
+            [cx, cy + 0.5 * (iy + w), z0 + 0.5 * h],
+            [0.5 * ix, 0.5 * w, 0.5 * h],
+            mu,
+        ),
     ];
     Furniture {
         floor,

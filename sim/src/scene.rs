@@ -62,7 +62,11 @@ pub struct Scene {
 
 impl Scene {
     /// Builds the scene for `layout` with the hand following `script`.
-    pub fn new(layout: &Layout, script: Script, settings: SceneSettings) -> Result<Self, SceneError> {
+    pub fn new(
+        layout: &Layout,
+        script: Script,
+        settings: SceneSettings,
+    ) -> Result<Self, SceneError> {
         let problems = settings.problems();
         if !problems.is_empty() {
             return Err(SceneError::Settings {
@@ -79,8 +83,10 @@ impl Scene {
         world.integration_parameters.num_solver_iterations = settings.physics.solver_iterations;
         world.integration_parameters.normalized_prediction_distance =
             settings.physics.prediction_distance_m as f32;
-        world.integration_parameters.contact_softness.natural_frequency =
-            settings.physics.contact_frequency_hz as f32;
+        world
+            .integration_parameters
+            .contact_softness
+            .natural_frequency = settings.physics.contact_frequency_hz as f32;
         world.integration_parameters.contact_softness.damping_ratio =
             settings.physics.contact_damping_ratio as f32;
         world.integration_parameters.friction_in_bias_pass = settings.physics.friction_in_bias_pass;
@@ -103,8 +109,11 @@ impl Scene {
         let rest = settings.hand_rest();
         let half = settings.hand.half_segment_m() as f32;
         let body = world.insert_body(
-            RigidBodyBuilder::kinematic_position_based()
-                .translation(Vector::new(rest.x as f32, rest.y as f32, rest.z as f32)),
+            RigidBodyBuilder::kinematic_position_based().translation(Vector::new(
+                rest.x as f32,
+                rest.y as f32,
+                rest.z as f32,
+            )),
         );
         // The capsule lies along x: the hand reaches toward the robot from across the table.
         let collider = world.insert_collider(
@@ -166,7 +175,11 @@ impl Scene {
         self.robot.step(&mut self.world, &context);
         let after = self.robot.status().clone();
         if after != before {
-            let skill = self.robot.skill().map(|s| s.name().to_string()).unwrap_or_default();
+            let skill = self
+                .robot
+                .skill()
+                .map(|s| s.name().to_string())
+                .unwrap_or_default();
             match &after {
                 SkillStatus::Done => self.push(SceneEventKind::SkillDone { skill }),
                 SkillStatus::Failed(reason) => self.push(SceneEventKind::SkillFailed {
@@ -208,7 +221,10 @@ impl Scene {
     fn skill_context(&self) -> SkillContext {
         let object = self.robot.skill().and_then(|s| s.object()).and_then(|k| {
             let frame = self.frames.get(k)?;
-            if matches!(self.states[k], FrameState::InContainer | FrameState::Dropped) {
+            if matches!(
+                self.states[k],
+                FrameState::InContainer | FrameState::Dropped
+            ) {
                 return None;
             }
             Some(ObjectView {
@@ -228,8 +244,14 @@ impl Scene {
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI),
         );
-        let partner = Some(pose_from_rapier(self.world.bodies[self.hand.body].position()));
-        SkillContext { object, drop, partner }
+        let partner = Some(pose_from_rapier(
+            self.world.bodies[self.hand.body].position(),
+        ));
+        SkillContext {
+            object,
+            drop,
+            partner,
+        }
     }
 
     /// Moves the kinematic hand and joins or frees its frame as commanded.
@@ -249,19 +271,28 @@ impl Scene {
             let Some(frame) = self.frames.get(k) else {
                 return;
             };
-            let reach = frame.hand_point(&self.world, self.settings.hand.radius_m, self.settings.human.grip_gap);
+            let reach = frame.hand_point(
+                &self.world,
+                self.settings.hand.radius_m,
+                self.settings.human.grip_gap,
+            );
             let near = (reach - p).norm() <= self.settings.hand.grasp_distance_m;
             if near && self.hand.attached.is_none() {
                 // Join at the current relative pose, so the frame does not jump to the hand.
                 let hand_pose = *self.world.bodies[self.hand.body].position();
                 let frame_pose = *self.world.bodies[frame.body].position();
-                let hand_pose = Pose::from_parts(Vector::new(p.x as f32, p.y as f32, p.z as f32), hand_pose.rotation);
+                let hand_pose = Pose::from_parts(
+                    Vector::new(p.x as f32, p.y as f32, p.z as f32),
+                    hand_pose.rotation,
+                );
                 let relative = hand_pose.inv_mul(&frame_pose);
                 let joint = FixedJointBuilder::new()
                     .local_frame1(relative)
                     .local_frame2(Pose::IDENTITY)
                     .contacts_enabled(false);
-                let handle = self.world.insert_impulse_joint(self.hand.body, frame.body, joint);
+                let handle = self
+                    .world
+                    .insert_impulse_joint(self.hand.body, frame.body, joint);
                 self.world.wake_up(frame.body, true);
                 self.hand.attached = Some((k, handle));
                 self.push(SceneEventKind::HandGrasped { object: k });
@@ -333,31 +364,43 @@ impl Scene {
     fn observe_hand_safety(&mut self) {
         let robot_bodies = self.robot.bodies();
         let hand_collider = self.hand.collider;
-        let touching = self.world.narrow_phase.contact_pairs_with(hand_collider).any(|pair| {
-            let other = if pair.collider1 == hand_collider {
-                pair.collider2
-            } else {
-                pair.collider1
-            };
-            pair.has_any_active_contact()
-                && self
-                    .world
-                    .colliders
-                    .get(other)
-                    .and_then(|c| c.parent())
-                    .is_some_and(|b| robot_bodies.contains(&b))
-        });
+        let touching = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(hand_collider)
+            .any(|pair| {
+                let other = if pair.collider1 == hand_collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                pair.has_any_active_contact()
+                    && self
+                        .world
+                        .colliders
+                        .get(other)
+                        .and_then(|c| c.parent())
+                        .is_some_and(|b| robot_bodies.contains(&b))
+            });
         if touching && !self.touching {
             self.contacts += 1;
             let t = self.time;
-            self.events.push(SceneEvent { t, kind: SceneEventKind::RobotHandContact });
+            self.events.push(SceneEvent {
+                t,
+                kind: SceneEventKind::RobotHandContact,
+            });
         }
         self.touching = touching;
         let hand = &self.world.colliders[hand_collider];
         for &body in robot_bodies {
             for &c in self.world.bodies[body].colliders() {
                 let other = &self.world.colliders[c];
-                if let Ok(d) = query::distance(hand.position(), hand.shape(), other.position(), other.shape()) {
+                if let Ok(d) = query::distance(
+                    hand.position(),
+                    hand.shape(),
+                    other.position(),
+                    other.shape(),
+                ) {
                     self.min_distance = self.min_distance.min(d.distance as f64);
                 }
             }
@@ -392,7 +435,10 @@ impl Scene {
             let w = body.angvel();
             let name = self.body_name(handle);
             if !(p.is_finite() && v.is_finite() && w.is_finite()) {
-                return Some(format!("physics blow-up: {name} has a non-finite state at t = {:.3} s", self.time));
+                return Some(format!(
+                    "physics blow-up: {name} has a non-finite state at t = {:.3} s",
+                    self.time
+                ));
             }
             if v.length() as f64 > safety.max_speed {
                 return Some(format!(
@@ -548,11 +594,19 @@ impl HandView for View<'_> {
             FrameState::HeldByRobot => frame.kind == FrameKind::Small,
             _ => false,
         };
-        (!gone).then(|| frame.hand_point(self.world, self.settings.hand.radius_m, self.settings.human.grip_gap))
+        (!gone).then(|| {
+            frame.hand_point(
+                self.world,
+                self.settings.hand.radius_m,
+                self.settings.human.grip_gap,
+            )
+        })
     }
 
     fn needs_partner(&self, object: usize) -> bool {
-        self.frames.get(object).is_some_and(|f| f.kind == FrameKind::Large)
+        self.frames
+            .get(object)
+            .is_some_and(|f| f.kind == FrameKind::Large)
     }
 
     fn partner_holds(&self, object: usize) -> bool {
@@ -574,7 +628,11 @@ impl HandView for View<'_> {
 
     fn hover_point(&self, p_cm: f64) -> Point3<f64> {
         let s = self.settings;
-        Point3::new(s.human.hover_x, s.section.y(p_cm), s.table.top_z + s.human.hover_height)
+        Point3::new(
+            s.human.hover_x,
+            s.section.y(p_cm),
+            s.table.top_z + s.human.hover_height,
+        )
     }
 
     fn rest_point(&self) -> Point3<f64> {

@@ -329,10 +329,22 @@ impl SceneSettings {
         };
         positive("physics.dt_s", self.physics.dt_s);
         positive("physics.gravity", self.physics.gravity);
-        positive("physics.prediction_distance_m", self.physics.prediction_distance_m);
-        positive("physics.contact_frequency_hz", self.physics.contact_frequency_hz);
-        positive("physics.contact_damping_ratio", self.physics.contact_damping_ratio);
-        for (name, f) in [("small_frame", &self.small_frame), ("large_frame", &self.large_frame)] {
+        positive(
+            "physics.prediction_distance_m",
+            self.physics.prediction_distance_m,
+        );
+        positive(
+            "physics.contact_frequency_hz",
+            self.physics.contact_frequency_hz,
+        );
+        positive(
+            "physics.contact_damping_ratio",
+            self.physics.contact_damping_ratio,
+        );
+        for (name, f) in [
+            ("small_frame", &self.small_frame),
+            ("large_frame", &self.large_frame),
+        ] {
             positive(&format!("{name}.length"), f.length);
             positive(&format!("{name}.width"), f.width);
             positive(&format!("{name}.bar"), f.bar);

@@ -46,12 +46,21 @@ fn co_carry_script(object: usize) -> Script {
 #[test]
 fn the_robot_packs_a_small_frame_from_either_end_and_the_middle_and_it_stays_packed() {
     for p in [5.0, 30.0, 55.0] {
-        let mut scene = Scene::new(&layout(&format!("s:{p}")), Script::none(), SceneSettings::default()).unwrap();
+        let mut scene = Scene::new(
+            &layout(&format!("s:{p}")),
+            Script::none(),
+            SceneSettings::default(),
+        )
+        .unwrap();
         let script = run(&mut scene, &format!("pick:{p},place"), 30.0, |_| {});
         assert_eq!(script.failure(), None, "p = {p}");
         assert_eq!(scene.frame_states(), &[FrameState::InContainer], "p = {p}");
         scene.run_for(3.0);
-        assert_eq!(scene.frame_states(), &[FrameState::InContainer], "p = {p}: it did not stay");
+        assert_eq!(
+            scene.frame_states(),
+            &[FrameState::InContainer],
+            "p = {p}: it did not stay"
+        );
         assert!(scene.failure().is_none());
     }
 }
@@ -66,7 +75,10 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
     let script = run(&mut scene, "pick:30,hold:30", 30.0, |s| {
         highest = highest.max(s.frames()[0].centre(s.world()).z);
     });
-    assert!(scene.events().iter().any(|e| matches!(e.kind, sim::SceneEventKind::RobotGrasped { object: 0 })));
+    assert!(scene
+        .events()
+        .iter()
+        .any(|e| matches!(e.kind, sim::SceneEventKind::RobotGrasped { object: 0 })));
     assert!(highest < table + 0.03, "lifted alone to {highest}");
     let failure = script.failure().unwrap_or_default();
     assert!(failure.contains("partner"), "{failure}");
@@ -86,23 +98,42 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
 fn motion_stays_within_every_joint_position_and_velocity_limit() {
     let model = RobotModel::iiwa14_rg2().unwrap();
     let limits = model.arm_to_tcp().unwrap().limits();
-    let mut scene = Scene::new(&layout("s:5,l:30,s:55"), co_carry_script(1), SceneSettings::default()).unwrap();
+    let mut scene = Scene::new(
+        &layout("s:5,l:30,s:55"),
+        co_carry_script(1),
+        SceneSettings::default(),
+    )
+    .unwrap();
     let dt = scene.settings().physics.dt_s;
     let mut previous = scene.robot().sim().arm_positions(scene.world());
     let mut fastest = [0.0_f64; 7];
-    let script = run(&mut scene, "pick:30,hold:30,pick:55,place,pick:5,place", 60.0, |s| {
-        let q = s.robot().sim().arm_positions(s.world());
-        for i in 0..7 {
-            assert!(limits[i].contains(q[i], 1e-3), "A{} at {}", i + 1, q[i]);
-            fastest[i] = fastest[i].max((q[i] - previous[i]).abs() / dt);
-        }
-        previous = q;
-    });
+    let script = run(
+        &mut scene,
+        "pick:30,hold:30,pick:55,place,pick:5,place",
+        60.0,
+        |s| {
+            let q = s.robot().sim().arm_positions(s.world());
+            for i in 0..7 {
+                assert!(limits[i].contains(q[i], 1e-3), "A{} at {}", i + 1, q[i]);
+                fastest[i] = fastest[i].max((q[i] - previous[i]).abs() / dt);
+            }
+            previous = q;
+        },
+    );
     assert_eq!(script.failure(), None);
     for (i, l) in limits.iter().enumerate() {
-        assert!(fastest[i] <= l.velocity, "A{}: {} rad/s, limit {}", i + 1, fastest[i], l.velocity);
+        assert!(
+            fastest[i] <= l.velocity,
+            "A{}: {} rad/s, limit {}",
+            i + 1,
+            fastest[i],
+            l.velocity
+        );
     }
-    assert!(scene.frame_states().iter().all(|s| *s == FrameState::InContainer));
+    assert!(scene
+        .frame_states()
+        .iter()
+        .all(|s| *s == FrameState::InContainer));
 }
 
 #[test]
@@ -111,7 +142,8 @@ fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
     let chain = model.arm_to_tcp().unwrap();
     let settings = SceneSettings::default();
     for p in 0..=60 {
-        let scene = Scene::new(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
+        let scene =
+            Scene::new(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
         let grasp = scene.frames()[0].grasp_pose(scene.world());
         let local = scene.robot().base().inverse() * grasp;
         let options = IkOptions {
@@ -120,7 +152,11 @@ fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
         };
         let solution = ik::solve(&chain, &local, &settings.skills.home, &options)
             .unwrap_or_else(|e| panic!("p = {p}: {e}"));
-        assert!(solution.position_error <= 0.005, "p = {p}: {}", solution.position_error);
+        assert!(
+            solution.position_error <= 0.005,
+            "p = {p}: {}",
+            solution.position_error
+        );
         for (q, l) in solution.q.iter().zip(chain.limits()) {
             assert!(l.contains(*q, 1e-9));
         }
@@ -132,7 +168,9 @@ fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
     let mut scene = Scene::new(&layout("s:30"), Script::none(), SceneSettings::default()).unwrap();
     let table = scene.settings().table.top_z;
     let down = scene.frames()[0].grasp_pose(scene.world()).rotation;
-    let at = |x: f64, y: f64, z: f64| robot::Pose::from_parts(nalgebra::Translation3::new(x, y, z), down);
+    let at = |x: f64, y: f64, z: f64| {
+        robot::Pose::from_parts(nalgebra::Translation3::new(x, y, z), down)
+    };
     let cases = [
         (Skill::MoveTo(at(2.5, 0.0, 1.0)), "out of reach"),
         (Skill::MoveTo(at(0.7, 0.0, table - 0.05)), "fixed part"),
@@ -144,7 +182,9 @@ fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
         scene.step();
         scene.step();
         match scene.robot().status() {
-            SkillStatus::Failed(reason) => assert!(reason.contains(expected), "{skill:?}: {reason}"),
+            SkillStatus::Failed(reason) => {
+                assert!(reason.contains(expected), "{skill:?}: {reason}")
+            }
             other => panic!("{skill:?}: {other:?}"),
         }
     }
@@ -154,7 +194,12 @@ fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
 #[test]
 fn a_physics_blow_up_ends_the_episode_as_a_failure() {
     for poison in ["speed", "nan"] {
-        let mut scene = Scene::new(&layout("s:10,s:40"), Script::none(), SceneSettings::default()).unwrap();
+        let mut scene = Scene::new(
+            &layout("s:10,s:40"),
+            Script::none(),
+            SceneSettings::default(),
+        )
+        .unwrap();
         scene.run_for(0.2);
         let body = scene.frames()[1].body;
         let rb = &mut scene.world_mut().bodies[body];
@@ -163,8 +208,14 @@ fn a_physics_blow_up_ends_the_episode_as_a_failure() {
             _ => rb.set_linvel(rapier3d::prelude::Vector::new(f32::NAN, 0.0, 0.0), true),
         }
         scene.step();
-        let failure = scene.failure().unwrap_or_else(|| panic!("{poison}: not detected")).to_string();
-        assert!(failure.contains("blow-up") && failure.contains("frame 1"), "{failure}");
+        let failure = scene
+            .failure()
+            .unwrap_or_else(|| panic!("{poison}: not detected"))
+            .to_string();
+        assert!(
+            failure.contains("blow-up") && failure.contains("frame 1"),
+            "{failure}"
+        );
         let steps = scene.steps();
         scene.run_for(1.0);
         assert_eq!(scene.steps(), steps, "a failed scene must not step on");
@@ -188,7 +239,14 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
     let script = Script::random(3, &objects, &settings.hand);
     let options = ScriptedOptions::default();
     let once = || {
-        let mut report = run_scripted(&layout, script.clone(), "pick:30,hold:30,pick:50,place", settings.clone(), &options).unwrap();
+        let mut report = run_scripted(
+            &layout,
+            script.clone(),
+            "pick:30,hold:30,pick:50,place",
+            settings.clone(),
+            &options,
+        )
+        .unwrap();
         report.wall_time_s = 0.0;
         serde_json::to_string(&report).unwrap()
     };
@@ -201,14 +259,27 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
 fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();
     let limits = model.arm_to_tcp().unwrap().limits();
-    let mut scene = Scene::new(&layout("s:10,s:50"), Script::none(), SceneSettings::default()).unwrap();
+    let mut scene = Scene::new(
+        &layout("s:10,s:50"),
+        Script::none(),
+        SceneSettings::default(),
+    )
+    .unwrap();
     let dt = scene.settings().physics.dt_s;
     let mut previous = scene.robot().sim().arm_positions(scene.world());
     let mut check = |s: &Scene| {
         let q = s.robot().sim().arm_positions(s.world());
         for i in 0..7 {
             let v = (q[i] - previous[i]).abs() / dt;
-            assert!(v <= limits[i].velocity, "A{} at {v} rad/s at t = {}: {:?} -> {:?}, status {:?}", i + 1, s.time(), previous, q, s.robot().status());
+            assert!(
+                v <= limits[i].velocity,
+                "A{} at {v} rad/s at t = {}: {:?} -> {:?}, status {:?}",
+                i + 1,
+                s.time(),
+                previous,
+                q,
+                s.robot().status()
+            );
         }
         previous = q;
     };
@@ -230,10 +301,16 @@ fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
     }
     assert_eq!(scene.robot().status(), &SkillStatus::Done);
     assert!(scene.robot().held().is_none());
-    assert_eq!(scene.frame_states(), &[FrameState::OnTable, FrameState::OnTable]);
+    assert_eq!(
+        scene.frame_states(),
+        &[FrameState::OnTable, FrameState::OnTable]
+    );
     let home = scene.settings().skills.home;
     let q = scene.robot().sim().arm_positions(scene.world());
-    assert!(q.iter().zip(home).all(|(a, b)| (a - b).abs() < 0.02), "{q:?}");
+    assert!(
+        q.iter().zip(home).all(|(a, b)| (a - b).abs() < 0.02),
+        "{q:?}"
+    );
     // And a replaced pick still grasps the new frame.
     scene.command(Skill::Pick(0));
     for _ in 0..60 {
@@ -271,8 +348,22 @@ fn a_hand_that_runs_into_the_robot_is_counted() {
             offset_m: [0.0; 3],
         },
     ]);
-    let report = run_scripted(&layout("s:30"), script, "none", settings, &ScriptedOptions::default()).unwrap();
+    let report = run_scripted(
+        &layout("s:30"),
+        script,
+        "none",
+        settings,
+        &ScriptedOptions::default(),
+    )
+    .unwrap();
     assert!(report.robot_hand_contacts >= 1, "{report:?}");
-    assert!(report.min_robot_hand_distance_m < 1e-3, "{}", report.min_robot_hand_distance_m);
-    assert!(report.events.iter().any(|e| e.kind == sim::SceneEventKind::RobotHandContact));
+    assert!(
+        report.min_robot_hand_distance_m < 1e-3,
+        "{}",
+        report.min_robot_hand_distance_m
+    );
+    assert!(report
+        .events
+        .iter()
+        .any(|e| e.kind == sim::SceneEventKind::RobotHandContact));
 }

@@ -37,7 +37,10 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     if !(args.max_time.is_finite() && args.max_time > 0.0) {
-        bail!("--max-time must be a positive number of seconds, not {}", args.max_time);
+        bail!(
+            "--max-time must be a positive number of seconds, not {}",
+            args.max_time
+        );
     }
     let settings = match &args.settings {
         Some(path) => {
@@ -68,7 +71,12 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The hand's script from a file, at random, or none.
-pub fn hand_script(source: &str, seed: u64, layout: &Layout, settings: &SceneSettings) -> Result<Script> {
+pub fn hand_script(
+    source: &str,
+    seed: u64,
+    layout: &Layout,
+    settings: &SceneSettings,
+) -> Result<Script> {
     match source {
         "none" => Ok(Script::none()),
         "random" => {
@@ -104,13 +112,27 @@ fn print_report(layout: &Layout, report: &SceneReport) {
                 None => format!("robot starts {skill}"),
             },
             SceneEventKind::SkillDone { skill } => format!("robot finished {skill}"),
-            SceneEventKind::SkillFailed { skill, reason } => format!("robot {skill} failed: {reason}"),
-            SceneEventKind::RobotGrasped { object } => format!("gripper holds the frame at {} cm", p(object)),
-            SceneEventKind::RobotReleased { object } => format!("gripper let go of the frame at {} cm", p(object)),
-            SceneEventKind::HandGrasped { object } => format!("hand holds the frame at {} cm", p(object)),
-            SceneEventKind::HandReleased { object } => format!("hand let go of the frame at {} cm", p(object)),
-            SceneEventKind::FrameInContainer { object } => format!("the frame from {} cm is in the container", p(object)),
-            SceneEventKind::FrameDropped { object } => format!("the frame from {} cm fell off the table", p(object)),
+            SceneEventKind::SkillFailed { skill, reason } => {
+                format!("robot {skill} failed: {reason}")
+            }
+            SceneEventKind::RobotGrasped { object } => {
+                format!("gripper holds the frame at {} cm", p(object))
+            }
+            SceneEventKind::RobotReleased { object } => {
+                format!("gripper let go of the frame at {} cm", p(object))
+            }
+            SceneEventKind::HandGrasped { object } => {
+                format!("hand holds the frame at {} cm", p(object))
+            }
+            SceneEventKind::HandReleased { object } => {
+                format!("hand let go of the frame at {} cm", p(object))
+            }
+            SceneEventKind::FrameInContainer { object } => {
+                format!("the frame from {} cm is in the container", p(object))
+            }
+            SceneEventKind::FrameDropped { object } => {
+                format!("the frame from {} cm fell off the table", p(object))
+            }
             SceneEventKind::RobotHandContact => "robot and hand touch".to_string(),
             SceneEventKind::BlowUp { reason } => reason.clone(),
         };
@@ -118,7 +140,11 @@ fn print_report(layout: &Layout, report: &SceneReport) {
     }
     println!(
         "grasps {} (robot {}, hand {}), placements {}, in the container: {:?}",
-        report.grasps, report.robot_grasps, report.hand_grasps, report.placements, report.in_container
+        report.grasps,
+        report.robot_grasps,
+        report.hand_grasps,
+        report.placements,
+        report.in_container
     );
     println!(
         "robot-hand contacts {}, closest {:.3} m",
