@@ -29,6 +29,10 @@ enum Command {
     Bench(commands::bench::Args),
     /// Run one scripted episode in the physics scene (no controller) and report what happened.
     Scene(commands::scene::Args),
+    /// Run one closed-loop episode of a genome's controller and judge every robot response.
+    Episode(commands::episode::Args),
+    /// Judge a genome's controller on many random layouts; exit 1 if any response is wrong.
+    Regress(commands::regress::Args),
 }
 
 fn main() {
@@ -41,6 +45,8 @@ fn main() {
         Command::Import(args) => commands::import::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Scene(args) => commands::scene::run(args),
+        Command::Episode(args) => commands::episode::run(args),
+        Command::Regress(args) => commands::regress::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error:#}");

@@ -193,14 +193,19 @@ impl Hand {
         let drop = view.container_drop_point();
         let lifted = self.position + Vector3::z() * self.settings.lift_height_m;
         // Never lower before the transfer: a drop point above the lift height is approached level.
-        let over = Point3::new(drop.x, drop.y, lifted.z.max(drop.z));
-        let path = Path::through(
-            t,
-            self.position,
-            &[lifted, over, drop],
-            duration,
-            self.settings.max_speed_m_s,
-        );
+        let level = lifted.z.max(drop.z);
+        let over = Point3::new(drop.x, drop.y, level);
+        // Alone, a person draws the frame toward themselves before crossing to the container,
+        // rather than sweeping it through the other partner's workspace; carried jointly, the
+        // frame goes straight, as both must keep hold of it.
+        let retreat = Vector3::from(self.settings.carry_retreat_m);
+        let via: Vec<Point3<f64>> = if view.needs_partner(object) || retreat.norm() == 0.0 {
+            vec![lifted, over, drop]
+        } else {
+            let back = lifted + retreat;
+            vec![lifted, Point3::new(back.x, back.y, level), over + retreat, over, drop]
+        };
+        let path = Path::through(t, self.position, &via, duration, self.settings.max_speed_m_s);
         self.activity = Activity::Carry { object, path };
     }
 

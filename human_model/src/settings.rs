@@ -40,6 +40,9 @@ pub struct HandSettings {
     pub carry_duration_s: f64,
     /// How high a carry first lifts the object, in metres (default 0.15).
     pub lift_height_m: f64,
+    /// Where a frame carried alone is drawn to after the lift, relative to the lift point, in
+    /// metres, world frame (default 0.35 toward the human, +x): out of the partner's way.
+    pub carry_retreat_m: [f64; 3],
     /// The sim attaches an object when the hand is this close to its grasp point, in metres (default 0.03).
     pub grasp_distance_m: f64,
     /// Pause after each reach, grasp and release, in seconds (default 0.3).
@@ -80,6 +83,7 @@ impl Default for HandSettings {
             reach_duration_s: 0.8,
             carry_duration_s: 1.5,
             lift_height_m: 0.15,
+            carry_retreat_m: [0.35, 0.0, 0.0],
             grasp_distance_m: 0.03,
             dwell_s: 0.3,
             partner_timeout_s: 8.0,
@@ -137,6 +141,9 @@ impl HandSettings {
             if !(value.is_finite() && value >= 0.0) {
                 return bad(field, value, "must be finite and not negative");
             }
+        }
+        if let Some(v) = self.carry_retreat_m.iter().find(|v| !v.is_finite()) {
+            return bad("carry_retreat_m", *v, "must be three finite numbers");
         }
         if !(self.length_m.is_finite() && self.length_m >= 2.0 * self.radius_m) {
             return bad(

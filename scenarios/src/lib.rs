@@ -5,11 +5,19 @@ pub mod error;
 pub mod evaluation;
 pub mod genomes;
 pub mod layout;
+pub mod oracle;
 pub mod protocol;
+pub mod scenario;
 pub mod scoring;
 
 pub use error::ScenarioError;
 pub use evaluation::{evaluate, Evaluation, Objective};
 pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
+pub use oracle::{
+    expected, judge, render_table1, table1, Counts, EpisodeRecord, Expectation, Expected,
+    FrameCounts, Judgement, OracleSettings, Packer, Packing, Response, RobotEvent, RobotEventKind,
+    RobotResponse, Sample, Table1Row,
+};
 pub use protocol::{Check, CheckKind, Phase, Protocol};
+pub use scenario::{Scenario, ScenarioFileError};
 pub use scoring::Scoring;

@@ -16,6 +16,12 @@ pub enum SceneError {
     /// The hand's script does not fit the layout.
     #[error("human script: {0}")]
     Script(String),
+    /// A scenario could not be resolved.
+    #[error("{0}")]
+    Scenario(String),
+    /// The controller refused the architecture or an input.
+    #[error("controller: {0}")]
+    Controller(String),
     /// The robot could not be built.
     #[error("robot: {0}")]
     Robot(String),

@@ -6,15 +6,20 @@
 //! - [`scene`]: the world, stepped with the robot's skills and the hand's script;
 //! - [`robot_script`], [`scripted`]: controller-less episodes and their reports;
 //! - [`events`]: what happened, when;
+//! - [`perception`], [`closed_loop`]: the camera and the DNF-driven episodes;
+//! - [`fitness`]: embodied fitness from a set of judged episodes;
 //! - [`benchmark`]: the reference episode the speed figures are measured on.
 
 #![warn(missing_docs)]
 
 pub mod benchmark;
+pub mod closed_loop;
 pub mod error;
 pub mod events;
+pub mod fitness;
 pub mod frames;
 pub mod furniture;
+pub mod perception;
 pub mod robot_script;
 pub mod scene;
 pub mod scripted;

@@ -271,7 +271,7 @@ impl Default for HumanPlacement {
     fn default() -> Self {
         Self {
             rest: [1.45, 0.0, 1.0],
-            hover_height: 0.20,
+            hover_height: 0.12,
             hover_x: 0.85,
             grip_gap: 0.002,
             drop_x: 1.02,

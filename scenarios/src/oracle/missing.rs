@@ -1,0 +1,140 @@
+//! Responses the robot owed but never gave: a human waiting at a large frame, or taking a small
+//! one while another lies free and the robot stands idle.
+
+use crate::layout::FrameKind;
+
+use super::expectation::Expected;
+use super::judge::{Response, RobotResponse};
+use super::record::{EpisodeRecord, Sample};
+use super::settings::OracleSettings;
+use super::timeline::Timeline;
+
+/// A maximal run of consecutive samples sharing one key: the human's frame, and when it ends.
+struct Period {
+    /// The frame the human targets throughout.
+    object: usize,
+    /// Index of the first sample.
+    first: usize,
+    /// Time of the first sample.
+    start: f64,
+    /// Time of the first sample after the run, or of the last sample if the run reaches the end.
+    end: f64,
+}
+
+/// The runs of samples for which `key` gives the same frame.
+fn periods(samples: &[&Sample], key: impl Fn(&Sample) -> Option<usize>) -> Vec<Period> {
+    let mut periods = Vec::new();
+    let mut i = 0;
+    while i < samples.len() {
+        let Some(object) = key(samples[i]) else {
+            i += 1;
+            continue;
+        };
+        let first = i;
+        while i < samples.len() && key(samples[i]) == Some(object) {
+            i += 1;
+        }
+        let end = samples.get(i).or(samples.last()).map_or(f64::NAN, |s| s.t);
+        periods.push(Period {
+            object,
+            first,
+            start: samples[first].t,
+            end,
+        });
+    }
+    periods
+}
+
+/// The missing responses of the record, unsorted.
+pub(super) fn responses(
+    record: &EpisodeRecord,
+    timeline: &Timeline<'_>,
+    settings: &OracleSettings,
+) -> Vec<Response> {
+    let mut out = cooperative(record, timeline, settings.response_time());
+    out.extend(complementary(record, timeline, settings.response_time()));
+    out
+}
+
+/// The targeted frame's kind, if it is a frame.
+fn kind_of(timeline: &Timeline<'_>, s: &Sample) -> Option<(usize, FrameKind)> {
+    timeline.target(s).map(|k| (k, timeline.kinds[k]))
+}
+
+/// The robot did not start toward the large frame the human waits at within the response time.
+fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -> Vec<Response> {
+    let key = |s: &Sample| match kind_of(timeline, s) {
+        Some((k, FrameKind::Large)) if timeline.available(s, k) => Some(k),
+        _ => None,
+    };
+    periods(&timeline.samples, key)
+        .into_iter()
+        .filter(|p| p.end - p.start > response)
+        .filter(|p| !timeline.engaged(p.start, p.start + response, |j| j == p.object))
+        .map(|p| Response {
+            t: p.start + response,
+            human_target: Some(p.object),
+            expected: Expected::Cooperative,
+            robot: RobotResponse::None,
+            object: None,
+            correct: false,
+            reason: Some(format!(
+                "did not join the joint carry of the large frame {}",
+                record.place(p.object)
+            )),
+        })
+        .collect()
+}
+
+/// The robot stood idle while the human took a small frame and another small frame lay free
+/// throughout the response time. A busy robot is excused: it cannot start a second action.
+fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -> Vec<Response> {
+    let key = |s: &Sample| match kind_of(timeline, s) {
+        Some((k, FrameKind::Small))
+            if timeline.expectation(s).expected == Expected::Complementary =>
+        {
+            Some(k)
+        }
+        _ => None,
+    };
+    let mut out = Vec::new();
+    for p in periods(&timeline.samples, key) {
+        if p.end - p.start <= response {
+            continue;
+        }
+        let deadline = p.start + response;
+        // The period outlasts the window, so every sample of the window belongs to it.
+        let window: Vec<&Sample> = timeline.samples[p.first..]
+            .iter()
+            .take_while(|s| s.t <= deadline)
+            .copied()
+            .collect();
+        if window.iter().any(|s| s.robot_busy) {
+            continue;
+        }
+        let allowed: Vec<Vec<usize>> = window
+            .iter()
+            .map(|s| timeline.expectation(s).allowed)
+            .collect();
+        let free_throughout = allowed
+            .first()
+            .is_some_and(|first| first.iter().any(|j| allowed.iter().all(|a| a.contains(j))));
+        let any_allowed = |j: usize| allowed.iter().any(|a| a.contains(&j));
+        if !free_throughout || timeline.engaged(p.start, deadline, any_allowed) {
+            continue;
+        }
+        out.push(Response {
+            t: deadline,
+            human_target: Some(p.object),
+            expected: Expected::Complementary,
+            robot: RobotResponse::None,
+            object: None,
+            correct: false,
+            reason: Some(format!(
+                "did not take another small frame while the human took the one {}",
+                record.place(p.object)
+            )),
+        });
+    }
+    out
+}

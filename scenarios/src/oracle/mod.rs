@@ -1,0 +1,29 @@
+//! The task-logic oracle: what the robot should do in each situation of the packaging task
+//! (task.md, paper sections 3.1 and 4.5), and a judge that scores a recorded episode against it.
+//!
+//! Record rules, so that no input can make the judge panic or guess:
+//! - a sample holds from its time until the next sample's (the last one to the end of the record);
+//!   samples and events are read in time order whatever order the record lists them in;
+//! - a response's `human_target` and `expected` come from the last sample before it (a sample at
+//!   the grasp itself may already show the grasped frame gone), or the first sample if none is;
+//! - samples, robot events and packings whose time is not finite are ignored;
+//! - robot events and packings that name an object outside `kinds` are ignored (they describe no
+//!   frame of the layout), and a human target outside `kinds` counts as no target;
+//! - an `available` list shorter than `kinds` reads as "not available" past its end, and extra
+//!   entries are ignored; a missing position is named `#k (no position recorded)` in messages.
+//!
+//! [`EpisodeRecord::problems`] lists every such inconsistency, for a scene that wants to be strict.
+
+mod expectation;
+mod judge;
+mod missing;
+mod record;
+mod settings;
+mod table;
+mod timeline;
+
+pub use expectation::{expected, Expectation, Expected};
+pub use judge::{judge, Counts, Judgement, Response, RobotResponse};
+pub use record::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sample};
+pub use settings::OracleSettings;
+pub use table::{render_table1, table1, FrameCounts, Table1Row};

@@ -1,0 +1,188 @@
+//! The paper's Table 1: judged episodes summed per layout configuration (small and large counts).
+
+use std::borrow::Borrow;
+use std::cmp::Reverse;
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::layout::{FrameKind, Layout};
+
+use super::judge::{Counts, Judgement};
+use super::record::EpisodeRecord;
+
+/// The configurations in the paper's row order (small, large).
+const PAPER_ORDER: [(usize, usize); 8] = [
+    (1, 0),
+    (0, 1),
+    (2, 0),
+    (0, 2),
+    (1, 1),
+    (2, 1),
+    (1, 2),
+    (2, 2),
+];
+
+/// One row of Table 1: the episodes of one configuration and their summed tallies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table1Row {
+    /// Small frames in the layout.
+    pub small: usize,
+    /// Large frames in the layout.
+    pub large: usize,
+    /// Episodes of this configuration.
+    pub episodes: usize,
+    /// Summed tallies.
+    pub counts: Counts,
+    /// Summed wrong responses.
+    pub wrong: usize,
+}
+
+/// Anything that tells an episode's configuration: how many small and how many large frames.
+pub trait FrameCounts {
+    /// (small, large).
+    fn frame_counts(&self) -> (usize, usize);
+}
+
+impl FrameCounts for [FrameKind] {
+    fn frame_counts(&self) -> (usize, usize) {
+        let small = self.iter().filter(|&&k| k == FrameKind::Small).count();
+        (small, self.len() - small)
+    }
+}
+
+impl FrameCounts for Vec<FrameKind> {
+    fn frame_counts(&self) -> (usize, usize) {
+        self.as_slice().frame_counts()
+    }
+}
+
+impl FrameCounts for Layout {
+    fn frame_counts(&self) -> (usize, usize) {
+        self.counts()
+    }
+}
+
+impl FrameCounts for EpisodeRecord {
+    fn frame_counts(&self) -> (usize, usize) {
+        self.kinds.frame_counts()
+    }
+}
+
+impl FrameCounts for (usize, usize) {
+    fn frame_counts(&self) -> (usize, usize) {
+        *self
+    }
+}
+
+impl<T: FrameCounts + ?Sized> FrameCounts for &T {
+    fn frame_counts(&self) -> (usize, usize) {
+        (**self).frame_counts()
+    }
+}
+
+/// Where a configuration goes: the paper's rows first in its order, then the rest by total frames
+/// and, within a total, more small frames first (as the paper puts 2-1 before 1-2).
+fn row_order((small, large): (usize, usize)) -> (usize, usize, Reverse<usize>) {
+    match PAPER_ORDER.iter().position(|&c| c == (small, large)) {
+        Some(i) => (0, i, Reverse(0)),
+        None => (1, small.saturating_add(large), Reverse(small)),
+    }
+}
+
+/// Sums judged episodes per configuration, rows in the paper's order (others after it).
+pub fn table1<C: FrameCounts, J: Borrow<Judgement>>(
+    episodes: impl IntoIterator<Item = (C, J)>,
+) -> Vec<Table1Row> {
+    let mut rows: BTreeMap<(usize, usize), Table1Row> = BTreeMap::new();
+    for (config, judgement) in episodes {
+        let (small, large) = config.frame_counts();
+        let judgement = judgement.borrow();
+        let row = rows.entry((small, large)).or_insert(Table1Row {
+            small,
+            large,
+            episodes: 0,
+            counts: Counts::default(),
+            wrong: 0,
+        });
+        row.episodes += 1;
+        row.counts += judgement.counts;
+        row.wrong += judgement.wrong;
+    }
+    let mut rows: Vec<Table1Row> = rows.into_values().collect();
+    rows.sort_by_key(|r| row_order((r.small, r.large)));
+    rows
+}
+
+/// Table 1 as aligned text, one line per row and a total line.
+pub fn render_table1(rows: &[Table1Row]) -> String {
+    const HEADERS: [&str; 8] = [
+        "small",
+        "large",
+        "episodes",
+        "robot coop.",
+        "robot comp.",
+        "human small",
+        "robot inhib.",
+        "wrong",
+    ];
+    let cells = |first: String, second: String, episodes: usize, c: &Counts, wrong: usize| {
+        [
+            first,
+            second,
+            episodes.to_string(),
+            c.robot_cooperative.to_string(),
+            c.robot_complementary.to_string(),
+            c.human_small.to_string(),
+            c.robot_inhibitory.to_string(),
+            wrong.to_string(),
+        ]
+    };
+    let mut lines: Vec<[String; 8]> = rows
+        .iter()
+        .map(|r| {
+            let (small, large) = (r.small.to_string(), r.large.to_string());
+            cells(small, large, r.episodes, &r.counts, r.wrong)
+        })
+        .collect();
+    let mut total = Counts::default();
+    for r in rows {
+        total += r.counts;
+    }
+    let episodes = rows.iter().map(|r| r.episodes).sum();
+    let wrong = rows.iter().map(|r| r.wrong).sum();
+    lines.push(cells(
+        "total".into(),
+        String::new(),
+        episodes,
+        &total,
+        wrong,
+    ));
+    let widths: Vec<usize> = (0..HEADERS.len())
+        .map(|c| {
+            lines
+                .iter()
+                .map(|l| l[c].len())
+                .chain([HEADERS[c].len()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let format_line = |cells: &[&str]| {
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(cell, &w)| format!("{cell:>w$}"))
+            .collect();
+        padded.join("  ").trim_end().to_string()
+    };
+    let mut out = format_line(&HEADERS);
+    out.push('\n');
+    for line in &lines {
+        let cells: Vec<&str> = line.iter().map(String::as_str).collect();
+        out.push_str(&format_line(&cells));
+        out.push('\n');
+    }
+    out
+}

@@ -1,0 +1,89 @@
+//! The record's samples and robot events cleaned and in time order, with the window queries the
+//! judge needs.
+
+use crate::layout::FrameKind;
+
+use super::expectation::{expected, Expectation};
+use super::record::{EpisodeRecord, RobotEvent, RobotEventKind, Sample};
+
+/// Finite-time samples and in-range events, each sorted by time (stably, so ties keep the
+/// record's order).
+pub(super) struct Timeline<'a> {
+    /// The frames' kinds.
+    pub kinds: &'a [FrameKind],
+    /// The samples.
+    pub samples: Vec<&'a Sample>,
+    /// The robot events.
+    pub events: Vec<&'a RobotEvent>,
+}
+
+impl<'a> Timeline<'a> {
+    /// Cleans `record` by the module rules.
+    pub fn new(record: &'a EpisodeRecord) -> Self {
+        let n = record.kinds.len();
+        let mut samples: Vec<&Sample> = record.samples.iter().filter(|s| s.t.is_finite()).collect();
+        samples.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let mut events: Vec<&RobotEvent> = record
+            .robot
+            .iter()
+            .filter(|e| e.t.is_finite() && e.kind.object() < n)
+            .collect();
+        events.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Self {
+            kinds: &record.kinds,
+            samples,
+            events,
+        }
+    }
+
+    /// The human's target in `s`, dropped if it is not a frame.
+    pub fn target(&self, s: &Sample) -> Option<usize> {
+        s.human_target.filter(|&k| k < self.kinds.len())
+    }
+
+    /// Whether frame `k` is on the table in `s`.
+    pub fn available(&self, s: &Sample, k: usize) -> bool {
+        s.available.get(k).copied().unwrap_or(false)
+    }
+
+    /// The task logic's expectation in `s`.
+    pub fn expectation(&self, s: &Sample) -> Expectation {
+        expected(self.kinds, &s.available, self.target(s))
+    }
+
+    /// The situation the robot acted in at `t`: the last sample strictly before `t` (a sample at
+    /// `t` itself may already show the action's effect, e.g. the grasped frame gone), or the first
+    /// sample if none precedes `t`.
+    pub fn before(&self, t: f64) -> Option<&'a Sample> {
+        let earlier = self.samples.partition_point(|s| s.t < t);
+        self.samples.get(earlier.saturating_sub(1)).copied()
+    }
+
+    /// The samples in effect at some moment of [a, b]: the one in effect at `a` and those after it
+    /// up to `b` (each holds from its time until the next sample's).
+    pub fn during(&self, a: f64, b: f64) -> &[&'a Sample] {
+        let upto_a = self.samples.partition_point(|s| s.t <= a);
+        let upto_b = self.samples.partition_point(|s| s.t <= b);
+        let start = upto_a.saturating_sub(1).min(upto_b);
+        &self.samples[start..upto_b]
+    }
+
+    /// Whether the robot went for a frame `wanted` accepts in [start, end]: it approached or
+    /// grasped one in the window, or its last action before `start` was an approach or grasp of
+    /// one (it was already on its way when the situation began).
+    pub fn engaged(&self, start: f64, end: f64, wanted: impl Fn(usize) -> bool) -> bool {
+        let acts = |e: &RobotEvent| match e.kind {
+            RobotEventKind::Approach { object } | RobotEventKind::Grasp { object } => {
+                wanted(object)
+            }
+            RobotEventKind::Withdraw { .. } => false,
+        };
+        let before = self.events.partition_point(|e| e.t < start);
+        let already = before > 0 && acts(self.events[before - 1]);
+        already
+            || self.events[before..]
+                .iter()
+                .take_while(|e| e.t <= end)
+                .any(|e| acts(e))
+    }
+}

@@ -1,0 +1,715 @@
+//! The task-logic oracle: expectations, judged responses, missing responses, tallies, Table 1.
+
+use scenarios::layout::{FrameKind, Layout, LayoutRules};
+use scenarios::oracle::{
+    expected, judge, render_table1, table1, Counts, EpisodeRecord, Expected, Judgement,
+    OracleSettings, Packer, Packing, RobotEvent, RobotEventKind, RobotResponse, Sample,
+};
+
+use FrameKind::{Large, Small};
+use RobotEventKind::{Approach, Grasp, Withdraw};
+
+/// Sample spacing: a binary fraction, so window edges land exactly on samples.
+const DT: f64 = 0.25;
+
+fn record(layout: &str) -> EpisodeRecord {
+    EpisodeRecord::new(&Layout::parse(layout, &LayoutRules::default()).unwrap())
+}
+
+/// Samples every DT from 0 to `end` inclusive, the situation at each time given by `at`.
+fn fill(rec: &mut EpisodeRecord, end: f64, at: impl Fn(f64) -> (Option<usize>, Vec<bool>, bool)) {
+    let steps = (end / DT).round() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * DT;
+        let (human_target, available, robot_busy) = at(t);
+        rec.samples.push(Sample {
+            t,
+            human_target,
+            available,
+            robot_busy,
+        });
+    }
+}
+
+fn event(rec: &mut EpisodeRecord, t: f64, kind: RobotEventKind) {
+    rec.robot.push(RobotEvent { t, kind });
+}
+
+/// The human targets `k` for t in [from, to), everything stays on the table, robot idle.
+fn reach(rec: &mut EpisodeRecord, k: usize, from: f64, to: f64, end: f64) {
+    let n = rec.kinds.len();
+    fill(rec, end, |t| {
+        ((from..to).contains(&t).then_some(k), vec![true; n], false)
+    });
+}
+
+fn judged(rec: &EpisodeRecord) -> Judgement {
+    judge(rec, &OracleSettings::default())
+}
+
+#[test]
+fn expectation_rules_cover_every_case() {
+    let kinds = [Small, Large, Small];
+    let all = [true, true, true];
+    let e = expected(&kinds, &all, Some(1));
+    assert_eq!((e.expected, e.allowed), (Expected::Cooperative, vec![1]));
+    let e = expected(&kinds, &all, Some(0));
+    assert_eq!((e.expected, e.allowed), (Expected::Complementary, vec![2]));
+    let e = expected(&kinds, &[true, true, false], Some(0));
+    assert_eq!((e.expected, e.allowed), (Expected::Inhibition, vec![]));
+    let e = expected(&kinds, &all, None);
+    assert_eq!(
+        (e.expected, e.allowed),
+        (Expected::Complementary, vec![0, 2])
+    );
+    let e = expected(&kinds, &[false, true, false], None);
+    assert_eq!((e.expected, e.allowed), (Expected::Inhibition, vec![]));
+    // The human carrying a small frame away still leaves the other one to the robot.
+    let e = expected(&kinds, &[false, true, true], Some(0));
+    assert_eq!((e.expected, e.allowed), (Expected::Complementary, vec![2]));
+    // A large target wins even when small frames are free.
+    assert_eq!(
+        expected(&kinds, &[true, true, false], Some(1)).expected,
+        Expected::Cooperative
+    );
+    // Out-of-range target = no target; a short availability list reads false past its end.
+    let e = expected(&kinds, &[true], Some(7));
+    assert_eq!((e.expected, e.allowed), (Expected::Complementary, vec![0]));
+    assert_eq!(
+        expected(&[], &[true], Some(0)).expected,
+        Expected::Inhibition
+    );
+}
+
+#[test]
+fn a_cooperative_grasp_is_correct() {
+    let mut rec = record("l:30");
+    fill(&mut rec, 8.0, |t| {
+        ((t >= 1.0).then_some(0), vec![t < 3.25], t >= 1.5)
+    });
+    event(&mut rec, 1.5, Approach { object: 0 });
+    event(&mut rec, 3.0, Grasp { object: 0 });
+    rec.packed.push(Packing {
+        t: 7.0,
+        object: 0,
+        by: Packer::Both,
+    });
+    let j = judged(&rec);
+    assert_eq!(j.responses.len(), 1, "{j:#?}");
+    let r = &j.responses[0];
+    assert_eq!(
+        (r.robot, r.expected, r.object, r.human_target),
+        (
+            RobotResponse::Cooperative,
+            Expected::Cooperative,
+            Some(0),
+            Some(0)
+        )
+    );
+    assert!(r.correct && r.reason.is_none());
+    assert_eq!(j.counts.robot_cooperative, 1);
+    assert!(j.all_correct() && j.task_complete(&rec.kinds));
+}
+
+#[test]
+fn grasping_the_small_frame_the_human_takes_is_wrong() {
+    let mut rec = record("s:10,s:50");
+    // The human has reached for frame 0 for 1.5 s, more than the robot's reaction time.
+    reach(&mut rec, 0, 1.0, 3.0, 4.0);
+    event(&mut rec, 2.5, Grasp { object: 0 });
+    let j = judged(&rec);
+    let r = &j.responses[0];
+    assert_eq!(
+        (r.robot, r.expected),
+        (RobotResponse::Complementary, Expected::Complementary)
+    );
+    assert!(!r.correct);
+    assert_eq!(
+        r.reason.as_deref(),
+        Some("grasped the small frame at 10 cm that the human is taking")
+    );
+    assert_eq!(j.wrong, 1);
+    assert!(!j.all_correct());
+}
+
+#[test]
+fn grasping_a_large_frame_alone_is_wrong() {
+    let mut rec = record("s:40,l:12.5");
+    fill(&mut rec, 3.0, |_| (None, vec![true, true], false));
+    event(&mut rec, 2.0, Grasp { object: 1 });
+    let j = judged(&rec);
+    assert_eq!(j.wrong, 1);
+    let r = &j.responses[0];
+    assert_eq!(
+        (r.robot, r.human_target),
+        (RobotResponse::Cooperative, None)
+    );
+    assert_eq!(
+        r.expected,
+        Expected::Complementary,
+        "no target, a small frame free"
+    );
+    assert_eq!(
+        r.reason.as_deref(),
+        Some("grasped the large frame at 12.5 cm that the human is not taking")
+    );
+    // The grasp still counts as a cooperative pick-up in the tallies.
+    assert_eq!(j.counts.robot_cooperative, 1);
+}
+
+#[test]
+fn a_withdrawal_is_a_correct_inhibitory_response() {
+    let mut rec = record("s:10");
+    fill(&mut rec, 6.0, |t| {
+        ((t >= 1.0).then_some(0), vec![true], (0.5..1.5).contains(&t))
+    });
+    event(&mut rec, 0.5, Approach { object: 0 });
+    event(&mut rec, 1.5, Withdraw { object: 0 });
+    let j = judged(&rec);
+    assert_eq!(
+        j.responses.len(),
+        1,
+        "inhibition never adds a missing response: {j:#?}"
+    );
+    let r = &j.responses[0];
+    assert_eq!(
+        (r.robot, r.expected, r.object),
+        (RobotResponse::Withdrawal, Expected::Inhibition, Some(0))
+    );
+    assert!(r.correct);
+    assert_eq!(j.counts.robot_inhibitory, 1);
+    assert!(j.all_correct());
+}
+
+#[test]
+fn a_missing_cooperative_response_is_detected_after_the_response_time_only() {
+    // Human at the large frame from 1.0; the period ends when the target goes.
+    let missing = |until: f64, end: f64, events: &[(f64, RobotEventKind)]| {
+        let mut rec = record("l:30");
+        reach(&mut rec, 0, 1.0, until, end);
+        for &(t, kind) in events {
+            event(&mut rec, t, kind);
+        }
+        let j = judged(&rec);
+        j.responses
+            .iter()
+            .filter(|r| r.robot == RobotResponse::None)
+            .map(|r| (r.t, r.reason.clone().unwrap()))
+            .collect::<Vec<_>>()
+    };
+    assert!(
+        missing(5.0, 10.0, &[]).is_empty(),
+        "exactly the response time"
+    );
+    assert_eq!(
+        missing(5.25, 10.0, &[]),
+        vec![(
+            5.0,
+            "did not join the joint carry of the large frame at 30 cm".to_string()
+        )]
+    );
+    assert!(
+        missing(10.0, 4.75, &[]).is_empty(),
+        "record ends before the response time"
+    );
+    assert_eq!(
+        missing(10.0, 10.0, &[]).len(),
+        1,
+        "to the end: one per period"
+    );
+    assert!(missing(10.0, 10.0, &[(5.0, Approach { object: 0 })]).is_empty());
+    assert!(missing(10.0, 10.0, &[(3.0, Grasp { object: 0 })]).is_empty());
+    assert_eq!(
+        missing(10.0, 10.0, &[(5.25, Approach { object: 0 })]).len(),
+        1
+    );
+    // Already on its way when the human arrived, versus given up before.
+    assert!(missing(10.0, 10.0, &[(0.5, Approach { object: 0 })]).is_empty());
+    let gave_up = [
+        (0.25, Approach { object: 0 }),
+        (0.5, Withdraw { object: 0 }),
+    ];
+    assert_eq!(missing(10.0, 10.0, &gave_up).len(), 1);
+    // Two separate visits are two periods.
+    let mut rec = record("l:30");
+    fill(&mut rec, 20.0, |t| {
+        ((1.0..6.0).contains(&t) || (10.0..16.0).contains(&t))
+            .then_some(0)
+            .map_or((None, vec![true], false), |k| (Some(k), vec![true], false))
+    });
+    assert_eq!(judged(&rec).wrong, 2);
+}
+
+#[test]
+fn a_missing_complementary_response_needs_an_idle_robot() {
+    let run = |layout: &str, busy: (f64, f64), events: &[(f64, RobotEventKind)]| {
+        let mut rec = record(layout);
+        let n = rec.kinds.len();
+        fill(&mut rec, 10.0, |t| {
+            (
+                (1.0..8.0).contains(&t).then_some(0),
+                vec![true; n],
+                (busy.0..busy.1).contains(&t),
+            )
+        });
+        for &(t, kind) in events {
+            event(&mut rec, t, kind);
+        }
+        judged(&rec)
+    };
+    let j = run("s:10,s:50", (0.0, 0.0), &[]);
+    assert_eq!(j.wrong, 1, "{j:#?}");
+    let r = &j.responses[0];
+    assert_eq!(
+        (r.t, r.robot, r.expected),
+        (5.0, RobotResponse::None, Expected::Complementary)
+    );
+    assert_eq!(
+        r.reason.as_deref(),
+        Some("did not take another small frame while the human took the one at 10 cm")
+    );
+    assert_eq!(
+        run("s:10,s:50", (3.0, 4.0), &[]).wrong,
+        0,
+        "busy part of the window"
+    );
+    assert_eq!(
+        run("s:10,s:50", (5.25, 9.0), &[]).wrong,
+        1,
+        "busy only after the window"
+    );
+    assert_eq!(
+        run("s:10,s:50", (0.0, 0.0), &[(4.0, Approach { object: 1 })]).wrong,
+        0
+    );
+    // Approaching the human's own frame is not the complementary action.
+    assert_eq!(
+        run("s:10,s:50", (0.0, 0.0), &[(4.0, Approach { object: 0 })]).wrong,
+        1
+    );
+    assert_eq!(
+        run("s:10", (0.0, 0.0), &[]).wrong,
+        0,
+        "the only small frame: inhibition"
+    );
+    assert_eq!(
+        run("s:10,l:50", (0.0, 0.0), &[]).wrong,
+        0,
+        "no other small frame"
+    );
+    // No target at all asks nothing of the robot, however long it lasts.
+    let mut rec = record("s:10,s:50");
+    fill(&mut rec, 20.0, |_| (None, vec![true, true], false));
+    assert_eq!(judged(&rec).wrong, 0);
+    // The other frame leaving the table ends the period (expectation turns to inhibition).
+    let mut rec = record("s:10,s:50");
+    fill(&mut rec, 10.0, |t| {
+        (
+            (1.0..8.0).contains(&t).then_some(0),
+            vec![true, t < 3.0],
+            false,
+        )
+    });
+    assert_eq!(judged(&rec).wrong, 0);
+}
+
+#[test]
+fn tolerance_windows_hold_at_their_edges() {
+    // Human targets frame 0 over [1.0, 2.0); tolerance 0.75.
+    let mut rec = record("l:30");
+    reach(&mut rec, 0, 1.0, 2.0, 4.0);
+    for t in [0.0, 0.25, 2.5, 2.75] {
+        event(&mut rec, t, Grasp { object: 0 });
+    }
+    let correct: Vec<(f64, bool)> = judged(&rec)
+        .responses
+        .iter()
+        .map(|r| (r.t, r.correct))
+        .collect();
+    assert_eq!(
+        correct,
+        vec![(0.0, false), (0.25, true), (2.5, true), (2.75, false)]
+    );
+
+    // Small frames look back only, and over the reaction time: a human reaching after the grasp,
+    // or who started reaching less than the reaction time (1 s) before it, is not the robot's fault.
+    let mut rec = record("s:10,s:50");
+    reach(&mut rec, 0, 1.0, 3.0, 5.0);
+    for t in [0.75, 1.5, 2.25, 3.0, 3.5] {
+        event(&mut rec, t, Grasp { object: 0 });
+    }
+    let correct: Vec<(f64, bool)> = judged(&rec)
+        .responses
+        .iter()
+        .map(|r| (r.t, r.correct))
+        .collect();
+    assert_eq!(
+        correct,
+        vec![(0.75, true), (1.5, true), (2.25, false), (3.0, true), (3.5, true)]
+    );
+
+    // With no tolerance only the moment itself counts.
+    let strict = OracleSettings {
+        target_tolerance_s: 0.0,
+        ..OracleSettings::default()
+    };
+    let grasps = |s: &OracleSettings| -> Vec<bool> {
+        judge(&rec, s)
+            .responses
+            .iter()
+            .filter(|r| r.object.is_some())
+            .map(|r| r.correct)
+            .collect()
+    };
+    assert_eq!(grasps(&strict), [true, true, false, true, true]);
+    // Negative and NaN settings act as 0 rather than inverting the windows.
+    for bad in [-1.0, f64::NAN] {
+        let s = OracleSettings {
+            target_tolerance_s: bad,
+            response_time_s: bad,
+            reaction_time_s: 1.0,
+        };
+        assert_eq!(grasps(&s), grasps(&strict));
+        // A zero response time flags the idle robot as soon as the human's reach lasts at all.
+        assert_eq!(judge(&rec, &s).wrong, 2);
+    }
+}
+
+/// s:10, l:30, s:50: the human takes small 0 while the robot takes small 2, then they carry the
+/// large frame together.
+fn full_episode() -> EpisodeRecord {
+    let mut rec = record("s:10,l:30,s:50");
+    fill(&mut rec, 13.0, |t| {
+        let target = if (0.5..2.5).contains(&t) {
+            Some(0)
+        } else if (7.0..9.5).contains(&t) {
+            Some(1)
+        } else {
+            None
+        };
+        let available = vec![t < 2.5, t < 9.5, t < 3.5];
+        let busy = (1.0..6.0).contains(&t) || t >= 7.5;
+        (target, available, busy)
+    });
+    event(&mut rec, 1.0, Approach { object: 2 });
+    event(&mut rec, 3.0, Grasp { object: 2 });
+    event(&mut rec, 7.5, Approach { object: 1 });
+    event(&mut rec, 9.0, Grasp { object: 1 });
+    rec.packed = vec![
+        Packing {
+            t: 4.0,
+            object: 0,
+            by: Packer::Human,
+        },
+        Packing {
+            t: 6.0,
+            object: 2,
+            by: Packer::Robot,
+        },
+        Packing {
+            t: 12.0,
+            object: 1,
+            by: Packer::Both,
+        },
+    ];
+    rec
+}
+
+#[test]
+fn a_full_episode_keeps_the_table1_identity() {
+    let rec = full_episode();
+    assert!(rec.problems().is_empty(), "{:?}", rec.problems());
+    let j = judged(&rec);
+    assert_eq!(
+        j.counts,
+        Counts {
+            robot_cooperative: 1,
+            robot_complementary: 1,
+            human_small: 1,
+            robot_inhibitory: 0,
+        }
+    );
+    let summary: Vec<_> = j
+        .responses
+        .iter()
+        .map(|r| (r.robot, r.expected, r.correct))
+        .collect();
+    assert_eq!(
+        summary,
+        vec![
+            (RobotResponse::Complementary, Expected::Complementary, true),
+            (RobotResponse::Cooperative, Expected::Cooperative, true),
+        ]
+    );
+    assert!(j.all_correct() && j.task_complete(&rec.kinds));
+    // A small frame nobody packed, or one carried jointly, breaks the identity.
+    let mut short = rec.clone();
+    short.packed.retain(|p| p.object != 0);
+    assert!(!judged(&short).task_complete(&short.kinds));
+    let mut joint = rec.clone();
+    joint.packed[0].by = Packer::Both;
+    assert!(!judged(&joint).task_complete(&joint.kinds));
+    // A second packing of the same frame is a glitch, not a second pick-up.
+    let mut twice = rec.clone();
+    twice.packed.push(Packing {
+        t: 12.5,
+        object: 2,
+        by: Packer::Human,
+    });
+    assert_eq!(judged(&twice).counts, j.counts);
+    assert_eq!(twice.problems().len(), 1);
+}
+
+fn with_counts(c: [usize; 4], wrong: usize) -> Judgement {
+    Judgement {
+        responses: Vec::new(),
+        counts: Counts {
+            robot_cooperative: c[0],
+            robot_complementary: c[1],
+            human_small: c[2],
+            robot_inhibitory: c[3],
+        },
+        wrong,
+    }
+}
+
+#[test]
+fn table1_groups_and_orders_like_the_paper() {
+    let episodes = vec![
+        ((0, 3), with_counts([3, 0, 0, 0], 0)),
+        ((2, 2), with_counts([2, 1, 1, 6], 1)),
+        ((1, 0), with_counts([0, 1, 0, 2], 0)),
+        ((3, 0), with_counts([0, 2, 1, 0], 0)),
+        ((2, 2), with_counts([2, 2, 0, 5], 0)),
+        ((1, 3), with_counts([3, 1, 0, 0], 0)),
+        ((0, 1), with_counts([1, 0, 0, 0], 0)),
+    ];
+    let rows = table1(episodes);
+    let order: Vec<(usize, usize, usize)> = rows
+        .iter()
+        .map(|r| (r.small, r.large, r.episodes))
+        .collect();
+    assert_eq!(
+        order,
+        vec![
+            (1, 0, 1),
+            (0, 1, 1),
+            (2, 2, 2),
+            (3, 0, 1),
+            (0, 3, 1),
+            (1, 3, 1)
+        ]
+    );
+    assert_eq!(rows[2].counts, with_counts([4, 3, 1, 11], 0).counts);
+    assert_eq!(rows[2].wrong, 1);
+
+    // Layouts, kind lists and records all name a configuration.
+    let layout = Layout::parse("s:10,l:30", &LayoutRules::default()).unwrap();
+    let j = with_counts([1, 1, 0, 0], 0);
+    let by_layout = table1([(&layout, &j)]);
+    let by_kinds = table1([(vec![Small, Large], j.clone())]);
+    let by_record = table1([(EpisodeRecord::new(&layout), &j)]);
+    assert_eq!(by_layout, by_kinds);
+    assert_eq!(by_layout, by_record);
+    assert_eq!((by_layout[0].small, by_layout[0].large), (1, 1));
+}
+
+#[test]
+fn render_table1_reproduces_the_papers_totals() {
+    // The paper's rows, each configuration's tallies put on its first trial.
+    let paper = [
+        ((1, 0), 3, [0, 2, 1, 6]),
+        ((0, 1), 2, [2, 0, 0, 0]),
+        ((2, 0), 2, [0, 3, 1, 8]),
+        ((0, 2), 4, [8, 0, 0, 0]),
+        ((1, 1), 4, [4, 4, 0, 6]),
+        ((2, 1), 3, [3, 3, 3, 20]),
+        ((1, 2), 2, [4, 1, 1, 4]),
+        ((2, 2), 3, [6, 3, 3, 18]),
+    ];
+    let mut episodes = Vec::new();
+    for &(config, trials, counts) in paper.iter().rev() {
+        episodes.push((config, with_counts(counts, 0)));
+        for _ in 1..trials {
+            episodes.push((config, with_counts([0; 4], 0)));
+        }
+    }
+    let rows = table1(episodes);
+    let text = render_table1(&rows);
+    let lines: Vec<Vec<&str>> = text
+        .lines()
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .starts_with("small  large  episodes  robot coop."),
+        "{text}"
+    );
+    assert_eq!(lines.len(), 10, "{text}");
+    assert_eq!(lines[1], ["1", "0", "3", "0", "2", "1", "6", "0"], "{text}");
+    assert_eq!(
+        lines[6],
+        ["2", "1", "3", "3", "3", "3", "20", "0"],
+        "{text}"
+    );
+    assert_eq!(
+        lines[9],
+        ["total", "23", "27", "16", "9", "62", "0"],
+        "{text}"
+    );
+    // Columns line up: every line ends where the header does.
+    let width = text.lines().next().unwrap().len();
+    assert!(text.lines().all(|l| l.len() == width), "{text}");
+    assert_eq!(
+        render_table1(&[])
+            .lines()
+            .last()
+            .unwrap()
+            .split_whitespace()
+            .collect::<Vec<_>>(),
+        ["total", "0", "0", "0", "0", "0", "0"]
+    );
+}
+
+#[test]
+fn malformed_records_do_not_panic() {
+    // Two frames but one position; events, packings and a target naming frames that do not
+    // exist; non-finite times; a short availability list.
+    let mut rec = EpisodeRecord {
+        kinds: vec![Small, Large],
+        positions_cm: vec![10.0],
+        ..EpisodeRecord::default()
+    };
+    rec.samples = vec![
+        Sample {
+            t: 0.0,
+            human_target: Some(4),
+            available: vec![true],
+            robot_busy: false,
+        },
+        Sample {
+            t: f64::NAN,
+            human_target: Some(1),
+            available: vec![true, true],
+            robot_busy: false,
+        },
+        Sample {
+            t: 1.0,
+            human_target: None,
+            available: vec![true, true, true, true],
+            robot_busy: false,
+        },
+    ];
+    for (t, kind) in [
+        (0.5, Grasp { object: 7 }),
+        (0.6, Withdraw { object: 9 }),
+        (0.7, Approach { object: 5 }),
+        (f64::INFINITY, Grasp { object: 0 }),
+        (2.0, Grasp { object: 1 }),
+    ] {
+        event(&mut rec, t, kind);
+    }
+    rec.packed.push(Packing {
+        t: 3.0,
+        object: 8,
+        by: Packer::Robot,
+    });
+    rec.packed.push(Packing {
+        t: f64::NAN,
+        object: 0,
+        by: Packer::Robot,
+    });
+    let j = judged(&rec);
+    // Only the in-range, finite-time grasp of the large frame is judged; the rest is ignored.
+    assert_eq!(j.responses.len(), 1, "{j:#?}");
+    assert_eq!(
+        j.responses[0].reason.as_deref(),
+        Some("grasped the large frame #1 (no position recorded) that the human is not taking")
+    );
+    assert_eq!(j.counts, with_counts([1, 0, 0, 0], 0).counts);
+    let problems = rec.problems().join("\n");
+    for needle in [
+        "1 positions for 2 frames",
+        "sample 0: human target 4 is not a frame",
+        "sample 0: availability of 1 frames",
+        "sample 1: time NaN is not finite",
+        "robot event 0: object 7 is not a frame",
+        "robot event 3: time inf is not finite",
+        "packing 0: object 8 is not a frame",
+        "packing 1: time NaN is not finite",
+    ] {
+        assert!(
+            problems.contains(needle),
+            "missing `{needle}` in:\n{problems}"
+        );
+    }
+    // An empty record judges to nothing; with no frames the task is trivially complete.
+    let empty = judged(&EpisodeRecord::default());
+    assert!(empty.responses.is_empty() && empty.task_complete(&[]));
+    // Samples and events out of order are read in time order.
+    let mut shuffled = full_episode();
+    shuffled.samples.reverse();
+    shuffled.robot.reverse();
+    assert_eq!(judged(&shuffled), judged(&full_episode()));
+    assert!(
+        !shuffled.problems().is_empty(),
+        "out-of-order samples are reported"
+    );
+}
+
+#[test]
+fn records_and_judgements_round_trip_through_json() {
+    let rec = full_episode();
+    let json = serde_json::to_string(&rec).unwrap();
+    for needle in [
+        r#""kinds":["small","large","small"]"#,
+        r#""type":"grasp","object":2"#,
+        r#""by":"both""#,
+    ] {
+        assert!(json.contains(needle), "missing {needle} in {json}");
+    }
+    assert_eq!(serde_json::from_str::<EpisodeRecord>(&json).unwrap(), rec);
+
+    let mut lonely = record("l:30");
+    reach(&mut lonely, 0, 0.0, 10.0, 10.0);
+    let mut j = judged(&full_episode());
+    j.responses.extend(judged(&lonely).responses);
+    let json = serde_json::to_string(&j).unwrap();
+    for needle in [
+        r#""expected":"cooperative""#,
+        r#""expected":"complementary""#,
+        r#""robot":"none""#,
+        r#""robot_cooperative":1"#,
+        r#""robot_inhibitory":0"#,
+        r#""human_small":1"#,
+    ] {
+        assert!(json.contains(needle), "missing {needle} in {json}");
+    }
+    assert_eq!(serde_json::from_str::<Judgement>(&json).unwrap(), j);
+    assert!(
+        serde_json::from_str::<Judgement>(&json.replacen("\"wrong\"", "\"wrongs\"", 1)).is_err()
+    );
+}
+
+#[test]
+fn settings_have_defaults_and_refuse_unknown_keys() {
+    let s: OracleSettings = toml::from_str("response_time_s = 2.5").unwrap();
+    assert_eq!(
+        s,
+        OracleSettings {
+            response_time_s: 2.5,
+            target_tolerance_s: 0.75,
+            reaction_time_s: 1.0,
+        }
+    );
+    assert_eq!(
+        toml::from_str::<OracleSettings>("").unwrap(),
+        OracleSettings::default()
+    );
+    let e = toml::from_str::<OracleSettings>("response_time = 2.5")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("response_time"), "{e}");
+}

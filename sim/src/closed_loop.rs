@@ -1,0 +1,397 @@
+//! Closed-loop episodes: each control cycle the camera's percept becomes stimuli on the input
+//! fields, the architecture takes one Euler step, and the output field's read-out drives the
+//! robot's skills as on the real robot: exactly one bump -> a target -> the frame nearest it ->
+//! pick and place (small) or grasp and carry with the human (large); no target -> an action not
+//! yet at its grasp is withdrawn and the arm goes home. The physics steps in between.
+
+use std::time::Instant;
+
+use controller::{Architecture, ArchitectureSpec, DnfSettings};
+use human_model::Script;
+use robot::{Skill, SkillStatus};
+use scenarios::oracle::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sample};
+use scenarios::{FrameKind, Layout};
+use serde::{Deserialize, Serialize};
+
+use crate::error::SceneError;
+use crate::perception::{Perception, PerceptionSettings};
+use crate::scene::{FrameState, Scene};
+use crate::scripted::{report, SceneReport};
+use crate::settings::SceneSettings;
+
+/// Which field of the architecture plays which part (task.md: nf1 small, nf2 large, nf3 hand, nf4 output).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FieldRoles {
+    /// Field id of small frames.
+    pub small: u32,
+    /// Field id of large frames.
+    pub large: u32,
+    /// Field id of the hand.
+    pub hand: u32,
+    /// Field id of the robot's action.
+    pub output: u32,
+}
+
+impl Default for FieldRoles {
+    fn default() -> Self {
+        Self {
+            small: 1,
+            large: 2,
+            hand: 3,
+            output: 4,
+        }
+    }
+}
+
+/// Settings of the closed loop.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoopSettings {
+    /// Control cycles per simulated second (one Euler step each); a whole number of physics
+    /// steps runs per cycle.
+    pub control_hz: f64,
+    /// Largest distance from the target to the frame it selects, cm (the robot's 3 cm).
+    pub target_tolerance_cm: f64,
+    /// A target that moves less than this is the same target, cm (the robot's 1 cm).
+    pub min_target_change_cm: f64,
+    /// Longest simulated episode, s.
+    pub max_time_s: f64,
+    /// Simulated time after everything has come to an end, s.
+    pub settle_s: f64,
+    /// Which field is which.
+    pub fields: FieldRoles,
+    /// The camera.
+    pub perception: PerceptionSettings,
+}
+
+impl Default for LoopSettings {
+    fn default() -> Self {
+        Self {
+            control_hz: 120.0,
+            target_tolerance_cm: 3.0,
+            min_target_change_cm: 1.0,
+            max_time_s: 60.0,
+            settle_s: 1.0,
+            fields: FieldRoles::default(),
+            perception: PerceptionSettings::default(),
+        }
+    }
+}
+
+/// What the robot is doing on behalf of the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Intent {
+    /// Nothing (at home or going there).
+    Idle,
+    /// Going for frame k, not yet holding it.
+    Approaching(usize),
+    /// Holding frame k: packing it (small) or carrying it with the human (large); not abandoned.
+    Committed(usize),
+    /// Backing off after abandoning frame k.
+    Withdrawing,
+}
+
+/// A closed-loop episode and everything it records.
+pub struct Episode {
+    scene: Scene,
+    arch: Architecture,
+    perception: Perception,
+    settings: LoopSettings,
+    fields: [usize; 4],
+    intent: Intent,
+    target_p: Option<f64>,
+    record: EpisodeRecord,
+    carriers: Vec<Option<Packer>>,
+    physics_per_cycle: usize,
+}
+
+/// The outcome of an episode: the oracle's record and the scene's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeOutcome {
+    /// What the oracle judges.
+    pub record: EpisodeRecord,
+    /// What happened in the scene.
+    pub report: SceneReport,
+    /// Frames packed.
+    pub packed: usize,
+    /// Simulated time when the last frame was packed, s (None if some were not).
+    pub finished_at: Option<f64>,
+}
+
+impl Episode {
+    /// Sets up an episode: the scene for `layout` with the hand following `script`, and the
+    /// architecture at rest with its noise seeded from `seed`.
+    pub fn new(
+        spec: &ArchitectureSpec,
+        dnf: &DnfSettings,
+        layout: &Layout,
+        script: Script,
+        scene_settings: SceneSettings,
+        settings: LoopSettings,
+        seed: u64,
+    ) -> Result<Self, SceneError> {
+        let problems = settings.perception.problems();
+        if !problems.is_empty() {
+            return Err(SceneError::Settings {
+                origin: "loop settings".to_string(),
+                message: problems.join("; "),
+            });
+        }
+        if !(settings.control_hz.is_finite() && settings.control_hz > 0.0) {
+            return Err(SceneError::Settings {
+                origin: "loop settings".to_string(),
+                message: format!("control_hz must be positive, not {}", settings.control_hz),
+            });
+        }
+        let physics_hz = 1.0 / scene_settings.physics.dt_s;
+        let physics_per_cycle = (physics_hz / settings.control_hz).round().max(1.0) as usize;
+        let arch = Architecture::new(spec, dnf.clone(), seed).map_err(|e| SceneError::Controller(e.to_string()))?;
+        let roles = &settings.fields;
+        let mut fields = [0; 4];
+        for (slot, id) in fields.iter_mut().zip([roles.small, roles.large, roles.hand, roles.output]) {
+            *slot = arch
+                .field_index(id)
+                .map_err(|_| SceneError::Controller(format!("the architecture has no field {id}")))?;
+        }
+        let scene = Scene::new(layout, script, scene_settings)?;
+        let record = EpisodeRecord {
+            kinds: layout.objects.iter().map(|o| o.kind).collect(),
+            positions_cm: layout.objects.iter().map(|o| o.p).collect(),
+            samples: Vec::new(),
+            robot: Vec::new(),
+            packed: Vec::new(),
+        };
+        let perception = Perception::new(settings.perception.clone(), seed ^ 0x5eed_cafe);
+        Ok(Self {
+            carriers: vec![None; layout.objects.len()],
+            scene,
+            arch,
+            perception,
+            settings,
+            fields,
+            intent: Intent::Idle,
+            target_p: None,
+            record,
+            physics_per_cycle,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The architecture.
+    pub fn architecture(&self) -> &Architecture {
+        &self.arch
+    }
+
+    /// The output field's current target, cm.
+    pub fn target(&self) -> Option<f64> {
+        self.target_p
+    }
+
+    /// One control cycle: sense, one Euler step, read out, act, then the physics steps.
+    pub fn cycle(&mut self) -> Result<(), SceneError> {
+        let percept = self.perception.sense(&self.scene);
+        let section = self.scene.settings().section.width_cm;
+        let stimuli = percept.stimuli(self.perception.settings(), section);
+        for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
+            self.arch
+                .set_stimuli(*field, stimuli)
+                .map_err(|e| SceneError::Controller(e.to_string()))?;
+        }
+        self.arch.run(1);
+        self.read_out();
+        self.act();
+        for _ in 0..self.physics_per_cycle {
+            self.scene.step();
+            self.track_packing();
+        }
+        self.sample();
+        Ok(())
+    }
+
+    /// Exactly one bump -> its centroid (kept if it moved less than the minimum change).
+    fn read_out(&mut self) {
+        let bumps = self.arch.bumps(self.fields[3]);
+        self.target_p = match (bumps.as_slice(), self.target_p) {
+            ([bump], Some(previous)) if (bump.centroid - previous).abs() < self.settings.min_target_change_cm => {
+                Some(previous)
+            }
+            ([bump], _) => Some(bump.centroid),
+            _ => None,
+        };
+    }
+
+    /// The frame on the table nearest the target, within the tolerance.
+    fn target_frame(&self) -> Option<usize> {
+        let p = self.target_p?;
+        let lifted = self.perception.settings().lifted_m;
+        let s = self.scene.settings();
+        (0..self.scene.frames().len())
+            .filter(|&k| Perception::on_table(&self.scene, k, lifted))
+            .map(|k| {
+                let at = s.section.p_cm(self.scene.frames()[k].centre(self.scene.world()).y);
+                (k, (at - p).abs())
+            })
+            .filter(|(_, d)| *d <= self.settings.target_tolerance_cm)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(k, _)| k)
+    }
+
+    fn event(&mut self, kind: RobotEventKind) {
+        self.record.robot.push(RobotEvent {
+            t: self.scene.time(),
+            kind,
+        });
+    }
+
+    fn approach(&mut self, k: usize) {
+        self.scene.command(Skill::Pick(k));
+        self.event(RobotEventKind::Approach { object: k });
+        self.intent = Intent::Approaching(k);
+    }
+
+    /// The robot's side of the read-out, as on the real robot.
+    fn act(&mut self) {
+        let target = self.target_frame();
+        let status = self.scene.robot().status().clone();
+        let held = self.scene.robot().held();
+        match self.intent {
+            Intent::Idle | Intent::Withdrawing => {
+                if let Some(k) = target {
+                    self.approach(k);
+                } else if self.intent == Intent::Withdrawing && status == SkillStatus::Done {
+                    self.intent = Intent::Idle;
+                }
+            }
+            Intent::Approaching(k) => {
+                let body = self.scene.frames()[k].body;
+                if held == Some(body) {
+                    self.event(RobotEventKind::Grasp { object: k });
+                    self.intent = Intent::Committed(k);
+                    return;
+                }
+                match (target, &status) {
+                    (_, SkillStatus::Failed(_)) => {
+                        self.scene.command(Skill::Withdraw);
+                        self.event(RobotEventKind::Withdraw { object: k });
+                        self.intent = Intent::Withdrawing;
+                    }
+                    (Some(j), _) if j == k => {}
+                    (Some(j), _) => {
+                        // A change of mind: abandoning k is a withdrawal from it.
+                        self.event(RobotEventKind::Withdraw { object: k });
+                        self.approach(j);
+                    }
+                    (None, _) => {
+                        self.scene.command(Skill::Withdraw);
+                        self.event(RobotEventKind::Withdraw { object: k });
+                        self.intent = Intent::Withdrawing;
+                    }
+                }
+            }
+            Intent::Committed(k) => {
+                let large = self.scene.frames()[k].kind == FrameKind::Large;
+                match (self.scene.robot().skill().cloned(), &status) {
+                    (Some(Skill::Pick(_)), SkillStatus::Done) => {
+                        self.scene.command(if large { Skill::HoldWith(k) } else { Skill::Place });
+                    }
+                    (Some(Skill::Place | Skill::HoldWith(_)), SkillStatus::Done) | (_, SkillStatus::Failed(_)) => {
+                        self.intent = Intent::Idle;
+                        match target {
+                            Some(j) => self.approach(j),
+                            None => self.scene.command(Skill::Home),
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    /// Notes who carried each frame and records it when it comes to rest in the container.
+    fn track_packing(&mut self) {
+        for k in 0..self.carriers.len() {
+            let by = match self.scene.frame_states()[k] {
+                FrameState::HeldByRobot => Some(Packer::Robot),
+                FrameState::HeldByHand => Some(Packer::Human),
+                FrameState::HeldByBoth => Some(Packer::Both),
+                _ => None,
+            };
+            // Both carriers win over one: a joint carry ends with one side letting go first.
+            match (by, self.carriers[k]) {
+                (Some(_), Some(Packer::Both)) => {}
+                (Some(by), _) => self.carriers[k] = Some(by),
+                _ => {}
+            }
+            let packed = self.scene.frame_states()[k] == FrameState::InContainer;
+            let recorded = self.record.packed.iter().any(|p| p.object == k);
+            if packed && !recorded {
+                self.record.packed.push(Packing {
+                    t: self.scene.time(),
+                    object: k,
+                    by: self.carriers[k].unwrap_or(Packer::Human),
+                });
+            }
+        }
+    }
+
+    fn sample(&mut self) {
+        let lifted = self.perception.settings().lifted_m;
+        let available = (0..self.scene.frames().len())
+            .map(|k| Perception::on_table(&self.scene, k, lifted))
+            .collect();
+        // The human's target counts from when the hand is over the workspace: before that no
+        // partner could tell what the human is reaching for (a hand still crossing from the
+        // container has not yet claimed the frame it is heading to).
+        let visible = self.perception.observe(&self.scene).hand.is_some();
+        self.record.samples.push(Sample {
+            t: self.scene.time(),
+            human_target: self.scene.hand().target().filter(|_| visible),
+            available,
+            robot_busy: matches!(self.intent, Intent::Approaching(_) | Intent::Committed(_)),
+        });
+    }
+
+    /// Whether the episode has nothing left to happen: every frame packed or fallen, the hand's
+    /// script over and the robot idle.
+    fn is_over(&self) -> bool {
+        let frames_done = self
+            .scene
+            .frame_states()
+            .iter()
+            .all(|s| matches!(s, FrameState::InContainer | FrameState::Dropped));
+        let robot_idle = !matches!(self.scene.robot().status(), SkillStatus::Running(_));
+        frames_done && self.scene.hand().is_finished() && robot_idle
+    }
+
+    /// Runs the episode to its end (or the time limit, or a blow-up).
+    pub fn run(mut self) -> Result<EpisodeOutcome, SceneError> {
+        let start = Instant::now();
+        let mut over_since: Option<f64> = None;
+        while self.scene.time() < self.settings.max_time_s && self.scene.failure().is_none() {
+            self.cycle()?;
+            if self.is_over() {
+                let since = *over_since.get_or_insert(self.scene.time());
+                if self.scene.time() - since >= self.settings.settle_s {
+                    break;
+                }
+            } else {
+                over_since = None;
+            }
+        }
+        let report = report(&self.scene, None, start.elapsed().as_secs_f64());
+        let packed = self.record.packed.len();
+        let finished_at = (packed == self.record.kinds.len())
+            .then(|| self.record.packed.iter().map(|p| p.t).fold(0.0, f64::max));
+        Ok(EpisodeOutcome {
+            record: self.record,
+            report,
+            packed,
+            finished_at,
+        })
+    }
+}

@@ -1,0 +1,219 @@
+//! Embodied fitness: a score in [0, 1] from a set of closed-loop episodes, built from the
+//! oracle's judgement of every robot response, the frames packed, safety around the hand and
+//! the time to finish, each reported on its own.
+
+use controller::{ArchitectureSpec, DnfSettings};
+use rayon::prelude::*;
+use scenarios::oracle::{judge, Judgement, OracleSettings};
+use scenarios::{LayoutRules, Scenario};
+use serde::{Deserialize, Serialize};
+
+use crate::closed_loop::{Episode, EpisodeOutcome, LoopSettings};
+use crate::error::SceneError;
+use crate::settings::SceneSettings;
+
+/// How the components weigh in the total, and what counts as safe.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FitnessWeights {
+    /// Weight of the fraction of correct responses.
+    pub correctness: f64,
+    /// Weight of the fraction of frames packed.
+    pub packed: f64,
+    /// Weight of safety (no contact, distance kept).
+    pub safety: f64,
+    /// Weight of finishing early.
+    pub time: f64,
+    /// Below this robot-hand distance safety falls linearly to 0 at contact, m.
+    pub safe_distance_m: f64,
+}
+
+impl Default for FitnessWeights {
+    fn default() -> Self {
+        Self {
+            correctness: 0.5,
+            packed: 0.3,
+            safety: 0.1,
+            time: 0.1,
+            safe_distance_m: 0.05,
+        }
+    }
+}
+
+/// The episodes an embodied fitness runs: built-in or file scenarios plus random ones.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EpisodeSet {
+    /// Scenario names or files (default: the eight Table 1 configurations).
+    pub scenarios: Vec<String>,
+    /// Random layouts with random human scripts.
+    pub random: usize,
+    /// Seed of the first random layout (the others follow).
+    pub random_seed: u64,
+}
+
+impl Default for EpisodeSet {
+    fn default() -> Self {
+        Self {
+            scenarios: scenarios::scenario::BUILTIN.iter().map(|s| s.to_string()).collect(),
+            random: 4,
+            random_seed: 1_000,
+        }
+    }
+}
+
+impl EpisodeSet {
+    /// The scenarios, built-in and random, in a fixed order.
+    pub fn resolve(&self, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
+        let mut all = Vec::new();
+        for name in &self.scenarios {
+            all.push(Scenario::resolve(name).map_err(|e| SceneError::Scenario(e.to_string()))?);
+        }
+        for i in 0..self.random as u64 {
+            let seed = self.random_seed + i;
+            all.push(
+                Scenario::random(seed, &LayoutRules::default(), &scene.hand)
+                    .map_err(|e| SceneError::Scenario(e.to_string()))?,
+            );
+        }
+        Ok(all)
+    }
+}
+
+/// Everything an embodied evaluation needs besides the architecture.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct EmbodiedSettings {
+    /// The episodes.
+    pub episodes: EpisodeSet,
+    /// The weights of the components.
+    pub weights: FitnessWeights,
+    /// The oracle's tolerances.
+    pub oracle: OracleSettings,
+    /// The closed loop.
+    pub control: LoopSettings,
+    /// The physics scene.
+    pub scene: SceneSettings,
+}
+
+/// The components of an embodied score, each in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct FitnessComponents {
+    /// The weighted total.
+    pub total: f64,
+    /// Correct responses over all responses (1 with none).
+    pub correctness: f64,
+    /// Frames packed over frames.
+    pub packed: f64,
+    /// 1 with no contact and the safe distance kept.
+    pub safety: f64,
+    /// 1 - the time to pack everything over the time limit (0 if not everything was packed).
+    pub time: f64,
+}
+
+/// The score of one episode.
+pub fn score_episode(
+    outcome: &EpisodeOutcome,
+    judgement: &Judgement,
+    weights: &FitnessWeights,
+    max_time_s: f64,
+) -> FitnessComponents {
+    let responses = judgement.responses.len();
+    let correctness = if responses == 0 {
+        1.0
+    } else {
+        (responses - judgement.wrong) as f64 / responses as f64
+    };
+    let frames = outcome.record.kinds.len().max(1);
+    let packed = outcome.packed as f64 / frames as f64;
+    let report = &outcome.report;
+    let distance = (report.min_robot_hand_distance_m / weights.safe_distance_m).clamp(0.0, 1.0);
+    let safety = if report.failure.is_some() {
+        0.0
+    } else {
+        distance / (1.0 + report.robot_hand_contacts as f64)
+    };
+    let time = outcome
+        .finished_at
+        .map_or(0.0, |t| (1.0 - t / max_time_s).clamp(0.0, 1.0));
+    let sum = weights.correctness + weights.packed + weights.safety + weights.time;
+    let total = if sum > 0.0 {
+        (weights.correctness * correctness + weights.packed * packed + weights.safety * safety + weights.time * time) / sum
+    } else {
+        0.0
+    };
+    FitnessComponents {
+        total,
+        correctness,
+        packed,
+        safety,
+        time,
+    }
+}
+
+/// One scenario's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenarioResult {
+    /// The scenario's name.
+    pub name: String,
+    /// The episode.
+    pub outcome: EpisodeOutcome,
+    /// The oracle's judgement.
+    pub judgement: Judgement,
+    /// Its score.
+    pub fitness: FitnessComponents,
+}
+
+/// Runs one scenario in closed loop and judges it.
+pub fn run_scenario(
+    spec: &ArchitectureSpec,
+    dnf: &DnfSettings,
+    scenario: &Scenario,
+    settings: &EmbodiedSettings,
+    seed: u64,
+) -> Result<ScenarioResult, SceneError> {
+    let episode = Episode::new(
+        spec,
+        dnf,
+        &scenario.layout,
+        scenario.script.clone(),
+        settings.scene.clone(),
+        settings.control.clone(),
+        seed,
+    )?;
+    let outcome = episode.run()?;
+    let judgement = judge(&outcome.record, &settings.oracle);
+    let fitness = score_episode(&outcome, &judgement, &settings.weights, settings.control.max_time_s);
+    Ok(ScenarioResult {
+        name: scenario.name.clone(),
+        outcome,
+        judgement,
+        fitness,
+    })
+}
+
+/// The embodied score of an architecture: the mean of its episodes' components, episodes run
+/// in parallel (each with its own seed, so the result does not depend on the threads).
+pub fn embodied_fitness(
+    spec: &ArchitectureSpec,
+    dnf: &DnfSettings,
+    scenarios: &[Scenario],
+    settings: &EmbodiedSettings,
+    seed: u64,
+) -> Result<(FitnessComponents, Vec<ScenarioResult>), SceneError> {
+    let results: Vec<ScenarioResult> = scenarios
+        .par_iter()
+        .enumerate()
+        .map(|(i, s)| run_scenario(spec, dnf, s, settings, seed.wrapping_add(i as u64)))
+        .collect::<Result<_, _>>()?;
+    let n = results.len().max(1) as f64;
+    let mut mean = FitnessComponents::default();
+    for r in &results {
+        mean.total += r.fitness.total / n;
+        mean.correctness += r.fitness.correctness / n;
+        mean.packed += r.fitness.packed / n;
+        mean.safety += r.fitness.safety / n;
+        mean.time += r.fitness.time / n;
+    }
+    Ok((mean, results))
+}

@@ -1,0 +1,149 @@
+//! `neatfield episode`: one closed-loop episode of a genome's controller in the physics scene,
+//! judged by the task-logic oracle.
+
+use anyhow::{bail, Context, Result};
+use scenarios::oracle::{Judgement, Response};
+use scenarios::{Layout, LayoutRules, Scenario};
+use serde_json::{json, Value};
+use sim::fitness::{run_scenario, EmbodiedSettings, ScenarioResult};
+
+use super::options::SimulationOptions;
+use super::scene::hand_script;
+use crate::genome_source::load_genome;
+
+/// Options of `neatfield episode`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Genome file in the neatfield format, or a built-in genome name (paper-fig5, minimal).
+    #[arg(long, value_name = "FILE|NAME")]
+    pub genome: String,
+    /// A scenario file or a built-in name (table1-s1l0 ... table1-s2l2).
+    #[arg(long, value_name = "FILE|NAME", conflicts_with_all = ["layout", "script"])]
+    pub scenario: Option<String>,
+    /// Frames on the table ("s:10,l:30,s:50" or "random"), with --script.
+    #[arg(long, value_name = "LAYOUT|random")]
+    pub layout: Option<String>,
+    /// The hand's script with --layout: a JSON or TOML file, "random" or "none".
+    #[arg(long, value_name = "FILE|random|none", default_value = "random")]
+    pub script: String,
+    /// Seed of the field noise and of random layouts and scripts.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON: {"responses", "counts", "fitness", "packed", "sim_time_s", "wall_time_s"}.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub simulation: SimulationOptions,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let genome = load_genome(&args.genome)?;
+    let dnf = args.simulation.settings()?;
+    let settings = EmbodiedSettings::default();
+    let scenario = match (&args.scenario, &args.layout) {
+        (Some(name), _) => Scenario::resolve(name)?,
+        (None, Some(layout)) => {
+            let rules = LayoutRules::default();
+            let layout = if layout == "random" {
+                Layout::random(args.seed, &rules)?
+            } else {
+                Layout::parse(layout, &rules).with_context(|| format!("--layout {layout}"))?
+            };
+            let script = hand_script(&args.script, args.seed, &layout, &settings.scene)?;
+            Scenario {
+                name: format!("{layout}"),
+                layout,
+                script,
+            }
+        }
+        (None, None) => bail!("give --scenario, or --layout with --script"),
+    };
+    let result = run_scenario(&genome.architecture(), &dnf, &scenario, &settings, args.seed)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&episode_json(&scenario, &result))?);
+    } else {
+        print_episode(&scenario, &result);
+    }
+    Ok(())
+}
+
+/// A position in cm of object `k`, or null.
+fn position(scenario: &Scenario, k: Option<usize>) -> Value {
+    k.and_then(|k| scenario.layout.objects.get(k)).map_or(Value::Null, |o| json!(o.p))
+}
+
+/// One response in the documented JSON shape (positions in cm, not indices).
+pub fn response_json(scenario: &Scenario, r: &Response) -> Value {
+    json!({
+        "t": r.t,
+        "human_target": position(scenario, r.human_target),
+        "expected": r.expected,
+        "robot": r.robot,
+        "object": position(scenario, r.object),
+        "correct": r.correct,
+        "reason": r.reason,
+    })
+}
+
+/// The documented JSON of an episode.
+pub fn episode_json(scenario: &Scenario, result: &ScenarioResult) -> Value {
+    let j: &Judgement = &result.judgement;
+    json!({
+        "scenario": scenario.name,
+        "layout": scenario.layout.to_string(),
+        "responses": j.responses.iter().map(|r| response_json(scenario, r)).collect::<Vec<_>>(),
+        "counts": j.counts,
+        "wrong": j.wrong,
+        "fitness": result.fitness,
+        "packed": result.outcome.packed,
+        "failure": result.outcome.report.failure,
+        "robot_hand_contacts": result.outcome.report.robot_hand_contacts,
+        "min_robot_hand_distance_m": result.outcome.report.min_robot_hand_distance_m,
+        "sim_time_s": result.outcome.report.sim_time_s,
+        "wall_time_s": result.outcome.report.wall_time_s,
+    })
+}
+
+fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
+    println!("scenario {}: layout {}", scenario.name, scenario.layout);
+    let p = |k: Option<usize>| match position(scenario, k) {
+        Value::Null => "-".to_string(),
+        v => format!("{v} cm"),
+    };
+    for r in &result.judgement.responses {
+        println!(
+            "{:>7.2} s  human {:<6} expected {:<13} robot {:<13} frame {:<6} {}{}",
+            r.t,
+            p(r.human_target),
+            format!("{:?}", r.expected).to_lowercase(),
+            format!("{:?}", r.robot).to_lowercase(),
+            p(r.object),
+            if r.correct { "ok" } else { "WRONG" },
+            r.reason.as_ref().map(|s| format!(": {s}")).unwrap_or_default()
+        );
+    }
+    let c = &result.judgement.counts;
+    println!(
+        "robot cooperative {}, robot complementary {}, human small {}, robot inhibitory {}; wrong {}",
+        c.robot_cooperative, c.robot_complementary, c.human_small, c.robot_inhibitory, result.judgement.wrong
+    );
+    let f = &result.fitness;
+    println!(
+        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}); {} of {} frames packed",
+        f.total,
+        f.correctness,
+        f.packed,
+        f.safety,
+        f.time,
+        result.outcome.packed,
+        scenario.layout.objects.len()
+    );
+    let report = &result.outcome.report;
+    println!(
+        "{:.2} s simulated in {:.3} s{}",
+        report.sim_time_s,
+        report.wall_time_s,
+        report.failure.as_ref().map(|f| format!("; FAILED: {f}")).unwrap_or_default()
+    );
+}
