@@ -157,6 +157,23 @@ impl Hand {
         self.events.push(HandEvent { t, kind });
     }
 
+    /// A reach from afar comes in from the human's side, over the object and down onto it, as a
+    /// person reaches across a table: a straight line from the container would cut through the
+    /// partner's workspace and sweep whatever the robot is carrying.
+    fn reach_path(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
+        let approach = Vector3::from(self.settings.reach_approach_m);
+        if approach.norm() == 0.0 || (self.position - to).norm() <= approach.norm() {
+            return self.path_to(t, to, duration);
+        }
+        Path::through(
+            t,
+            self.position,
+            &[to + approach, to],
+            duration,
+            self.settings.max_speed_m_s,
+        )
+    }
+
     fn path_to(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
         Path::through(
             t,

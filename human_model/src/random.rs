@@ -23,7 +23,9 @@ impl Script {
     /// each episode perhaps preceded by a hover over a random task position: a large frame is
     /// reached, grasped, carried and released (the robot co-carries); a small one is either
     /// packed the same way or only reached toward, followed by leaving or hovering elsewhere.
-    /// Episodes are separated by waits and the script ends by leaving.
+    /// Episodes are separated by waits. Then, unless `random_cleanup_wait_s` is 0, the human
+    /// steps back for that long and packs every frame still on the table. The script ends by
+    /// leaving.
     pub fn random(seed: u64, objects: &[ScriptObject], settings: &HandSettings) -> Script {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let (low, high) = objects
@@ -61,13 +63,30 @@ impl Script {
             }
             actions.push(draw.wait());
         }
-        actions.push(
-            Draw {
-                rng: &mut rng,
-                settings,
+        let mut draw = Draw {
+            rng: &mut rng,
+            settings,
+        };
+        if settings.random_cleanup_wait_s > 0.0 {
+            // The human steps back and gives the robot time; then packs whatever is still on
+            // the table (a reach for a frame already gone is skipped), as in the paper's trials,
+            // where every frame ended in the container.
+            actions.push(draw.leave());
+            actions.push(Action::Wait {
+                seconds: settings.random_cleanup_wait_s,
+            });
+            for object in 0..objects.len() {
+                actions.push(Action::Reach {
+                    object,
+                    duration_s: Some(draw.reach_duration()),
+                    offset_m: draw.offset(),
+                });
+                actions.push(Action::Grasp {});
+                actions.push(Action::CarryToContainer { duration_s: None });
+                actions.push(Action::Release {});
             }
-            .leave(),
-        );
+        }
+        actions.push(draw.leave());
         Script {
             actions,
             origin: format!("random script (seed {seed})"),

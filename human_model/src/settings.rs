@@ -43,6 +43,9 @@ pub struct HandSettings {
     /// Where a frame carried alone is drawn to after the lift, relative to the lift point, in
     /// metres, world frame (default 0.35 toward the human, +x): out of the partner's way.
     pub carry_retreat_m: [f64; 3],
+    /// Where a reach from afar passes before coming down onto its object, relative to the
+    /// object's grasp point, in metres, world frame (default 0.25 toward the human, 0.12 up).
+    pub reach_approach_m: [f64; 3],
     /// The sim attaches an object when the hand is this close to its grasp point, in metres (default 0.03).
     pub grasp_distance_m: f64,
     /// Pause after each reach, grasp and release, in seconds (default 0.3).
@@ -59,6 +62,9 @@ pub struct HandSettings {
     /// At most this many corrective segments per reach, so a target that keeps moving cannot
     /// hold the hand forever (default 3).
     pub max_corrections: usize,
+    /// Random scripts: after its episodes the human steps back this long, then packs every
+    /// frame still on the table, in seconds (default 6; 0 = no clean-up).
+    pub random_cleanup_wait_s: f64,
     /// Random scripts: range of reach, hover and leave durations, in seconds (default 0.5 to 1.2).
     pub random_reach_duration_s: Interval,
     /// Random scripts: range of the waits between episodes, in seconds (default 0.2 to 0.6).
@@ -84,6 +90,8 @@ impl Default for HandSettings {
             carry_duration_s: 1.5,
             lift_height_m: 0.15,
             carry_retreat_m: [0.35, 0.0, 0.0],
+            reach_approach_m: [0.25, 0.0, 0.12],
+            random_cleanup_wait_s: 6.0,
             grasp_distance_m: 0.03,
             dwell_s: 0.3,
             partner_timeout_s: 8.0,
@@ -135,6 +143,7 @@ impl HandSettings {
         let not_negative = [
             ("lift_height_m", self.lift_height_m),
             ("dwell_s", self.dwell_s),
+            ("random_cleanup_wait_s", self.random_cleanup_wait_s),
             ("jitter_m", self.jitter_m),
         ];
         for (field, value) in not_negative {
@@ -142,8 +151,10 @@ impl HandSettings {
                 return bad(field, value, "must be finite and not negative");
             }
         }
-        if let Some(v) = self.carry_retreat_m.iter().find(|v| !v.is_finite()) {
-            return bad("carry_retreat_m", *v, "must be three finite numbers");
+        for (field, vector) in [("carry_retreat_m", self.carry_retreat_m), ("reach_approach_m", self.reach_approach_m)] {
+            if let Some(v) = vector.iter().find(|v| !v.is_finite()) {
+                return bad(field, *v, "must be three finite numbers");
+            }
         }
         if !(self.length_m.is_finite() && self.length_m >= 2.0 * self.radius_m) {
             return bad(

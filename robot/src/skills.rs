@@ -98,7 +98,8 @@ pub struct SkillSettings {
     pub home: [f64; 7],
     /// Height of the pre-grasp pose above the grasp pose, m.
     pub approach_height_m: f64,
-    /// Height a small frame is lifted after the grasp, m.
+    /// Height a small frame is lifted after the grasp, m (high enough to carry it over a hand
+    /// hovering above the table).
     pub lift_height_m: f64,
     /// Height the tool backs off after letting go or withdrawing, m.
     pub retreat_height_m: f64,
@@ -133,7 +134,7 @@ impl Default for SkillSettings {
             follow_speed: 0.9,
             home: [0.0, 0.2, 0.0, -1.6, 0.0, 1.3416, 0.0],
             approach_height_m: 0.10,
-            lift_height_m: 0.15,
+            lift_height_m: 0.25,
             retreat_height_m: 0.10,
             open_width_m: 0.08,
             grip_force_n: 40.0,

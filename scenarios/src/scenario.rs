@@ -136,11 +136,20 @@ impl Scenario {
         if let Some(s) = Self::builtin(name_or_path) {
             return Ok(s);
         }
+        // `random-N`: the regression layout N (the names `neatfield regress` prints).
+        if let Some(seed) = name_or_path.strip_prefix("random-").and_then(|n| n.parse::<u64>().ok()) {
+            return Self::random(seed, &LayoutRules::default(), &human_model::HandSettings::default()).map_err(|e| {
+                ScenarioFileError::Invalid {
+                    origin: name_or_path.to_string(),
+                    message: e.to_string(),
+                }
+            });
+        }
         let path = Path::new(name_or_path);
         if !path.exists() {
             return Err(ScenarioFileError::Unknown {
                 name: name_or_path.to_string(),
-                known: BUILTIN.join(", "),
+                known: format!("{}, random-N", BUILTIN.join(", ")),
             });
         }
         Self::load(path)

@@ -55,6 +55,12 @@ pub struct LoopSettings {
     pub target_tolerance_cm: f64,
     /// A target that moves less than this is the same target, cm (the robot's 1 cm).
     pub min_target_change_cm: f64,
+    /// How long a new read-out (a target, another target, or none) must hold before the robot
+    /// acts on it, s: a bump that flickers for a cycle or two is not a change of mind.
+    pub target_hold_s: f64,
+    /// How long a frame the robot failed to pick (unreachable where it now lies, say) is left
+    /// alone, s: retrying at every cycle would only repeat the failure.
+    pub failed_pick_cooldown_s: f64,
     /// Longest simulated episode, s.
     pub max_time_s: f64,
     /// Simulated time after everything has come to an end, s.
@@ -71,6 +77,8 @@ impl Default for LoopSettings {
             control_hz: 120.0,
             target_tolerance_cm: 3.0,
             min_target_change_cm: 1.0,
+            target_hold_s: 0.1,
+            failed_pick_cooldown_s: 3.0,
             max_time_s: 60.0,
             settle_s: 1.0,
             fields: FieldRoles::default(),
@@ -101,6 +109,13 @@ pub struct Episode {
     fields: [usize; 4],
     intent: Intent,
     target_p: Option<f64>,
+    /// The frame the read-out has pointed at since `since` (not yet acted on if recent).
+    candidate: Option<usize>,
+    since: f64,
+    /// The read-out the robot acts on: `candidate` once it has held long enough.
+    settled: Option<usize>,
+    /// When each frame's last failed pick happened, s.
+    failed_at: Vec<f64>,
     record: EpisodeRecord,
     carriers: Vec<Option<Packer>>,
     physics_per_cycle: usize,
@@ -172,6 +187,10 @@ impl Episode {
             fields,
             intent: Intent::Idle,
             target_p: None,
+            candidate: None,
+            since: 0.0,
+            settled: None,
+            failed_at: vec![f64::NEG_INFINITY; layout.objects.len()],
             record,
             physics_per_cycle,
         })
@@ -230,8 +249,10 @@ impl Episode {
         let p = self.target_p?;
         let lifted = self.perception.settings().lifted_m;
         let s = self.scene.settings();
+        let now = self.scene.time();
         (0..self.scene.frames().len())
             .filter(|&k| Perception::on_table(&self.scene, k, lifted))
+            .filter(|&k| now - self.failed_at[k] >= self.settings.failed_pick_cooldown_s)
             .map(|k| {
                 let at = s.section.p_cm(self.scene.frames()[k].centre(self.scene.world()).y);
                 (k, (at - p).abs())
@@ -254,9 +275,23 @@ impl Episode {
         self.intent = Intent::Approaching(k);
     }
 
+    /// The read-out frame, once it has held for the hold time.
+    fn settled_target(&mut self) -> Option<usize> {
+        let now = self.scene.time();
+        let raw = self.target_frame();
+        if raw != self.candidate {
+            self.candidate = raw;
+            self.since = now;
+        }
+        if now - self.since >= self.settings.target_hold_s - 1e-9 {
+            self.settled = self.candidate;
+        }
+        self.settled
+    }
+
     /// The robot's side of the read-out, as on the real robot.
     fn act(&mut self) {
-        let target = self.target_frame();
+        let target = self.settled_target();
         let status = self.scene.robot().status().clone();
         let held = self.scene.robot().held();
         match self.intent {
@@ -276,6 +311,7 @@ impl Episode {
                 }
                 match (target, &status) {
                     (_, SkillStatus::Failed(_)) => {
+                        self.failed_at[k] = self.scene.time();
                         self.scene.command(Skill::Withdraw);
                         self.event(RobotEventKind::Withdraw { object: k });
                         self.intent = Intent::Withdrawing;

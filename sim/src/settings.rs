@@ -223,7 +223,7 @@ pub struct ContainerSettings {
 impl Default for ContainerSettings {
     fn default() -> Self {
         Self {
-            centre_xy: [0.80, 0.46],
+            centre_xy: [0.80, 0.50],
             inner: [0.68, 0.20],
             wall_height: 0.15,
             wall: 0.01,
@@ -272,7 +272,7 @@ impl Default for HumanPlacement {
         Self {
             rest: [1.45, 0.0, 1.0],
             hover_height: 0.12,
-            hover_x: 0.85,
+            hover_x: 0.95,
             grip_gap: 0.002,
             drop_x: 1.02,
         }

@@ -42,7 +42,7 @@ impl Hand {
                 self.record(t, HandEventKind::ReachStarted { object });
                 let offset = Vector3::from(offset_m);
                 let path =
-                    self.path_to(t, target + offset, duration_s.unwrap_or(s.reach_duration_s));
+                    self.reach_path(t, target + offset, duration_s.unwrap_or(s.reach_duration_s));
                 self.activity = Activity::Reach {
                     object,
                     path,
