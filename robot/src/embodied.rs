@@ -401,6 +401,7 @@ impl Robot {
                 if object.partner_holds {
                     self.opening = 0.0;
                     next(active, Phase::Follow);
+                    active.aim = None;
                 } else {
                     // Squeezing a frame that lies on the table for long lets the contact
                     // correction work its bar up between the pads: hold the pads where they
@@ -426,7 +427,11 @@ impl Robot {
                 // hand's pose plus a fixed offset would ignore the frame turning in the grip,
                 // and the disagreement would be fought out through the pads).
                 if let Some(object) = object {
-                    self.goal = self.solve_near(&object.grasp, 30);
+                    // Keep the heading the carry started with: the partner does not turn the
+                    // frame, and following a turn the arm itself caused would only feed it.
+                    let heading = active.aim.get_or_insert(object.grasp).rotation;
+                    let target = Pose::from_parts(object.grasp.translation, heading);
+                    self.goal = self.solve_near(&target, 30);
                 }
                 // Following lasts as long as the partner carries: no phase timeout.
                 active.phase_time = 0.0;

@@ -237,8 +237,8 @@ impl Scene {
         let s = &self.settings;
         let drop = robot::Pose::from_parts(
             Translation3::new(
-                s.section.near_edge_x + 0.5 * s.small_frame.bar,
-                s.container.centre_xy[1],
+                s.container.centre_xy[0] + s.container.robot_drop_offset[0],
+                s.container.centre_xy[1] + s.container.robot_drop_offset[1],
                 s.table.top_z + s.container.drop_height,
             ),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
@@ -620,8 +620,8 @@ impl HandView for View<'_> {
     fn container_drop_point(&self) -> Point3<f64> {
         let s = self.settings;
         Point3::new(
-            s.human.drop_x,
-            s.container.centre_xy[1],
+            s.container.centre_xy[0] + s.container.human_drop_offset[0],
+            s.container.centre_xy[1] + s.container.human_drop_offset[1],
             s.table.top_z + s.container.drop_height + s.large_frame.height + s.hand.radius_m,
         )
     }

@@ -218,16 +218,24 @@ pub struct ContainerSettings {
     pub wall: f64,
     /// Height above the table top at which frames are let go, m.
     pub drop_height: f64,
+    /// Where the robot lets frames go, relative to the container's centre (x, y), m: toward
+    /// the robot and to the near side, within its reach.
+    pub robot_drop_offset: [f64; 2],
+    /// Where the human lets frames go, relative to the container's centre (x, y), m (on the
+    /// near side too: carrying a large frame, the robot holds its other end).
+    pub human_drop_offset: [f64; 2],
 }
 
 impl Default for ContainerSettings {
     fn default() -> Self {
         Self {
-            centre_xy: [0.80, 0.50],
-            inner: [0.68, 0.20],
+            centre_xy: [0.80, 0.55],
+            inner: [0.68, 0.28],
             wall_height: 0.15,
             wall: 0.01,
-            drop_height: 0.22,
+            drop_height: 0.20,
+            robot_drop_offset: [-0.28, -0.05],
+            human_drop_offset: [0.22, -0.05],
         }
     }
 }
@@ -263,9 +271,8 @@ pub struct HumanPlacement {
     pub hover_x: f64,
     /// Gap between a frame's top and the hand capsule when holding it, m.
     pub grip_gap: f64,
-    /// World x of the hand when it lets a frame go over the container, m.
-    pub drop_x: f64,
 }
+
 
 impl Default for HumanPlacement {
     fn default() -> Self {
@@ -274,7 +281,6 @@ impl Default for HumanPlacement {
             hover_height: 0.12,
             hover_x: 0.95,
             grip_gap: 0.002,
-            drop_x: 1.02,
         }
     }
 }
