@@ -51,6 +51,14 @@ impl Script {
                 duration_s: Some(draw.reach_duration()),
                 offset_m: draw.offset(),
             });
+            if !objects[object].large && settings.random_linger_s.max > 0.0 {
+                // People hesitate over a small frame before taking it (or not): the partner
+                // must hold back the whole time.
+                let seconds = draw.linger();
+                if seconds > 0.0 {
+                    actions.push(Action::Wait { seconds });
+                }
+            }
             if objects[object].large || draw.chance(settings.random_take_small_probability) {
                 actions.push(Action::Grasp {});
                 actions.push(Action::CarryToContainer { duration_s: None });
@@ -111,6 +119,11 @@ impl Draw<'_> {
 
     fn between(&mut self, low: f64, high: f64) -> f64 {
         low + (high - low) * self.unit()
+    }
+
+    fn linger(&mut self) -> f64 {
+        let u = self.unit();
+        self.settings.random_linger_s.lerp(u)
     }
 
     fn reach_duration(&mut self) -> f64 {

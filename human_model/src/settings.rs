@@ -67,6 +67,9 @@ pub struct HandSettings {
     pub random_cleanup_wait_s: f64,
     /// Random scripts: range of reach, hover and leave durations, in seconds (default 0.5 to 1.2).
     pub random_reach_duration_s: Interval,
+    /// Random scripts: range of the time the hand lingers at a small frame it has reached,
+    /// before taking it or moving on, in seconds (default 0 to 2).
+    pub random_linger_s: Interval,
     /// Random scripts: range of the waits between episodes, in seconds (default 0.2 to 0.6).
     pub random_dwell_s: Interval,
     /// Random scripts: largest endpoint offset of reaches, hovers and leaves, in metres (default 0.01).
@@ -100,6 +103,7 @@ impl Default for HandSettings {
             correction_duration_s: 0.25,
             max_corrections: 3,
             random_reach_duration_s: Interval::new(0.5, 1.2),
+            random_linger_s: Interval::new(0.0, 2.0),
             random_dwell_s: Interval::new(0.2, 0.6),
             jitter_m: 0.01,
             random_hover_probability: 0.3,
@@ -178,6 +182,14 @@ impl HandSettings {
             ("random_reach_duration_s", self.random_reach_duration_s),
             ("random_dwell_s", self.random_dwell_s),
         ];
+        let linger = self.random_linger_s;
+        if !(linger.min.is_finite() && linger.min >= 0.0 && linger.max.is_finite() && linger.max >= linger.min) {
+            return bad(
+                "random_linger_s",
+                linger.max,
+                "must be finite, not negative, with max at least min",
+            );
+        }
         for (field, range) in ranges {
             if !(range.min.is_finite() && range.min > 0.0) {
                 return bad(field, range.min, "(min) must be a positive finite number");

@@ -45,7 +45,11 @@ fn random_scripts_differ_across_seeds() {
 
 #[test]
 fn every_object_is_reached_once_and_large_frames_are_packed() {
-    let settings = HandSettings::default();
+    // The episodes alone (the clean-up pass is tested below).
+    let settings = HandSettings {
+        random_cleanup_wait_s: 0.0,
+        ..HandSettings::default()
+    };
     let (mut hovers, mut abandoned, mut orders) = (0, 0, std::collections::BTreeSet::new());
     for seed in 0..200 {
         let actions = Script::random(seed, &layout(), &settings).actions;
@@ -90,10 +94,11 @@ fn every_object_is_reached_once_and_large_frames_are_packed() {
                     assert!((10.0..=50.0).contains(p_cm));
                 }
                 Action::Wait { seconds } => {
-                    assert!(
-                        settings.random_dwell_s.min <= *seconds
-                            && *seconds <= settings.random_dwell_s.max
-                    );
+                    let dwell = settings.random_dwell_s.min <= *seconds
+                        && *seconds <= settings.random_dwell_s.max;
+                    let linger = settings.random_linger_s.min <= *seconds
+                        && *seconds <= settings.random_linger_s.max;
+                    assert!(dwell || linger, "wait of {seconds} s");
                 }
                 _ => {}
             }
@@ -109,7 +114,37 @@ fn every_object_is_reached_once_and_large_frames_are_packed() {
 
 #[test]
 fn no_objects_just_leaves() {
-    let script = Script::random(7, &[], &HandSettings::default());
+    let settings = HandSettings {
+        random_cleanup_wait_s: 0.0,
+        ..HandSettings::default()
+    };
+    let script = Script::random(7, &[], &settings);
     assert_eq!(script.actions.len(), 1);
     script.validate(0).unwrap();
+}
+
+#[test]
+fn a_random_script_ends_by_packing_whatever_is_left() {
+    let settings = HandSettings::default();
+    let n = layout().len();
+    for seed in 0..20 {
+        let actions = Script::random(seed, &layout(), &settings).actions;
+        // leave, wait, then reach-grasp-carry-release for every frame in order, then leave.
+        let tail = &actions[actions.len() - (3 + 4 * n)..];
+        assert!(matches!(tail[0], Action::Leave { .. }), "seed {seed}: {tail:?}");
+        assert_eq!(
+            tail[1],
+            Action::Wait {
+                seconds: settings.random_cleanup_wait_s
+            }
+        );
+        for k in 0..n {
+            let step = &tail[2 + 4 * k..2 + 4 * (k + 1)];
+            assert!(matches!(step[0], Action::Reach { object, .. } if object == k));
+            assert_eq!(step[1], Action::Grasp {});
+            assert!(matches!(step[2], Action::CarryToContainer { .. }));
+            assert_eq!(step[3], Action::Release {});
+        }
+        assert!(matches!(tail.last(), Some(Action::Leave { .. })));
+    }
 }

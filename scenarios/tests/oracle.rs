@@ -282,10 +282,11 @@ fn a_missing_complementary_response_needs_an_idle_robot() {
         run("s:10,s:50", (0.0, 0.0), &[(4.0, Approach { object: 1 })]).wrong,
         0
     );
-    // Approaching the human's own frame is not the complementary action.
+    // Approaching the human's own frame is not the complementary action (and, kept up for
+    // over the reaction time, is itself wrong).
     assert_eq!(
         run("s:10,s:50", (0.0, 0.0), &[(4.0, Approach { object: 0 })]).wrong,
-        1
+        2
     );
     assert_eq!(
         run("s:10", (0.0, 0.0), &[]).wrong,

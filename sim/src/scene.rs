@@ -313,6 +313,16 @@ impl Scene {
             }
             self.robot_held = held;
         }
+        // A person whose small frame the robot grabs lets go rather than wrestle a robot (the
+        // kinematic hand would otherwise win any tug of war and shake the gripper apart); the
+        // oracle still judges the grab.
+        if let (Some(k), Some((h, joint))) = (held, self.hand.attached) {
+            if k == h && self.frames[k].kind == FrameKind::Small {
+                self.world.remove_impulse_joint(joint);
+                self.hand.attached = None;
+                self.push(SceneEventKind::HandReleased { object: k });
+            }
+        }
         let hand_holds = self.hand.attached.map(|(k, _)| k);
         for k in 0..self.frames.len() {
             let state = self.frame_state(k, held, hand_holds);

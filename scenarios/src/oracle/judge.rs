@@ -161,6 +161,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         });
     }
     responses.extend(missing::responses(record, &timeline, settings));
+    responses.extend(missing::persistent_approaches(record, &timeline, settings));
     responses.sort_by(|a, b| a.t.total_cmp(&b.t));
     add_packings(record, &mut counts);
     let wrong = responses.iter().filter(|r| !r.correct).count();

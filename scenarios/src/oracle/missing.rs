@@ -5,7 +5,7 @@ use crate::layout::FrameKind;
 
 use super::expectation::Expected;
 use super::judge::{Response, RobotResponse};
-use super::record::{EpisodeRecord, Sample};
+use super::record::{EpisodeRecord, RobotEventKind, Sample};
 use super::settings::OracleSettings;
 use super::timeline::Timeline;
 
@@ -137,4 +137,59 @@ fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64)
         });
     }
     out
+}
+
+/// Approaches that went on too long toward the small frame the human is taking: the robot kept
+/// heading for frame k while the human had been reaching for k (visibly) for longer than the
+/// reaction time. One response per such approach, stamped when the reaction time ran out; an
+/// approach that ended in a grasp is left to the grasp's own judgement.
+pub(super) fn persistent_approaches(
+    record: &EpisodeRecord,
+    timeline: &Timeline,
+    settings: &OracleSettings,
+) -> Vec<Response> {
+    let reaction = settings.reaction_time();
+    let mut responses = Vec::new();
+    for (i, event) in timeline.events.iter().enumerate() {
+        let RobotEventKind::Approach { object } = event.kind else {
+            continue;
+        };
+        if timeline.kinds[object] != FrameKind::Small {
+            continue;
+        }
+        let next = timeline.events.get(i + 1);
+        if next.is_some_and(|e| e.kind == RobotEventKind::Grasp { object }) {
+            continue;
+        }
+        let end = next.map_or(f64::INFINITY, |e| e.t);
+        // The first moment in the approach at which the human has targeted the frame for the
+        // whole reaction time.
+        let mut claimed_since: Option<f64> = None;
+        for s in timeline.during(event.t, end) {
+            if s.t > end {
+                break;
+            }
+            if timeline.target(s) == Some(object) {
+                let since = *claimed_since.get_or_insert(s.t.max(event.t));
+                if s.t - since > reaction {
+                    responses.push(Response {
+                        t: s.t,
+                        human_target: Some(object),
+                        expected: timeline.expectation(s).expected,
+                        robot: RobotResponse::Complementary,
+                        object: Some(object),
+                        correct: false,
+                        reason: Some(format!(
+                            "kept going for the small frame {} that the human is taking",
+                            record.place(object)
+                        )),
+                    });
+                    break;
+                }
+            } else {
+                claimed_since = None;
+            }
+        }
+    }
+    responses
 }
