@@ -25,6 +25,8 @@ pub const SPECIES_FILE: &str = "species.jsonl";
 pub const CHAMPION_FILE: &str = "champion.json";
 /// The state after the last completed generation.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
+/// Per-generation counts of an embodied run: genomes, those that ran episodes, episodes.
+pub const EMBODIED_FILE: &str = "embodied.jsonl";
 
 /// What went wrong with a run folder.
 #[derive(Debug, Error)]
@@ -57,7 +59,8 @@ pub enum RunError {
 pub struct RunInfo {
     /// Seed of the run.
     pub seed: u64,
-    /// How genomes are scored ("abstract": the seven-objective protocol).
+    /// How genomes are scored ("abstract": the seven-objective protocol; "embodied": episodes
+    /// behind an abstract pre-filter).
     pub fitness: String,
     /// Protocol name or file.
     pub protocol: String,
@@ -69,6 +72,10 @@ pub struct RunInfo {
     pub settings: controller::DnfSettings,
     /// neatfield version that started the run.
     pub version: String,
+    /// Embodied runs: the abstract score every objective must reach before a genome runs
+    /// episodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prefilter: Option<f64>,
 }
 
 /// A run folder on disk.
@@ -105,7 +112,7 @@ impl RunFolder {
         write_atomic(&folder.path(CONFIG_FILE), config.to_toml().as_bytes())?;
         let run = serde_json::to_string_pretty(info).unwrap_or_default();
         write_atomic(&folder.path(RUN_FILE), run.as_bytes())?;
-        for file in [GENERATIONS_FILE, SPECIES_FILE] {
+        for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE] {
             write_atomic(&folder.path(file), b"")?;
         }
         Ok(folder)
@@ -128,7 +135,7 @@ impl RunFolder {
             })?;
         let info: RunInfo = folder.read_json(RUN_FILE, "run description")?;
         let population: Population = folder.read_json(CHECKPOINT_FILE, "checkpoint")?;
-        for file in [GENERATIONS_FILE, SPECIES_FILE] {
+        for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE] {
             folder.truncate_after(file, population.generation)?;
         }
         Ok((folder, config, info, population))
@@ -185,6 +192,11 @@ impl RunFolder {
     ) -> Result<(), RunError> {
         self.append(GENERATIONS_FILE, std::slice::from_ref(generation))?;
         self.append(SPECIES_FILE, species)
+    }
+
+    /// Appends one line (with a "generation" key, so a resume can cut it back) to `file`.
+    pub fn append_line<T: Serialize>(&self, file: &str, record: &T) -> Result<(), RunError> {
+        self.append(file, std::slice::from_ref(record))
     }
 
     fn append<T: Serialize>(&self, file: &str, records: &[T]) -> Result<(), RunError> {

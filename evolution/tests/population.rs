@@ -108,6 +108,7 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
         settle_early: false,
         settings: Default::default(),
         version: "test".into(),
+        prefilter: None,
     };
     // Uninterrupted.
     let whole = base.join("whole");

@@ -7,7 +7,8 @@
 //! - [`robot_script`], [`scripted`]: controller-less episodes and their reports;
 //! - [`events`]: what happened, when;
 //! - [`perception`], [`closed_loop`]: the camera and the DNF-driven episodes;
-//! - [`fitness`]: embodied fitness from a set of judged episodes;
+//! - [`fitness`], [`evolution_fitness`]: embodied fitness from a set of judged episodes, and
+//!   the evaluator that evolves against it behind the abstract pre-filter;
 //! - [`benchmark`]: the reference episode the speed figures are measured on.
 
 #![warn(missing_docs)]
@@ -16,6 +17,7 @@ pub mod benchmark;
 pub mod closed_loop;
 pub mod error;
 pub mod events;
+pub mod evolution_fitness;
 pub mod fitness;
 pub mod frames;
 pub mod furniture;

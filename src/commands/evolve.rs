@@ -7,8 +7,10 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use evolution::config::EvolutionConfig;
 use evolution::evolve::evolve;
-use evolution::population::{Fitness, Population};
-use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE};
+use evolution::population::{Evaluator, Fitness, Population};
+use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE, EMBODIED_FILE};
+use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
+use sim::fitness::EmbodiedSettings;
 use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
@@ -44,6 +46,14 @@ pub struct Args {
     /// Let the protocol's settles stop early (its named faster variant; changes scores slightly).
     #[arg(long)]
     pub settle_early: bool,
+    /// What a genome is scored by: the abstract seven-objective evaluation, or closed-loop
+    /// episodes (the eight Table 1 scenarios and four random layouts) behind it as a pre-filter.
+    #[arg(long, value_enum, default_value = "abstract")]
+    pub fitness: FitnessKind,
+    /// Embodied fitness: the abstract score every objective must reach before a genome runs
+    /// episodes.
+    #[arg(long, default_value_t = 0.75)]
+    pub prefilter: f64,
     /// Worker threads for evaluations (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -52,13 +62,22 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter"])]
     pub resume: Option<PathBuf>,
     /// Print only the final summary.
     #[arg(long)]
     pub quiet: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+}
+
+/// What genomes are scored by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FitnessKind {
+    /// The seven-objective evaluation.
+    Abstract,
+    /// Closed-loop episodes, behind the abstract evaluation as a pre-filter.
+    Embodied,
 }
 
 /// UTC date and time as YYYYmmdd-HHMMSS, for default run folder names.
@@ -108,9 +127,14 @@ pub fn run(args: Args) -> Result<()> {
             if let Err(problems) = config.validate() {
                 bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
             }
+            let embodied = args.fitness == FitnessKind::Embodied;
+            if embodied && !(0.0..=1.0).contains(&args.prefilter) {
+                bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
+            }
             let info = RunInfo {
                 seed: args.seed,
-                fitness: "abstract".to_string(),
+                fitness: if embodied { "embodied" } else { "abstract" }.to_string(),
+                prefilter: embodied.then_some(args.prefilter),
                 protocol: args.protocol.clone(),
                 settle_early: args.settle_early,
                 settings: args.simulation.settings()?,
@@ -137,8 +161,18 @@ pub fn run(args: Args) -> Result<()> {
         std::fs::write(&kept, text).with_context(|| format!("cannot write {}", kept.display()))?;
     }
     protocol.settle_early.enabled |= info.settle_early;
-    let settings = info.settings;
-    let evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
+    let settings = info.settings.clone();
+    let embodied = match info.fitness.as_str() {
+        "abstract" => None,
+        "embodied" => Some(EmbodiedEvaluator::new(
+            protocol.clone(),
+            settings.clone(),
+            EmbodiedSettings::default(),
+            info.prefilter.unwrap_or(0.75),
+        )?),
+        other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
+    };
+    let abstract_evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
         &genome.architecture(),
         &protocol,
         &settings,
@@ -153,6 +187,10 @@ pub fn run(args: Args) -> Result<()> {
             objectives: vec![0.0; protocol.objective_names().len()],
             total: 0.0,
         },
+    };
+    let evaluator: &dyn Evaluator = match &embodied {
+        Some(e) => e,
+        None => &abstract_evaluator,
     };
     let threads = args.threads.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -186,11 +224,11 @@ pub fn run(args: Args) -> Result<()> {
         evolve(
             &mut population,
             &config,
-            &evaluator,
+            evaluator,
             Some(&folder),
             |record, _| {
                 let rate = config.population.size as f64 / record.wall_time_s.max(1e-9);
-                let line = format!(
+                let mut line = format!(
                     "best {:.4} mean {:.4} species {:>3} hidden {} couplings {:>2} {:.0} eval/s",
                     record.best_fitness,
                     record.mean_fitness,
@@ -199,6 +237,20 @@ pub fn run(args: Args) -> Result<()> {
                     record.champion_enabled_couplings,
                     rate
                 );
+                if let Some(e) = &embodied {
+                    let counts = e.take_counts();
+                    let entry = serde_json::json!({
+                        "generation": record.generation,
+                        "genomes": counts.genomes,
+                        "embodied": counts.embodied,
+                        "saved": counts.saved,
+                        "episodes": counts.episodes,
+                    });
+                    if let Err(error) = folder.append_line(EMBODIED_FILE, &entry) {
+                        eprintln!("warning: {error}");
+                    }
+                    line.push_str(&format!(", {} genomes ran {} episodes", counts.embodied, counts.episodes));
+                }
                 match &bar {
                     Some(bar) => {
                         bar.set_position(record.generation as u64 + 1);
@@ -230,6 +282,31 @@ pub fn run(args: Args) -> Result<()> {
         champion.fitness.total,
         champion.fitness.objectives.iter().map(|o| format!("{o:.3}")).collect::<Vec<_>>().join(", ")
     );
+    if embodied.is_some() {
+        let totals = embodied_totals(&folder.path(EMBODIED_FILE));
+        println!(
+            "episodes: {} run for {} genomes; the pre-filter spared {} of {} genomes ({:.1}%)",
+            totals.episodes,
+            totals.embodied,
+            totals.saved,
+            totals.genomes,
+            100.0 * totals.saved as f64 / totals.genomes.max(1) as f64
+        );
+    }
     println!("champion: {}", folder.path(CHAMPION_FILE).display());
     Ok(())
+}
+
+/// The counts of every generation in an embodied run's `embodied.jsonl`, summed.
+fn embodied_totals(path: &std::path::Path) -> EmbodiedCounts {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut totals = EmbodiedCounts::default();
+    for value in text.lines().filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok()) {
+        let get = |k: &str| value.get(k).and_then(|v| v.as_u64()).unwrap_or(0) as usize;
+        totals.genomes += get("genomes");
+        totals.embodied += get("embodied");
+        totals.saved += get("saved");
+        totals.episodes += get("episodes");
+    }
+    totals
 }

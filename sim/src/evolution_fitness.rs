@@ -1,0 +1,133 @@
+//! Evolving against episodes: an evaluator for the NEAT engine that gives every genome the
+//! abstract seven-objective evaluation first and runs the embodied episodes only for genomes
+//! that pass a pre-filter; the others keep a fitness below any embodied one.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use controller::DnfSettings;
+use evolution::population::{Evaluator, Fitness};
+use evolution::Genome;
+use scenarios::{Protocol, Scenario};
+use serde::Serialize;
+
+use crate::fitness::{embodied_fitness, EmbodiedSettings};
+
+/// How many genomes a stretch of evolution scored, and how many needed episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+pub struct EmbodiedCounts {
+    /// Genomes evaluated.
+    pub genomes: usize,
+    /// Genomes that passed the pre-filter and ran episodes.
+    pub embodied: usize,
+    /// Genomes the pre-filter spared an episode.
+    pub saved: usize,
+    /// Episodes run.
+    pub episodes: usize,
+}
+
+/// The embodied evaluator: abstract pre-filter, then closed-loop episodes.
+pub struct EmbodiedEvaluator {
+    protocol: Protocol,
+    dnf: DnfSettings,
+    settings: EmbodiedSettings,
+    scenarios: Vec<Scenario>,
+    prefilter: f64,
+    genomes: AtomicUsize,
+    embodied: AtomicUsize,
+    episodes: AtomicUsize,
+}
+
+impl EmbodiedEvaluator {
+    /// An evaluator over the episodes of `settings`; a genome runs them only if every abstract
+    /// objective is at least `prefilter`.
+    pub fn new(
+        protocol: Protocol,
+        dnf: DnfSettings,
+        settings: EmbodiedSettings,
+        prefilter: f64,
+    ) -> Result<Self, crate::SceneError> {
+        if !(0.0..=1.0).contains(&prefilter) {
+            return Err(crate::SceneError::Settings {
+                origin: "embodied evaluation".to_string(),
+                message: format!("the pre-filter threshold must be in [0, 1], not {prefilter}"),
+            });
+        }
+        let scenarios = settings.episodes.resolve(&settings.scene)?;
+        Ok(Self {
+            protocol,
+            dnf,
+            settings,
+            scenarios,
+            prefilter,
+            genomes: AtomicUsize::new(0),
+            embodied: AtomicUsize::new(0),
+            episodes: AtomicUsize::new(0),
+        })
+    }
+
+    /// The counts since the last call (then starts counting afresh).
+    pub fn take_counts(&self) -> EmbodiedCounts {
+        let genomes = self.genomes.swap(0, Ordering::Relaxed);
+        let embodied = self.embodied.swap(0, Ordering::Relaxed);
+        EmbodiedCounts {
+            genomes,
+            embodied,
+            saved: genomes - embodied.min(genomes),
+            episodes: self.episodes.swap(0, Ordering::Relaxed),
+        }
+    }
+
+    /// Episodes per embodied genome.
+    pub fn episodes_per_genome(&self) -> usize {
+        self.scenarios.len()
+    }
+
+    /// The names of the fitness objectives: the protocol's, then the embodied score.
+    pub fn objective_names(&self) -> Vec<String> {
+        let mut names = self.protocol.objective_names();
+        names.push("embodied".to_string());
+        names
+    }
+}
+
+impl Evaluator for EmbodiedEvaluator {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        self.genomes.fetch_add(1, Ordering::Relaxed);
+        let spec = genome.architecture();
+        let zero = || Fitness {
+            objectives: vec![0.0; self.protocol.objective_names().len() + 1],
+            total: 0.0,
+        };
+        let Ok(evaluation) = scenarios::evaluate(&spec, &self.protocol, &self.dnf, seed) else {
+            return zero();
+        };
+        let mut objectives = evaluation.scores();
+        if objectives.iter().any(|&o| o < self.prefilter) {
+            // Below any embodied fitness (those are 1 + score): the abstract total is at most 1.
+            objectives.push(0.0);
+            return Fitness {
+                objectives,
+                total: evaluation.total,
+            };
+        }
+        self.embodied.fetch_add(1, Ordering::Relaxed);
+        self.episodes.fetch_add(self.scenarios.len(), Ordering::Relaxed);
+        match embodied_fitness(&spec, &self.dnf, &self.scenarios, &self.settings, seed) {
+            Ok((score, _)) => {
+                objectives.push(score.total);
+                Fitness {
+                    objectives,
+                    total: 1.0 + score.total,
+                }
+            }
+            // An episode that cannot even be set up scores as a pre-filter failure.
+            Err(_) => {
+                objectives.push(0.0);
+                Fitness {
+                    objectives,
+                    total: evaluation.total,
+                }
+            }
+        }
+    }
+}
