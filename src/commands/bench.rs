@@ -28,6 +28,10 @@ pub struct Args {
     /// Runs of the reference episode (the fastest is reported).
     #[arg(long, default_value_t = 5)]
     pub runs: usize,
+    /// Measure closed-loop episodes instead: the deployed genome on the embodied fitness's
+    /// episodes (eight Table 1 scenarios, four random layouts), one thread and all cores.
+    #[arg(long, conflicts_with = "scene")]
+    pub episodes: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
 }
@@ -36,6 +40,9 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     if args.scene {
         return scene(args.runs);
+    }
+    if args.episodes {
+        return episodes(&args.simulation);
     }
     let mut protocol = Protocol::resolve(&args.protocol)?;
     protocol.settle_early.enabled |= args.settle_early;
@@ -89,6 +96,46 @@ fn scene(runs: usize) -> Result<()> {
         speed.steps_per_second,
         1e6 * speed.seconds_per_step,
         speed.real_time_factor
+    );
+    Ok(())
+}
+
+/// Closed-loop episodes per second: the deployed genome on the embodied fitness's episodes.
+fn episodes(simulation: &SimulationOptions) -> Result<()> {
+    let spec = load_genome("paper-fig5")?.architecture();
+    let dnf = simulation.settings()?;
+    let settings = sim::fitness::EmbodiedSettings::default();
+    let scenarios = settings.episodes.resolve(&settings.scene)?;
+    let start = Instant::now();
+    let mut simulated = 0.0;
+    for (i, s) in scenarios.iter().enumerate() {
+        let r = sim::fitness::run_scenario(&spec, &dnf, s, &settings, i as u64)?;
+        simulated += r.outcome.report.sim_time_s;
+    }
+    let single = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let (_, results) = sim::fitness::embodied_fitness(&spec, &dnf, &scenarios, &settings, 0)?;
+    let parallel = start.elapsed().as_secs_f64();
+    let n = scenarios.len() as f64;
+    println!(
+        "{} episodes of the deployed genome ({:.1} simulated s on average):",
+        scenarios.len(),
+        simulated / n
+    );
+    println!(
+        "  1 thread {:.2} episodes/s ({:.3} s per episode, {:.0}x real time); {} threads {:.2} episodes/s",
+        n / single,
+        single / n,
+        simulated / single,
+        rayon::current_num_threads(),
+        results.len() as f64 / parallel
+    );
+    println!(
+        "  one embodied genome (all {} episodes): {:.2} s on 1 thread, {:.2} s on {} threads",
+        scenarios.len(),
+        single,
+        parallel,
+        rayon::current_num_threads()
     );
     Ok(())
 }
