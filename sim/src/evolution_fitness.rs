@@ -82,11 +82,51 @@ impl EmbodiedEvaluator {
         self.scenarios.len()
     }
 
-    /// The names of the fitness objectives: the protocol's, then the embodied score.
+    /// The names of the fitness objectives: the protocol's, the embodied score, and whether
+    /// every episode was right.
     pub fn objective_names(&self) -> Vec<String> {
         let mut names = self.protocol.objective_names();
         names.push("embodied".to_string());
+        names.push("episodes_right".to_string());
         names
+    }
+
+    /// Runs the episodes in two stages (the named scenarios, then the random layouts only if
+    /// every named one was right: a genome already wrong there needs no more evidence, and
+    /// the episodes not run score 0). Returns the embodied score and the "episodes right"
+    /// objective: 1 when every response of every episode was right, every frame handled and
+    /// nothing failed; otherwise 0.89 times the fraction of right episodes, so that the run's
+    /// stop rule (every objective >= 0.90) asks for all of them.
+    fn episodes(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Result<(f64, f64), crate::SceneError> {
+        let named = self.settings.episodes.scenarios.len().min(self.scenarios.len());
+        let (first, rest) = self.scenarios.split_at(named);
+        let all = self.scenarios.len().max(1) as f64;
+        let right = |r: &crate::fitness::ScenarioResult| {
+            r.judgement.wrong == 0
+                && r.outcome.report.failure.is_none()
+                && r.judgement.task_complete(&r.outcome.record.kinds)
+        };
+        let mut results = Vec::new();
+        for (offset, stage) in [(0, first), (named, rest)] {
+            if stage.is_empty() {
+                continue;
+            }
+            let (_, stage_results) = embodied_fitness(spec, &self.dnf, stage, &self.settings, seed.wrapping_add(offset as u64))?;
+            self.episodes.fetch_add(stage.len(), Ordering::Relaxed);
+            let stage_right = stage_results.iter().all(right);
+            results.extend(stage_results);
+            if !stage_right {
+                break;
+            }
+        }
+        let score = results.iter().map(|r| r.fitness.total).sum::<f64>() / all;
+        let right_count = results.iter().filter(|r| right(r)).count();
+        let right = if right_count == self.scenarios.len() {
+            1.0
+        } else {
+            0.89 * right_count as f64 / all
+        };
+        Ok((score, right))
     }
 }
 
@@ -95,7 +135,7 @@ impl Evaluator for EmbodiedEvaluator {
         self.genomes.fetch_add(1, Ordering::Relaxed);
         let spec = genome.architecture();
         let zero = || Fitness {
-            objectives: vec![0.0; self.protocol.objective_names().len() + 1],
+            objectives: vec![0.0; self.protocol.objective_names().len() + 2],
             total: 0.0,
         };
         let Ok(evaluation) = scenarios::evaluate(&spec, &self.protocol, &self.dnf, seed) else {
@@ -104,25 +144,24 @@ impl Evaluator for EmbodiedEvaluator {
         let mut objectives = evaluation.scores();
         if objectives.iter().any(|&o| o < self.prefilter) {
             // Below any embodied fitness (those are 1 + score): the abstract total is at most 1.
-            objectives.push(0.0);
+            objectives.extend([0.0, 0.0]);
             return Fitness {
                 objectives,
                 total: evaluation.total,
             };
         }
         self.embodied.fetch_add(1, Ordering::Relaxed);
-        self.episodes.fetch_add(self.scenarios.len(), Ordering::Relaxed);
-        match embodied_fitness(&spec, &self.dnf, &self.scenarios, &self.settings, seed) {
-            Ok((score, _)) => {
-                objectives.push(score.total);
+        match self.episodes(&spec, seed) {
+            Ok((score, right)) => {
+                objectives.extend([score, right]);
                 Fitness {
                     objectives,
-                    total: 1.0 + score.total,
+                    total: 1.0 + score,
                 }
             }
             // An episode that cannot even be set up scores as a pre-filter failure.
             Err(_) => {
-                objectives.push(0.0);
+                objectives.extend([0.0, 0.0]);
                 Fitness {
                     objectives,
                     total: evaluation.total,

@@ -56,7 +56,7 @@ impl Default for EpisodeSet {
     fn default() -> Self {
         Self {
             scenarios: scenarios::scenario::BUILTIN.iter().map(|s| s.to_string()).collect(),
-            random: 4,
+            random: 32,
             random_seed: 1_000,
         }
     }

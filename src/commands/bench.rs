@@ -29,7 +29,7 @@ pub struct Args {
     #[arg(long, default_value_t = 5)]
     pub runs: usize,
     /// Measure closed-loop episodes instead: the deployed genome on the embodied fitness's
-    /// episodes (eight Table 1 scenarios, four random layouts), one thread and all cores.
+    /// episodes (eight Table 1 scenarios, 32 random layouts), one thread and all cores.
     #[arg(long, conflicts_with = "scene")]
     pub episodes: bool,
     #[command(flatten)]

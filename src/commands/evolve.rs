@@ -47,7 +47,7 @@ pub struct Args {
     #[arg(long)]
     pub settle_early: bool,
     /// What a genome is scored by: the abstract seven-objective evaluation, or closed-loop
-    /// episodes (the eight Table 1 scenarios and four random layouts) behind it as a pre-filter.
+    /// episodes (the eight Table 1 scenarios and 32 random layouts) behind it as a pre-filter.
     #[arg(long, value_enum, default_value = "abstract")]
     pub fitness: FitnessKind,
     /// Embodied fitness: the abstract score every objective must reach before a genome runs
