@@ -93,11 +93,11 @@ impl EmbodiedEvaluator {
 
     /// Runs the episodes in two stages (the named scenarios, then the random layouts only if
     /// every named one was right: a genome already wrong there needs no more evidence, and
-    /// the episodes not run score 0). Returns the embodied score and the "episodes right"
-    /// objective: 1 when every response of every episode was right, every frame handled and
+    /// the episodes not run score 0). Returns the embodied score, the "episodes right"
+    /// objective and the fraction of right episodes. The objective is 1 when every response of every episode was right, every frame handled and
     /// nothing failed; otherwise 0.89 times the fraction of right episodes, so that the run's
     /// stop rule (every objective >= 0.90) asks for all of them.
-    fn episodes(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Result<(f64, f64), crate::SceneError> {
+    fn episodes(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Result<(f64, f64, f64), crate::SceneError> {
         let named = self.settings.episodes.scenarios.len().min(self.scenarios.len());
         let (first, rest) = self.scenarios.split_at(named);
         let all = self.scenarios.len().max(1) as f64;
@@ -121,12 +121,13 @@ impl EmbodiedEvaluator {
         }
         let score = results.iter().map(|r| r.fitness.total).sum::<f64>() / all;
         let right_count = results.iter().filter(|r| right(r)).count();
+        let fraction = right_count as f64 / all;
         let right = if right_count == self.scenarios.len() {
             1.0
         } else {
-            0.89 * right_count as f64 / all
+            0.89 * fraction
         };
-        Ok((score, right))
+        Ok((score, right, fraction))
     }
 }
 
@@ -152,11 +153,14 @@ impl Evaluator for EmbodiedEvaluator {
         }
         self.embodied.fetch_add(1, Ordering::Relaxed);
         match self.episodes(&spec, seed) {
-            Ok((score, right)) => {
+            Ok((score, right, fraction)) => {
                 objectives.extend([score, right]);
+                // Selection weighs whole episodes done right as much as the graded score: one
+                // wrong response among many episodes barely moves the mean of the graded
+                // components, and a genome wrong somewhere is not yet a controller.
                 Fitness {
                     objectives,
-                    total: 1.0 + score,
+                    total: 1.0 + 0.5 * (score + fraction),
                 }
             }
             // An episode that cannot even be set up scores as a pre-filter failure.
