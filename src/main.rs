@@ -17,6 +17,10 @@ struct Cli {
 enum Command {
     /// Evolve DNF architectures with NEAT (the paper's configuration by default).
     Evolve(commands::evolve::Args),
+    /// Many independent runs (resumable), then summary.json, summary.md and the figures.
+    Experiment(commands::experiment::Args),
+    /// Draw the figures of a run folder or an experiment folder again (PNG and SVG).
+    Plot(commands::plot::Args),
     /// Score a genome with the seven-objective evaluation (or another protocol).
     Evaluate(commands::evaluate::Args),
     /// Run a genome's architecture from rest under fixed stimuli and print every field.
@@ -39,6 +43,8 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Evolve(args) => commands::evolve::run(args),
+        Command::Experiment(args) => commands::experiment::run(args),
+        Command::Plot(args) => commands::plot::run(args),
         Command::Inspect(args) => commands::inspect::run(args),
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Simulate(args) => commands::simulate::run(args),

@@ -35,6 +35,7 @@ pub mod run_folder;
 pub mod seeds;
 pub mod species;
 pub mod stats;
+pub mod study;
 
 pub use composer::{import_composer, import_composer_file};
 pub use config::EvolutionConfig;

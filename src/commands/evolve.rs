@@ -1,7 +1,7 @@
 //! `neatfield evolve`: a NEAT-for-DNF run with the paper's configuration by default.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
@@ -9,6 +9,9 @@ use evolution::config::EvolutionConfig;
 use evolution::evolve::evolve;
 use evolution::population::{Evaluator, Fitness, Population};
 use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE, EMBODIED_FILE};
+use evolution::stats::GenerationRecord;
+// The protocol of a run is kept in its folder so that a resumed run scores as it started.
+use evolution::study::PROTOCOL_FILE;
 use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
 use sim::fitness::EmbodiedSettings;
 use evolution::Genome;
@@ -16,9 +19,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
 
 use super::options::SimulationOptions;
-
-/// The protocol of a run, kept in its folder so that a resumed run scores as it started.
-const PROTOCOL_FILE: &str = "protocol.toml";
 
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
@@ -81,7 +81,7 @@ pub enum FitnessKind {
 }
 
 /// UTC date and time as YYYYmmdd-HHMMSS, for default run folder names.
-fn timestamp() -> String {
+pub fn timestamp() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
@@ -104,59 +104,85 @@ fn timestamp() -> String {
     )
 }
 
-/// Runs the command.
-pub fn run(args: Args) -> Result<()> {
-    let (folder, config, info, mut population) = match &args.resume {
-        Some(dir) => {
-            RunFolder::open(dir).with_context(|| format!("cannot resume {}", dir.display()))?
-        }
-        None => {
-            let mut config = match &args.config {
-                Some(path) => EvolutionConfig::load(path)?,
-                None => EvolutionConfig::default(),
-            };
-            if let Some(n) = args.population {
-                config.population.size = n;
-            }
-            if let Some(n) = args.generations {
-                config.population.generations = n;
-            }
-            if let Some(n) = args.confirm {
-                config.stop.confirmation_evaluations = n;
-            }
-            if let Err(problems) = config.validate() {
-                bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
-            }
-            let embodied = args.fitness == FitnessKind::Embodied;
-            if embodied && !(0.0..=1.0).contains(&args.prefilter) {
-                bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
-            }
-            let info = RunInfo {
-                seed: args.seed,
-                fitness: if embodied { "embodied" } else { "abstract" }.to_string(),
-                prefilter: embodied.then_some(args.prefilter),
-                protocol: args.protocol.clone(),
-                settle_early: args.settle_early,
-                settings: args.simulation.settings()?,
-                version: env!("CARGO_PKG_VERSION").to_string(),
-            };
-            let dir = args.out.clone().unwrap_or_else(|| {
-                PathBuf::from(format!("runs/{}-seed{}", timestamp(), args.seed))
-            });
-            let folder = RunFolder::create(&dir, &config, &info)?;
-            let population = Population::new(&config, args.seed);
-            (folder, config, info, population)
-        }
+/// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
+pub fn load_config(
+    path: Option<&Path>,
+    population: Option<usize>,
+    generations: Option<usize>,
+    confirm: Option<usize>,
+) -> Result<EvolutionConfig> {
+    let mut config = match path {
+        Some(path) => EvolutionConfig::load(path)?,
+        None => EvolutionConfig::default(),
     };
+    if let Some(n) = population {
+        config.population.size = n;
+    }
+    if let Some(n) = generations {
+        config.population.generations = n;
+    }
+    if let Some(n) = confirm {
+        config.stop.confirmation_evaluations = n;
+    }
+    if let Err(problems) = config.validate() {
+        bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
+    }
+    Ok(config)
+}
+
+/// A run ready to start or continue in its folder.
+pub struct RunSetup {
+    /// The run folder.
+    pub folder: RunFolder,
+    /// Its configuration.
+    pub config: EvolutionConfig,
+    /// What it is.
+    pub info: RunInfo,
+    /// The population to continue from (the initial one for a new run).
+    pub population: Population,
+    /// Whether it continues from a checkpoint (then it scores with the protocol kept in the folder).
+    pub resumed: bool,
+}
+
+/// How a run in a folder ended.
+pub struct RunEnd {
+    /// The run folder.
+    pub folder: RunFolder,
+    /// Its configuration.
+    pub config: EvolutionConfig,
+    /// The final population.
+    pub population: Population,
+    /// Seconds the generations of this call took.
+    pub elapsed_s: f64,
+    /// Whether genomes were scored by episodes.
+    pub embodied: bool,
+}
+
+/// Runs (or continues) the run of `setup` to its end on `threads` worker threads (0: all cores).
+/// `on_start` hears the protocol name and the thread count once everything is ready;
+/// `on_generation` hears each generation's record and a one-line report of it.
+pub fn run_in_folder(
+    setup: RunSetup,
+    threads: usize,
+    on_start: impl FnOnce(&str, usize),
+    mut on_generation: impl FnMut(&GenerationRecord, &str) + Send,
+) -> Result<RunEnd> {
+    let RunSetup {
+        folder,
+        config,
+        info,
+        mut population,
+        resumed,
+    } = setup;
     // A resumed run evaluates exactly as it started: the protocol is the copy kept in the run
     // folder, settle-early and the settings come from run.json.
     let kept = folder.path(PROTOCOL_FILE);
-    let mut protocol = if args.resume.is_some() && kept.exists() {
+    let mut protocol = if resumed && kept.exists() {
         Protocol::load(&kept)?
     } else {
         Protocol::resolve(&info.protocol)?
     };
-    if args.resume.is_none() {
+    if !resumed {
         let text = toml::to_string(&protocol).context("cannot write the protocol")?;
         std::fs::write(&kept, text).with_context(|| format!("cannot write {}", kept.display()))?;
     }
@@ -192,34 +218,12 @@ pub fn run(args: Args) -> Result<()> {
         Some(e) => e,
         None => &abstract_evaluator,
     };
-    let threads = args.threads.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .context("cannot start worker threads")?;
-    let interactive = std::io::stderr().is_terminal() && !args.quiet;
-    let bar = interactive.then(|| {
-        let bar = ProgressBar::new(config.population.generations as u64);
-        bar.set_style(
-            ProgressStyle::with_template("{bar:30} gen {pos}/{len} {msg} [{elapsed_precise}]")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        bar.set_position(population.generation as u64);
-        bar
-    });
-    if !args.quiet {
-        eprintln!(
-            "run {} (seed {}, population {}, up to {} generations, protocol `{}`, {} threads)",
-            folder.dir().display(),
-            info.seed,
-            config.population.size,
-            config.population.generations,
-            protocol.name,
-            pool.current_num_threads()
-        );
-    }
+    on_start(&protocol.name, pool.current_num_threads());
     let start = Instant::now();
-    let quiet = args.quiet;
     pool.install(|| {
         evolve(
             &mut population,
@@ -251,20 +255,115 @@ pub fn run(args: Args) -> Result<()> {
                     }
                     line.push_str(&format!(", {} genomes ran {} episodes", counts.embodied, counts.episodes));
                 }
-                match &bar {
-                    Some(bar) => {
-                        bar.set_position(record.generation as u64 + 1);
-                        bar.set_message(line);
-                    }
-                    None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
-                    None => {}
-                }
+                on_generation(record, &line);
             },
         )
     })?;
-    if let Some(bar) = &bar {
+    Ok(RunEnd {
+        folder,
+        config,
+        population,
+        elapsed_s: start.elapsed().as_secs_f64(),
+        embodied: embodied.is_some(),
+    })
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let setup = match &args.resume {
+        Some(dir) => {
+            let (folder, config, info, population) =
+                RunFolder::open(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
+            RunSetup {
+                folder,
+                config,
+                info,
+                population,
+                resumed: true,
+            }
+        }
+        None => {
+            let config = load_config(
+                args.config.as_deref(),
+                args.population,
+                args.generations,
+                args.confirm,
+            )?;
+            let embodied = args.fitness == FitnessKind::Embodied;
+            if embodied && !(0.0..=1.0).contains(&args.prefilter) {
+                bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
+            }
+            let info = RunInfo {
+                seed: args.seed,
+                fitness: if embodied { "embodied" } else { "abstract" }.to_string(),
+                prefilter: embodied.then_some(args.prefilter),
+                protocol: args.protocol.clone(),
+                settle_early: args.settle_early,
+                settings: args.simulation.settings()?,
+                version: env!("CARGO_PKG_VERSION").to_string(),
+            };
+            let dir = args.out.clone().unwrap_or_else(|| {
+                PathBuf::from(format!("runs/{}-seed{}", timestamp(), args.seed))
+            });
+            let folder = RunFolder::create(&dir, &config, &info)?;
+            let population = Population::new(&config, args.seed);
+            RunSetup {
+                folder,
+                config,
+                info,
+                population,
+                resumed: false,
+            }
+        }
+    };
+    let interactive = std::io::stderr().is_terminal() && !args.quiet;
+    let quiet = args.quiet;
+    let heading = format!(
+        "run {} (seed {}, population {}, up to {} generations",
+        setup.folder.dir().display(),
+        setup.info.seed,
+        setup.config.population.size,
+        setup.config.population.generations,
+    );
+    let (generations, first) = (setup.config.population.generations, setup.population.generation);
+    // Made once the run is ready, so that an error before it leaves no bar on the screen.
+    let bar: std::sync::OnceLock<ProgressBar> = std::sync::OnceLock::new();
+    let end = run_in_folder(
+        setup,
+        args.threads.unwrap_or(0),
+        |protocol, threads| {
+            if interactive {
+                let b = ProgressBar::new(generations as u64);
+                b.set_style(
+                    ProgressStyle::with_template("{bar:30} gen {pos}/{len} {msg} [{elapsed_precise}]")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                );
+                b.set_position(first as u64);
+                let _ = bar.set(b);
+            }
+            if !quiet {
+                eprintln!("{heading}, protocol `{protocol}`, {threads} threads)");
+            }
+        },
+        |record, line| match bar.get() {
+            Some(bar) => {
+                bar.set_position(record.generation as u64 + 1);
+                bar.set_message(line.to_string());
+            }
+            None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
+            None => {}
+        },
+    )?;
+    if let Some(bar) = bar.get() {
         bar.finish_and_clear();
     }
+    let RunEnd {
+        folder,
+        config,
+        population,
+        elapsed_s,
+        embodied,
+    } = end;
     let success = population.succeeded(&config);
     let champion = population
         .champion
@@ -275,14 +374,14 @@ pub fn run(args: Args) -> Result<()> {
         if success { "success" } else { "no success" },
         population.generation + 1,
         population.evaluations,
-        start.elapsed().as_secs_f64(),
+        elapsed_s,
         champion.generation,
         champion.genome.hidden_count(),
         champion.genome.enabled_count(),
         champion.fitness.total,
         champion.fitness.objectives.iter().map(|o| format!("{o:.3}")).collect::<Vec<_>>().join(", ")
     );
-    if embodied.is_some() {
+    if embodied {
         let totals = embodied_totals(&folder.path(EMBODIED_FILE));
         println!(
             "episodes: {} run for {} genomes; the pre-filter spared {} of {} genomes ({:.1}%)",

@@ -1,0 +1,187 @@
+//! `neatfield experiment`: many independent runs of one configuration, each a full run folder
+//! inside the experiment folder, resumable; then summary.json, summary.md and the figures.
+
+mod plan;
+mod progress;
+mod runner;
+mod setup;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use evolution::study::{load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
+
+use super::evolve::{timestamp, FitnessKind};
+use super::options::SimulationOptions;
+use super::plot;
+use plan::Step;
+use progress::Progress;
+
+/// Options of `neatfield experiment`. Options left out of a later invocation on the same folder
+/// take the folder's values; seed, fitness, protocol, settings and configuration cannot change
+/// (the generation limit and the number of runs can).
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Number of runs (default: the folder's, else the paper's 100).
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Experiment seed: run i gets seed SplitMix64(seed + i) (default: the folder's, else 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Evolution configuration TOML (default: the folder's, else the paper's).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Population size (overrides the configuration).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Largest number of generations (overrides the configuration; may change between
+    /// invocations: finished runs below a raised limit resume).
+    #[arg(long)]
+    pub generations: Option<usize>,
+    /// Confirmation evaluations of a successful candidate (overrides the configuration).
+    #[arg(long, value_name = "N")]
+    pub confirm: Option<usize>,
+    /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file
+    /// (default: the folder's, else paper).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub protocol: Option<String>,
+    /// Let the protocol's settles stop early.
+    #[arg(long)]
+    pub settle_early: bool,
+    /// What genomes are scored by (default: the folder's, else abstract).
+    #[arg(long, value_enum)]
+    pub fitness: Option<FitnessKind>,
+    /// Embodied fitness: the abstract score every objective must reach before episodes (0.75).
+    #[arg(long)]
+    pub prefilter: Option<f64>,
+    /// Experiment folder (default: experiments/<timestamp>-seed<N>); give it again to resume.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Runs at once, each with its share of the threads.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub jobs: u64,
+    /// Worker threads in all (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print only the final summary.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub simulation: SimulationOptions,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let dir = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "experiments/{}-seed{}",
+            timestamp(),
+            args.seed.unwrap_or(1)
+        ))
+    });
+    let (experiment, config) = setup::resolve(&args, &dir)?;
+    let plans = plan::plan(&dir, &experiment, &config)?;
+    experiment.save(&dir, &config)?;
+    let done: Vec<bool> = plans
+        .iter()
+        .filter_map(|p| match p.step {
+            Step::Done { success, .. } => Some(success),
+            _ => None,
+        })
+        .collect();
+    let resumed = plans
+        .iter()
+        .filter(|p| matches!(p.step, Step::Resume(_)))
+        .count();
+    let interactive = std::io::stderr().is_terminal();
+    let progress = Progress::new(
+        plans.len(),
+        done.len(),
+        done.iter().filter(|&&s| s).count(),
+        interactive,
+        args.quiet,
+    );
+    progress.note(&format!(
+        "experiment {} (seed {}, {} runs, population {}, up to {} generations, protocol `{}`, fitness {}): {} finished, {} to resume, {} new; {} at a time",
+        dir.display(),
+        experiment.seed,
+        experiment.runs,
+        config.population.size,
+        config.population.generations,
+        experiment.protocol,
+        experiment.fitness,
+        done.len(),
+        resumed,
+        plans.len() - done.len() - resumed,
+        args.jobs
+    ));
+    for p in &plans {
+        if let Step::Done {
+            success,
+            generations,
+        } = p.step
+        {
+            progress.note(&format!(
+                "{} (seed {}): finished earlier ({} after {generations} generations), skipped",
+                p.name,
+                p.seed,
+                if success { "success" } else { "no success" }
+            ));
+        }
+    }
+    let result = runner::run_all(
+        &plans,
+        &experiment,
+        &config,
+        args.jobs as usize,
+        args.threads.unwrap_or(0),
+        &progress,
+    );
+    progress.clear();
+    result?;
+    summarize(&dir)
+}
+
+/// Writes summary.json, summary.md and the figures of the experiment in `dir`, and prints the
+/// main figures.
+pub fn summarize(dir: &Path) -> Result<()> {
+    let runs =
+        load_experiment(dir).with_context(|| format!("cannot summarize {}", dir.display()))?;
+    let summary = Summary::of(&runs);
+    let json = serde_json::to_string_pretty(&summary).context("cannot write the summary")?;
+    setup::write(&dir.join(SUMMARY_JSON), &format!("{json}\n"))?;
+    setup::write(&dir.join(SUMMARY_MD), &summary.to_markdown())?;
+    let figures = plot::draw_experiment(dir, &runs, None)?;
+    let s = &summary.successes.ours;
+    let mut line = format!("{} of {} runs succeeded", s.count, s.of);
+    if let Some(g) = &summary.generations_to_success.ours {
+        line.push_str(&format!(
+            "; generations to success: mean {:.2}, median {} (paper: 97 of 100, mean 62.58, median 53)",
+            g.mean, g.median
+        ));
+    }
+    if let Some(r) = &summary.spearman.ours {
+        line.push_str(&format!(
+            "; Spearman r_s {:.2} (p {:.2e}; paper 0.73)",
+            r.r, r.p
+        ));
+    }
+    if !summary.unfinished_runs.is_empty() {
+        line.push_str(&format!(
+            "; unfinished: {}",
+            summary.unfinished_runs.join(", ")
+        ));
+    }
+    println!("{line}");
+    println!("summary: {}", dir.join(SUMMARY_MD).display());
+    println!(
+        "figures: {}",
+        figures
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}
