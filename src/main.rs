@@ -37,6 +37,8 @@ enum Command {
     Episode(commands::episode::Args),
     /// Judge a genome's controller on many random layouts; exit 1 if any response is wrong.
     Regress(commands::regress::Args),
+    /// Read a recorded episode (MCAP) back: print it, check it by running it again, or plot it.
+    Replay(commands::replay::Args),
 }
 
 fn main() {
@@ -53,6 +55,7 @@ fn main() {
         Command::Scene(args) => commands::scene::run(args),
         Command::Episode(args) => commands::episode::run(args),
         Command::Regress(args) => commands::regress::run(args),
+        Command::Replay(args) => commands::replay::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error:#}");

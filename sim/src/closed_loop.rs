@@ -213,23 +213,7 @@ impl Episode {
 
     /// One control cycle: sense, one Euler step, read out, act, then the physics steps.
     pub fn cycle(&mut self) -> Result<(), SceneError> {
-        let percept = self.perception.sense(&self.scene);
-        let section = self.scene.settings().section.width_cm;
-        let stimuli = percept.stimuli(self.perception.settings(), section);
-        for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
-            self.arch
-                .set_stimuli(*field, stimuli)
-                .map_err(|e| SceneError::Controller(e.to_string()))?;
-        }
-        self.arch.run(1);
-        self.read_out();
-        self.act();
-        for _ in 0..self.physics_per_cycle {
-            self.scene.step();
-            self.track_packing();
-        }
-        self.sample();
-        Ok(())
+        self.cycle_observed(&mut NoObserver)
     }
 
     /// Exactly one bump -> its centroid (kept if it moved less than the minimum change).
@@ -405,11 +389,68 @@ impl Episode {
     }
 
     /// Runs the episode to its end (or the time limit, or a blow-up).
-    pub fn run(mut self) -> Result<EpisodeOutcome, SceneError> {
+    pub fn run(self) -> Result<EpisodeOutcome, SceneError> {
+        self.run_observed(&mut NoObserver)
+    }
+
+    /// The settings of the closed loop.
+    pub fn loop_settings(&self) -> &LoopSettings {
+        &self.settings
+    }
+
+    /// What the oracle will judge, as recorded so far.
+    pub fn record(&self) -> &EpisodeRecord {
+        &self.record
+    }
+
+    /// What the robot is doing for the controller: "idle", "approaching", "committed" or
+    /// "withdrawing", with the frame it concerns.
+    pub fn intent(&self) -> (&'static str, Option<usize>) {
+        match self.intent {
+            Intent::Idle => ("idle", None),
+            Intent::Approaching(k) => ("approaching", Some(k)),
+            Intent::Committed(k) => ("committed", Some(k)),
+            Intent::Withdrawing => ("withdrawing", None),
+        }
+    }
+
+    /// The frame the read-out selects once it has held long enough (what the robot acts on).
+    pub fn selected_frame(&self) -> Option<usize> {
+        self.settled
+    }
+
+    /// [`Episode::cycle`] with `observer` told of every physics step (a recorder): the one
+    /// cycle, so an observed episode is the episode `run` gives.
+    pub fn cycle_observed(&mut self, observer: &mut dyn EpisodeObserver) -> Result<(), SceneError> {
+        let percept = self.perception.sense(&self.scene);
+        let section = self.scene.settings().section.width_cm;
+        let stimuli = percept.stimuli(self.perception.settings(), section);
+        for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
+            self.arch
+                .set_stimuli(*field, stimuli)
+                .map_err(|e| SceneError::Controller(e.to_string()))?;
+        }
+        self.arch.run(1);
+        self.read_out();
+        self.act();
+        for _ in 0..self.physics_per_cycle {
+            self.scene.step();
+            self.track_packing();
+            observer.physics_step(&self.scene);
+        }
+        self.sample();
+        Ok(())
+    }
+
+    /// [`Episode::run`] with `observer` told of every physics step and every control cycle:
+    /// the one loop and end condition, so the outcome is the one `run` gives.
+    pub fn run_observed(mut self, observer: &mut dyn EpisodeObserver) -> Result<EpisodeOutcome, SceneError> {
         let start = Instant::now();
         let mut over_since: Option<f64> = None;
+        observer.control_cycle(&self);
         while self.scene.time() < self.settings.max_time_s && self.scene.failure().is_none() {
-            self.cycle()?;
+            self.cycle_observed(observer)?;
+            observer.control_cycle(&self);
             if self.is_over() {
                 let since = *over_since.get_or_insert(self.scene.time());
                 if self.scene.time() - since >= self.settings.settle_s {
@@ -430,4 +471,17 @@ impl Episode {
             finished_at,
         })
     }
+}
+
+/// The observer of an episode nobody watches.
+struct NoObserver;
+
+impl EpisodeObserver for NoObserver {}
+
+/// Watches an episode as it runs ([`Episode::run_observed`]): a recorder, say.
+pub trait EpisodeObserver {
+    /// After every physics step (and the packing bookkeeping of that step).
+    fn physics_step(&mut self, _scene: &Scene) {}
+    /// Before the first control cycle and after every control cycle.
+    fn control_cycle(&mut self, _episode: &Episode) {}
 }

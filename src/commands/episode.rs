@@ -1,6 +1,8 @@
 //! `neatfield episode`: one closed-loop episode of a genome's controller in the physics scene,
 //! judged by the task-logic oracle.
 
+use std::path::PathBuf;
+
 use anyhow::{bail, Context, Result};
 use scenarios::oracle::{Judgement, Response};
 use scenarios::{Layout, LayoutRules, Scenario};
@@ -32,6 +34,9 @@ pub struct Args {
     /// Print JSON: {"responses", "counts", "fitness", "packed", "sim_time_s", "wall_time_s"}.
     #[arg(long)]
     pub json: bool,
+    /// Record the episode to a new MCAP file (open it in Foxglove; see `neatfield replay`).
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
 }
@@ -59,13 +64,51 @@ pub fn run(args: Args) -> Result<()> {
         }
         (None, None) => bail!("give --scenario, or --layout with --script"),
     };
-    let result = run_scenario(&genome.architecture(), &dnf, &scenario, &settings, args.seed)?;
+    let (result, recording) = match &args.record {
+        None => (run_scenario(&genome.architecture(), &dnf, &scenario, &settings, args.seed)?, None),
+        Some(path) => {
+            let inputs = logs::EpisodeInputs {
+                genome,
+                scenario: scenario.clone(),
+                dnf,
+                settings,
+                seed: args.seed,
+            };
+            let recorded = logs::record_scenario(&inputs, path);
+            match recorded.result {
+                Ok(result) => (result, Some(recorded.recording)),
+                Err(e) => {
+                    // The file holds the episode up to the error; say so before failing.
+                    if let Ok(stats) = &recorded.recording {
+                        report_recording(stats);
+                    }
+                    return Err(e.into());
+                }
+            }
+        }
+    };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&episode_json(&scenario, &result))?);
     } else {
         print_episode(&scenario, &result);
     }
+    match recording {
+        Some(Ok(stats)) => report_recording(&stats),
+        Some(Err(e)) => return Err(e.into()),
+        None => {}
+    }
     Ok(())
+}
+
+/// Says where the recording is (on stderr, so `--json` output stays clean).
+fn report_recording(stats: &logs::RecordingStats) {
+    eprintln!(
+        "recorded {} ({:.1} MB, {} messages, {:.2} s)",
+        stats.path.display(),
+        stats.bytes as f64 / 1e6,
+        stats.messages,
+        stats.duration_s
+    );
 }
 
 /// A position in cm of object `k`, or null.

@@ -11,5 +11,6 @@ pub mod inspect;
 pub mod options;
 pub mod plot;
 pub mod regress;
+pub mod replay;
 pub mod scene;
 pub mod simulate;

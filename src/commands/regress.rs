@@ -2,12 +2,15 @@
 //! every response judged by the oracle, summed up like the paper's Table 1. Exit status 1 if
 //! any response is wrong.
 
-use anyhow::{bail, Result};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
 use scenarios::oracle::{render_table1, table1};
 use scenarios::{LayoutRules, Scenario};
 use serde_json::json;
-use sim::fitness::{run_scenario, EmbodiedSettings};
+use sim::fitness::{run_scenario, EmbodiedSettings, ScenarioResult};
+use sim::SceneError;
 
 use super::episode::episode_json;
 use super::options::SimulationOptions;
@@ -28,6 +31,12 @@ pub struct Args {
     /// Print JSON: {"episodes": [...], "table": [...], "wrong": n}.
     #[arg(long)]
     pub json: bool,
+    /// Record every episode with a wrong response or a failure to DIR/<scenario>.mcap.
+    #[arg(long, value_name = "DIR")]
+    pub record_failures: Option<PathBuf>,
+    /// Record every episode to DIR/<scenario>.mcap.
+    #[arg(long, value_name = "DIR")]
+    pub record_all: Option<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
 }
@@ -44,11 +53,52 @@ pub fn run(args: Args) -> Result<()> {
     let scenarios: Vec<Scenario> = (0..args.layouts as u64)
         .map(|i| Scenario::random(args.seed + i, &LayoutRules::default(), &settings.scene.hand))
         .collect::<Result<_, _>>()?;
-    let results = scenarios
+    for dir in [&args.record_all, &args.record_failures].into_iter().flatten() {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let inputs = |i: usize, s: &Scenario| logs::EpisodeInputs {
+        genome: genome.clone(),
+        scenario: s.clone(),
+        dnf: dnf.clone(),
+        settings: settings.clone(),
+        seed: args.seed + i as u64,
+    };
+    let runs: Vec<(Result<ScenarioResult, SceneError>, Option<String>)> = scenarios
         .par_iter()
         .enumerate()
-        .map(|(i, s)| run_scenario(&spec, &dnf, s, &settings, args.seed + i as u64))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|(i, s)| match &args.record_all {
+            Some(dir) => {
+                let run = logs::record_scenario(&inputs(i, s), &recording_path(dir, s));
+                (run.result, run.recording.err().map(|e| e.to_string()))
+            }
+            None => (run_scenario(&spec, &dnf, s, &settings, args.seed + i as u64), None),
+        })
+        .collect();
+    let mut recording_errors: Vec<String> = Vec::new();
+    let mut results = Vec::with_capacity(runs.len());
+    for (result, error) in runs {
+        results.push(result?);
+        recording_errors.extend(error);
+    }
+    let mut recorded = if args.record_all.is_some() { results.len() } else { 0 };
+    if let Some(dir) = &args.record_failures {
+        let again: Vec<Option<String>> = scenarios
+            .par_iter()
+            .zip(&results)
+            .enumerate()
+            .filter(|(_, (_, r))| r.judgement.wrong > 0 || r.outcome.report.failure.is_some())
+            .filter(|(_, (s, _))| args.record_all.as_deref() != Some(dir.as_path()) || !recording_path(dir, s).exists())
+            .map(|(i, (s, _))| logs::record_scenario(&inputs(i, s), &recording_path(dir, s)).recording.err().map(|e| e.to_string()))
+            .collect();
+        recorded += again.len();
+        recording_errors.extend(again.into_iter().flatten());
+    }
+    if args.record_all.is_some() || args.record_failures.is_some() {
+        eprintln!("recorded {} episode(s)", recorded - recording_errors.len());
+        for e in &recording_errors {
+            eprintln!("recording failed: {e}");
+        }
+    }
     let rows = table1(
         scenarios
             .iter()
@@ -90,6 +140,9 @@ pub fn run(args: Args) -> Result<()> {
             println!("episode failed: {f}");
         }
     }
+    if !recording_errors.is_empty() {
+        bail!("{} recording(s) could not be written", recording_errors.len());
+    }
     if wrong > 0 || !failures.is_empty() {
         bail!(
             "{wrong} wrong response(s) and {} failed episode(s) in {} layouts",
@@ -98,4 +151,14 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Where an episode's recording goes: DIR/<scenario name>.mcap.
+fn recording_path(dir: &Path, scenario: &Scenario) -> PathBuf {
+    let name: String = scenario
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect();
+    dir.join(format!("{name}.mcap"))
 }

@@ -1,0 +1,99 @@
+//! Episodes with a recording: the same episode as `sim::fitness::run_scenario`, observed as it
+//! runs; the episode's result is reported whether or not the file could be written.
+
+use std::fs::File;
+use std::path::Path;
+
+use scenarios::oracle::judge;
+use sim::closed_loop::{Episode, EpisodeObserver};
+use sim::fitness::{run_scenario, score_episode, ScenarioResult};
+use sim::SceneError;
+
+use crate::error::RecordError;
+use crate::inputs::EpisodeInputs;
+use crate::recorder::{Recorder, RecordingStats};
+
+/// An episode's result and what became of its recording.
+#[derive(Debug)]
+pub struct RecordedEpisode {
+    /// The episode, judged and scored (as `run_scenario` gives it).
+    pub result: Result<ScenarioResult, SceneError>,
+    /// The recording.
+    pub recording: Result<RecordingStats, RecordError>,
+}
+
+/// Runs the inputs' episode with `observer` watching every physics step and control cycle.
+pub fn run_observed(
+    inputs: &EpisodeInputs,
+    observer: &mut dyn EpisodeObserver,
+) -> Result<ScenarioResult, SceneError> {
+    let settings = &inputs.settings;
+    let outcome = new_episode(inputs)?.run_observed(observer)?;
+    let judgement = judge(&outcome.record, &settings.oracle);
+    let fitness = score_episode(
+        &outcome,
+        &judgement,
+        &settings.weights,
+        settings.control.max_time_s,
+    );
+    Ok(ScenarioResult {
+        name: inputs.scenario.name.clone(),
+        outcome,
+        judgement,
+        fitness,
+    })
+}
+
+/// Runs the inputs' episode without a recording (`run_scenario`).
+pub fn run_plain(inputs: &EpisodeInputs) -> Result<ScenarioResult, SceneError> {
+    run_scenario(
+        &inputs.genome.architecture(),
+        &inputs.dnf,
+        &inputs.scenario,
+        &inputs.settings,
+        inputs.seed,
+    )
+}
+
+fn new_episode(inputs: &EpisodeInputs) -> Result<Episode, SceneError> {
+    let s = &inputs.settings;
+    Episode::new(
+        &inputs.genome.architecture(),
+        &inputs.dnf,
+        &inputs.scenario.layout,
+        inputs.scenario.script.clone(),
+        s.scene.clone(),
+        s.control.clone(),
+        inputs.seed,
+    )
+}
+
+/// Runs the episode recording it to `path` (a new file); if the file cannot be created the
+/// episode still runs, unrecorded.
+pub fn record_scenario(inputs: &EpisodeInputs, path: &Path) -> RecordedEpisode {
+    match Recorder::create(path, inputs) {
+        Ok(recorder) => run_recorded(inputs, recorder),
+        Err(e) => RecordedEpisode {
+            result: run_plain(inputs),
+            recording: Err(e),
+        },
+    }
+}
+
+/// Runs the episode recording it into an open file (`path` names it in messages).
+pub fn record_scenario_to_file(inputs: &EpisodeInputs, file: File, path: &Path) -> RecordedEpisode {
+    match Recorder::from_file(file, path, inputs) {
+        Ok(recorder) => run_recorded(inputs, recorder),
+        Err(e) => RecordedEpisode {
+            result: run_plain(inputs),
+            recording: Err(e),
+        },
+    }
+}
+
+/// Runs the episode into `recorder` and closes it, whatever the episode's end.
+pub fn run_recorded(inputs: &EpisodeInputs, mut recorder: Recorder) -> RecordedEpisode {
+    let result = run_observed(inputs, &mut recorder);
+    let recording = recorder.finish(inputs, result.as_ref());
+    RecordedEpisode { result, recording }
+}

@@ -1,0 +1,39 @@
+//! Episode recordings: every closed-loop episode can be written to one MCAP file (the robot's
+//! URDF frames and joints, the scene, every field's activation, the stimuli, the decisions and
+//! the events, with the genome, scenario and settings attached) to open in Foxglove, and read
+//! back to print, check (re-run and compare) or plot.
+//!
+//! - [`recorder`]: the [`Recorder`] that records an episode while it runs, and its [`writer`]
+//!   thread that encodes and writes the file;
+//! - [`episode`]: episodes run with a recording ([`record_scenario`]);
+//! - [`reader`]: a recording read back ([`Recording::open`]);
+//! - [`check`]: a recording's episode run again and compared; [`timeline`]: its decisions;
+//!   [`plot`]: the output field over time;
+//! - [`messages`], [`topics`]: the file format; [`kinematics`], [`scene_view`], [`describe`]:
+//!   what goes into it.
+
+#![warn(missing_docs)]
+
+pub mod check;
+pub mod describe;
+pub mod episode;
+pub mod error;
+pub mod inputs;
+pub mod kinematics;
+pub mod messages;
+pub mod plot;
+pub mod reader;
+pub mod recorder;
+pub mod scene_view;
+pub mod sink;
+pub mod time;
+pub mod timeline;
+pub mod topics;
+pub mod writer;
+
+pub use check::{check_recording, CheckReport};
+pub use episode::{record_scenario, RecordedEpisode};
+pub use error::{ReadError, RecordError};
+pub use inputs::EpisodeInputs;
+pub use reader::Recording;
+pub use recorder::{Recorder, RecordingStats};

@@ -1,0 +1,79 @@
+//! The topics of a recording and the schema names their messages carry.
+
+/// URDF link frames: world -> robot base, then every joint's parent -> child link.
+pub const TF: &str = "/tf";
+/// The robot's joint positions and velocities (URDF joint names).
+pub const JOINT_STATES: &str = "/joint_states";
+/// The window frames.
+pub const OBJECTS: &str = "/scene/objects";
+/// The table, the pedestal and the container (logged once, at the start).
+pub const TABLE: &str = "/scene/table";
+/// The human hand's capsule.
+pub const HAND: &str = "/scene/hand";
+/// Prefix of the per-field topics (`/fields/nf4`).
+pub const FIELDS_PREFIX: &str = "/fields/";
+/// The stimuli fed to the fields.
+pub const PERCEPTION: &str = "/perception";
+/// The read-out and the robot's response.
+pub const DECISION: &str = "/decision";
+/// What happened: grasps, releases, placements, withdrawals, contacts, the oracle's verdicts.
+pub const EVENTS: &str = "/events";
+/// The robot's URDF text (logged once).
+pub const ROBOT_DESCRIPTION: &str = "/robot_description";
+
+/// Schema of `/tf`.
+pub const SCHEMA_TF: &str = "foxglove.FrameTransforms";
+/// Schema of `/joint_states`.
+pub const SCHEMA_JOINT_STATES: &str = "foxglove.JointStates";
+/// Schema of the `/scene/...` topics.
+pub const SCHEMA_SCENE: &str = "foxglove.SceneUpdate";
+/// Schema of `/events`.
+pub const SCHEMA_LOG: &str = "foxglove.Log";
+/// Schema of the `/fields/...` topics.
+pub const SCHEMA_FIELD: &str = "fieldstate.FieldState";
+/// Schema of `/perception`.
+pub const SCHEMA_PERCEPTION: &str = "perceptionstate.PerceptionState";
+/// Schema of `/decision`.
+pub const SCHEMA_DECISION: &str = "decision.Decision";
+/// Schema of `/robot_description`.
+pub const SCHEMA_ROBOT_DESCRIPTION: &str = "robotdescription.RobotDescription";
+
+/// The topic of field `id` (`/fields/nf<id>`).
+pub fn field_topic(id: u32) -> String {
+    format!("{FIELDS_PREFIX}{}", field_name(id))
+}
+
+/// The name of field `id` (`nf<id>`).
+pub fn field_name(id: u32) -> String {
+    format!("nf{id}")
+}
+
+/// Every fixed topic with its schema name (the per-field topics come on top).
+pub const FIXED_TOPICS: [(&str, &str); 9] = [
+    (TF, SCHEMA_TF),
+    (JOINT_STATES, SCHEMA_JOINT_STATES),
+    (OBJECTS, SCHEMA_SCENE),
+    (TABLE, SCHEMA_SCENE),
+    (HAND, SCHEMA_SCENE),
+    (PERCEPTION, SCHEMA_PERCEPTION),
+    (DECISION, SCHEMA_DECISION),
+    (EVENTS, SCHEMA_LOG),
+    (ROBOT_DESCRIPTION, SCHEMA_ROBOT_DESCRIPTION),
+];
+
+/// Attachment names.
+pub mod attachments {
+    /// The genome, in the neatfield genome format.
+    pub const GENOME: &str = "genome.json";
+    /// The scenario in the scenario file format (layout, script, seed).
+    pub const SCENARIO: &str = "scenario.json";
+    /// The numerical settings the episode ran with (DNF and embodied settings).
+    pub const SETTINGS: &str = "settings.json";
+    /// The robot's URDF.
+    pub const URDF: &str = "iiwa14_rg2.urdf";
+    /// The episode's result (oracle judgement, fitness, report) without wall-clock times.
+    pub const OUTCOME: &str = "outcome.json";
+}
+
+/// Name of the metadata record with the episode's facts.
+pub const METADATA_EPISODE: &str = "episode";

@@ -1,0 +1,265 @@
+//! The writing side of a recorder, on its own thread: it owns the foxglove context, the
+//! channels and the MCAP file, and encodes, compresses and writes the messages the episode's
+//! thread sends it, in the order sent (so the file is the same whatever the timing). The
+//! episode only pays for building the messages.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+
+use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
+use foxglove::{
+    Channel, Context, McapAttachment, McapCompression, McapWriteOptions, McapWriterHandle,
+};
+
+use crate::messages::{Decision, FieldState, PerceptionState, RobotDescription};
+use crate::sink::{FileState, WatchedFile};
+use crate::topics;
+
+/// Batches waiting for the writer at most; the episode waits when the writer falls behind.
+const QUEUE: usize = 256;
+/// Messages sent together (one hand-over per batch, not per message).
+const BATCH: usize = 64;
+
+/// What the episode's thread sends the writer: a message with its log time (ns), or a record.
+#[derive(Debug)]
+pub enum Outgoing {
+    /// A `/tf` message.
+    Tf(u64, FrameTransforms),
+    /// A `/joint_states` message.
+    Joints(u64, JointStates),
+    /// A `/scene/objects` message.
+    Objects(u64, SceneUpdate),
+    /// A `/scene/table` message.
+    Table(u64, SceneUpdate),
+    /// A `/scene/hand` message.
+    Hand(u64, SceneUpdate),
+    /// Opens the topics `/fields/nf<id>` of these field ids, in architecture order.
+    OpenFields(Vec<u32>),
+    /// A message of the field at this position in the architecture.
+    Field(usize, u64, FieldState),
+    /// A `/perception` message.
+    Perception(u64, PerceptionState),
+    /// A `/decision` message.
+    Decision(u64, Decision),
+    /// An `/events` message.
+    Event(u64, Log),
+    /// The `/robot_description` message.
+    Description(u64, RobotDescription),
+    /// An attachment: name, media type, bytes, log time.
+    Attach(String, String, Vec<u8>, u64),
+    /// A metadata record: name and entries.
+    Metadata(String, BTreeMap<String, String>),
+}
+
+struct Channels {
+    tf: Channel<FrameTransforms>,
+    joints: Channel<JointStates>,
+    objects: Channel<SceneUpdate>,
+    table: Channel<SceneUpdate>,
+    hand: Channel<SceneUpdate>,
+    perception: Channel<PerceptionState>,
+    decision: Channel<Decision>,
+    events: Channel<Log>,
+    description: Channel<RobotDescription>,
+    fields: Vec<Channel<FieldState>>,
+}
+
+impl Channels {
+    fn new(ctx: &Arc<Context>) -> Self {
+        Self {
+            tf: ctx.channel_builder(topics::TF).build(),
+            joints: ctx.channel_builder(topics::JOINT_STATES).build(),
+            objects: ctx.channel_builder(topics::OBJECTS).build(),
+            table: ctx.channel_builder(topics::TABLE).build(),
+            hand: ctx.channel_builder(topics::HAND).build(),
+            perception: ctx.channel_builder(topics::PERCEPTION).build(),
+            decision: ctx.channel_builder(topics::DECISION).build(),
+            events: ctx.channel_builder(topics::EVENTS).build(),
+            description: ctx.channel_builder(topics::ROBOT_DESCRIPTION).build(),
+            fields: Vec::new(),
+        }
+    }
+}
+
+/// The episode's end of the writer: send messages, then [`Writer::close`].
+#[derive(Debug)]
+pub struct Writer {
+    queue: Option<SyncSender<Vec<Outgoing>>>,
+    batch: Vec<Outgoing>,
+    thread: Option<JoinHandle<Result<(), String>>>,
+    state: Arc<FileState>,
+}
+
+impl Writer {
+    /// Starts writing an MCAP file into `file` (zstd chunks, one compression thread).
+    pub fn start(file: File) -> Result<Self, String> {
+        let (watched, state) = WatchedFile::new(file);
+        let options = McapWriteOptions::new()
+            .compression(Some(McapCompression::Zstd))
+            .compression_level(1)
+            // zstd in the writer's own thread: the same episode gives the same bytes.
+            .compression_threads(0);
+        let ctx = Context::new();
+        let handle = ctx
+            .mcap_writer_with_options(options)
+            .create(BufWriter::new(watched))
+            .map_err(|e| e.to_string())?;
+        // Channels are made after the writer exists: a message logged on a context without a
+        // writer is dropped.
+        let channels = Channels::new(&ctx);
+        let (queue, inbox) = sync_channel(QUEUE);
+        let thread_state = state.clone();
+        let thread = std::thread::Builder::new()
+            .name("mcap-writer".to_string())
+            .spawn(move || write_all(ctx, handle, channels, inbox, thread_state))
+            .map_err(|e| format!("cannot start the writer thread: {e}"))?;
+        Ok(Self {
+            queue: Some(queue),
+            batch: Vec::with_capacity(BATCH),
+            thread: Some(thread),
+            state,
+        })
+    }
+
+    /// Queues a message (ignored once the writer has stopped).
+    pub fn send(&mut self, message: Outgoing) {
+        self.batch.push(message);
+        if self.batch.len() >= BATCH {
+            self.hand_over();
+        }
+    }
+
+    /// Sends the batch to the writer thread.
+    fn hand_over(&mut self) {
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        if let Some(queue) = &self.queue {
+            // A writer that stopped has its error in the file state.
+            let _ = queue.send(batch);
+        }
+    }
+
+    /// The first write error so far.
+    pub fn error(&self) -> Option<String> {
+        self.state.error()
+    }
+
+    /// Writes what is queued, finishes the file and returns its size, or the first error.
+    pub fn close(&mut self) -> Result<u64, String> {
+        self.hand_over();
+        self.queue = None;
+        let result = match self.thread.take() {
+            Some(thread) => thread
+                .join()
+                .unwrap_or_else(|_| Err("the writer thread panicked".to_string())),
+            None => Err("the recording was already closed".to_string()),
+        };
+        match (self.state.error(), result) {
+            (Some(error), _) | (None, Err(error)) => Err(error),
+            (None, Ok(())) => Ok(self.state.bytes()),
+        }
+    }
+}
+
+impl Drop for Writer {
+    /// A writer dropped on an error path still finishes its file.
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            let _ = self.close();
+        }
+    }
+}
+
+/// The writer thread: logs everything it is sent, then closes the file.
+fn write_all(
+    ctx: Arc<Context>,
+    handle: McapWriterHandle<BufWriter<WatchedFile>>,
+    mut ch: Channels,
+    inbox: Receiver<Vec<Outgoing>>,
+    state: Arc<FileState>,
+) -> Result<(), String> {
+    let mut first_error: Option<String> = None;
+    for message in inbox.into_iter().flatten() {
+        if first_error.is_some() || state.failed() {
+            // Keep draining so the episode never waits on a writer that gave up.
+            continue;
+        }
+        let result = match message {
+            Outgoing::Tf(t, m) => {
+                ch.tf.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Joints(t, m) => {
+                ch.joints.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Objects(t, m) => {
+                ch.objects.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Table(t, m) => {
+                ch.table.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Hand(t, m) => {
+                ch.hand.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::OpenFields(ids) => {
+                ch.fields = ids
+                    .iter()
+                    .map(|&id| ctx.channel_builder(topics::field_topic(id)).build())
+                    .collect();
+                Ok(())
+            }
+            Outgoing::Field(i, t, m) => {
+                if let Some(c) = ch.fields.get(i) {
+                    c.log_with_time(&m, t);
+                }
+                Ok(())
+            }
+            Outgoing::Perception(t, m) => {
+                ch.perception.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Decision(t, m) => {
+                ch.decision.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Event(t, m) => {
+                ch.events.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Description(t, m) => {
+                ch.description.log_with_time(&m, t);
+                Ok(())
+            }
+            Outgoing::Attach(name, media_type, data, log_time) => handle
+                .attach(&McapAttachment {
+                    log_time,
+                    create_time: 0,
+                    name,
+                    media_type,
+                    data: Cow::Owned(data),
+                })
+                .map_err(|e| e.to_string()),
+            Outgoing::Metadata(name, entries) => handle
+                .write_metadata(&name, entries)
+                .map_err(|e| e.to_string()),
+        };
+        if let Err(e) = result {
+            first_error = Some(e);
+        }
+    }
+    let closed = handle.close().map_err(|e| e.to_string());
+    // No fsync: it would cost more than the recording; a flushed file is complete.
+    let flushed = closed.and_then(|w| w.into_inner().map(drop).map_err(|e| e.error().to_string()));
+    match first_error {
+        Some(e) => Err(e),
+        None => flushed,
+    }
+}

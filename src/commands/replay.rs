@@ -1,0 +1,217 @@
+//! `neatfield replay`: a recorded episode read back and printed (scenario, genome, duration,
+//! messages per topic, decisions, events, outcome), checked by running it again, or plotted.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use logs::timeline::{decision_changes, DecisionChange};
+use logs::{check_recording, Recording};
+use serde_json::{json, Value};
+
+/// Options of `neatfield replay`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The recording (`neatfield episode --record FILE.mcap`).
+    #[arg(value_name = "FILE.mcap")]
+    pub file: PathBuf,
+    /// Print JSON: {"file", "scenario", "genome", "duration_s", "topics", "decisions", "events", "outcome"}.
+    #[arg(long)]
+    pub json: bool,
+    /// Run the episode again from the attached genome and scenario and compare; exit 1 unless
+    /// the decisions and the outcome are identical.
+    #[arg(long)]
+    pub check: bool,
+    /// Draw the output field's activation over time (time x position) with the decisions marked.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<()> {
+    let recording = Recording::open(&args.file)?;
+    let report = report_json(&recording)?;
+    if args.json && !args.check {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !args.check {
+        print_report(&report);
+    }
+    if let Some(png) = &args.plot {
+        logs::plot::heat_map(&recording, png)?;
+        eprintln!("plotted {}", png.display());
+    }
+    if args.check {
+        let check = check_recording(&recording)?;
+        let verdict = json!({
+            "file": recording.path.display().to_string(),
+            "identical": check.identical(),
+            "recorded_decisions": check.recorded_decisions,
+            "rerun_decisions": check.rerun_decisions,
+            "first_difference_s": check.first_difference.map(logs::time::seconds),
+            "outcome_identical": check.outcome_identical,
+            "outcome_difference": check.outcome_difference,
+        });
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&verdict)?);
+        } else if check.identical() {
+            println!(
+                "identical: {} decisions and the outcome match the recording",
+                check.recorded_decisions
+            );
+        } else {
+            println!("DIFFERENT: {verdict}");
+        }
+        if !check.identical() {
+            bail!(
+                "the re-run episode differs from {}",
+                recording.path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn change_json(c: &DecisionChange) -> Value {
+    let d = &c.decision;
+    json!({
+        "t": c.t,
+        "target_cm": d.target_cm,
+        "selected_frame": d.selected_frame,
+        "intent": d.intent,
+        "intent_frame": d.intent_frame,
+        "skill": d.skill,
+        "stage": d.stage,
+    })
+}
+
+/// The recording as the documented JSON.
+fn report_json(r: &Recording) -> Result<Value> {
+    let meta = r.episode_metadata()?;
+    let inputs = r.inputs()?;
+    let g = &inputs.genome;
+    let fields: Vec<Value> = g
+        .fields
+        .iter()
+        .map(|f| json!({"id": f.id, "role": f.role.as_str(), "h": f.h, "tau": f.tau}))
+        .collect();
+    let topics: serde_json::Map<String, Value> = r
+        .topics
+        .iter()
+        .map(|(t, i)| {
+            (
+                t.clone(),
+                json!({"schema": i.schema, "messages": i.messages, "bytes": i.bytes}),
+            )
+        })
+        .collect();
+    Ok(json!({
+        "file": r.path.display().to_string(),
+        "bytes": r.size(),
+        "library": r.library,
+        "scenario": {
+            "name": inputs.scenario.name,
+            "layout": inputs.scenario.layout.to_string(),
+            "seed": inputs.seed,
+            "script_actions": inputs.scenario.script.actions.len(),
+        },
+        "genome": {
+            "fields": fields,
+            "couplings": g.couplings.len(),
+            "enabled_couplings": g.enabled_count(),
+            "hidden": g.hidden_count(),
+        },
+        "duration_s": logs::time::seconds(r.log_time_range.1),
+        "topics": topics,
+        "decisions": decision_changes(r).iter().map(change_json).collect::<Vec<_>>(),
+        "events": r.events.iter().map(|e| json!({"t": e.t, "level": e.level, "source": e.source, "text": e.text})).collect::<Vec<_>>(),
+        "outcome": meta,
+    }))
+}
+
+fn print_report(report: &Value) {
+    let s = |v: &Value| {
+        v.as_str()
+            .map(str::to_string)
+            .unwrap_or_else(|| v.to_string())
+    };
+    let sc = &report["scenario"];
+    println!(
+        "recording {} ({} bytes, {})",
+        s(&report["file"]),
+        report["bytes"],
+        s(&report["library"])
+    );
+    println!(
+        "scenario {}: layout {}, seed {}",
+        s(&sc["name"]),
+        s(&sc["layout"]),
+        sc["seed"]
+    );
+    let g = &report["genome"];
+    let fields: Vec<String> = g["fields"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|f| format!("nf{} {}", f["id"], s(&f["role"])))
+                .collect()
+        })
+        .unwrap_or_default();
+    println!(
+        "genome: {} fields ({}), {} of {} couplings enabled",
+        fields.len(),
+        fields.join(", "),
+        g["enabled_couplings"],
+        g["couplings"]
+    );
+    println!(
+        "duration {:.2} s",
+        report["duration_s"].as_f64().unwrap_or(0.0)
+    );
+    println!("topics:");
+    if let Some(topics) = report["topics"].as_object() {
+        for (t, i) in topics {
+            println!(
+                "  {t:<20} {:<34} {:>6} messages",
+                s(&i["schema"]),
+                i["messages"]
+            );
+        }
+    }
+    println!("decisions:");
+    for d in report["decisions"].as_array().into_iter().flatten() {
+        let frame = |v: &Value| {
+            if v.is_null() {
+                "-".to_string()
+            } else {
+                v.to_string()
+            }
+        };
+        let target = d["target_cm"]
+            .as_f64()
+            .map_or("-".to_string(), |t| format!("{t:.1} cm"));
+        println!(
+            "  {:>7.2} s  target {:<8} selected {:<2} {:<11} {:<2} skill {:<9} {}",
+            d["t"].as_f64().unwrap_or(0.0),
+            target,
+            frame(&d["selected_frame"]),
+            s(&d["intent"]),
+            frame(&d["intent_frame"]),
+            s(&d["skill"]),
+            s(&d["stage"])
+        );
+    }
+    println!("events:");
+    for e in report["events"].as_array().into_iter().flatten() {
+        if e["level"] != "debug" {
+            println!("  [{}] {}", s(&e["source"]), s(&e["text"]));
+        }
+    }
+    let o = &report["outcome"];
+    println!(
+        "outcome: {}; fitness {}, packed {}, responses {}, wrong {}",
+        s(&o["outcome"]),
+        s(&o["fitness"]),
+        s(&o["packed"]),
+        s(&o["responses"]),
+        s(&o["wrong"])
+    );
+}
