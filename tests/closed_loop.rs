@@ -32,26 +32,52 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
     let settings = EmbodiedSettings::default();
     for name in scenarios::scenario::BUILTIN {
         let scenario = Scenario::builtin(name).expect("built-in scenario");
-        let result = run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
+        let result =
+            run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
         let j = &result.judgement;
         let wrong: Vec<_> = j.responses.iter().filter(|r| !r.correct).collect();
         assert!(wrong.is_empty(), "{name}: {wrong:?}");
-        assert!(result.outcome.report.failure.is_none(), "{name}: {:?}", result.outcome.report.failure);
+        assert!(
+            result.outcome.report.failure.is_none(),
+            "{name}: {:?}",
+            result.outcome.report.failure
+        );
         // The paper's identity: every large frame carried jointly, every small one by one agent.
-        assert!(j.task_complete(&result.outcome.record.kinds), "{name}: {:?}", j.counts);
+        assert!(
+            j.task_complete(&result.outcome.record.kinds),
+            "{name}: {:?}",
+            j.counts
+        );
         assert!(result.fitness.total > 0.9, "{name}: {:?}", result.fitness);
     }
 }
 
 #[test]
 fn the_deployed_genome_passes_regress_on_100_layouts_and_every_frame_is_handled() {
-    let out = neatfield(&["regress", "--genome", "paper-fig5", "--layouts", "100", "--seed", "1", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "100",
+        "--seed",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v = stdout_json(&out);
     assert_eq!(v["wrong"], 0);
     assert_eq!(v["episodes"].as_array().map(Vec::len), Some(100));
     for row in v["table"].as_array().expect("table") {
-        let get = |key: &str| row[key].as_u64().unwrap_or_else(|| panic!("{key} in {row}"));
+        let get = |key: &str| {
+            row[key]
+                .as_u64()
+                .unwrap_or_else(|| panic!("{key} in {row}"))
+        };
         let (small, large, episodes) = (get("small"), get("large"), get("episodes"));
         let coop = row["counts"]["robot_cooperative"].as_u64().unwrap();
         let comp = row["counts"]["robot_complementary"].as_u64().unwrap();
@@ -82,23 +108,53 @@ fn a_genome_wrong_on_purpose_is_caught() {
 
 #[test]
 fn an_episode_reports_its_responses_counts_and_fitness() {
-    let out = neatfield(&["episode", "--genome", "paper-fig5", "--scenario", "table1-s2l1", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = neatfield(&[
+        "episode",
+        "--genome",
+        "paper-fig5",
+        "--scenario",
+        "table1-s2l1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v = stdout_json(&out);
     let responses = v["responses"].as_array().expect("responses");
     assert!(!responses.is_empty());
     for r in responses {
-        for key in ["t", "human_target", "expected", "robot", "object", "correct"] {
+        for key in [
+            "t",
+            "human_target",
+            "expected",
+            "robot",
+            "object",
+            "correct",
+        ] {
             assert!(r.get(key).is_some(), "no `{key}` in {r}");
         }
         let expected = r["expected"].as_str().unwrap();
-        assert!(["cooperative", "complementary", "inhibition"].contains(&expected), "{r}");
+        assert!(
+            ["cooperative", "complementary", "inhibition"].contains(&expected),
+            "{r}"
+        );
     }
     // The joint carry of the large frame at 30 cm comes first.
     assert_eq!(responses[0]["robot"], "cooperative");
     assert_eq!(responses[0]["object"], 30.0);
-    for key in ["robot_cooperative", "robot_complementary", "human_small", "robot_inhibitory"] {
-        assert!(v["counts"][key].is_u64(), "no count `{key}` in {}", v["counts"]);
+    for key in [
+        "robot_cooperative",
+        "robot_complementary",
+        "human_small",
+        "robot_inhibitory",
+    ] {
+        assert!(
+            v["counts"][key].is_u64(),
+            "no count `{key}` in {}",
+            v["counts"]
+        );
     }
     assert_eq!(v["counts"]["robot_cooperative"], 1);
     for key in ["total", "correctness", "packed", "safety", "time"] {
@@ -113,15 +169,39 @@ fn an_episode_reports_its_responses_counts_and_fitness() {
 #[test]
 fn bad_episode_input_gets_a_message() {
     let cases: [(&[&str], &str); 4] = [
-        (&["episode", "--genome", "paper-fig5", "--scenario", "table9-x"], "no scenario file or built-in"),
+        (
+            &[
+                "episode",
+                "--genome",
+                "paper-fig5",
+                "--scenario",
+                "table9-x",
+            ],
+            "no scenario file or built-in",
+        ),
         (&["episode", "--genome", "paper-fig5"], "give --scenario"),
-        (&["episode", "--genome", "nope.json", "--scenario", "table1-s1l0"], "nope.json"),
-        (&["regress", "--genome", "paper-fig5", "--layouts", "0"], "at least 1"),
+        (
+            &[
+                "episode",
+                "--genome",
+                "nope.json",
+                "--scenario",
+                "table1-s1l0",
+            ],
+            "nope.json",
+        ),
+        (
+            &["regress", "--genome", "paper-fig5", "--layouts", "0"],
+            "at least 1",
+        ),
     ];
     for (args, needle) in cases {
         let out = neatfield(args);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: `{needle}` not in {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{args:?}: `{needle}` not in {stderr}"
+        );
     }
 }

@@ -230,7 +230,10 @@ impl Recorder {
                 name: topics::field_name(id),
                 id,
                 h: arch.resting_level(i),
+                // `Real` is f64 with the controller's `f64` feature; the log keeps f32.
+                #[allow(clippy::unnecessary_cast)]
                 u: arch.activation(i).iter().map(|&v| v as f32).collect(),
+                #[allow(clippy::unnecessary_cast)]
                 output: arch.output(i).iter().map(|&v| v as f32).collect(),
                 bumps,
             };

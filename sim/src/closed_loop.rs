@@ -161,13 +161,18 @@ impl Episode {
         }
         let physics_hz = 1.0 / scene_settings.physics.dt_s;
         let physics_per_cycle = (physics_hz / settings.control_hz).round().max(1.0) as usize;
-        let arch = Architecture::new(spec, dnf.clone(), seed).map_err(|e| SceneError::Controller(e.to_string()))?;
+        let arch = Architecture::new(spec, *dnf, seed)
+            .map_err(|e| SceneError::Controller(e.to_string()))?;
         let roles = &settings.fields;
         let mut fields = [0; 4];
-        for (slot, id) in fields.iter_mut().zip([roles.small, roles.large, roles.hand, roles.output]) {
-            *slot = arch
-                .field_index(id)
-                .map_err(|_| SceneError::Controller(format!("the architecture has no field {id}")))?;
+        for (slot, id) in
+            fields
+                .iter_mut()
+                .zip([roles.small, roles.large, roles.hand, roles.output])
+        {
+            *slot = arch.field_index(id).map_err(|_| {
+                SceneError::Controller(format!("the architecture has no field {id}"))
+            })?;
         }
         let scene = Scene::new(layout, script, scene_settings)?;
         let record = EpisodeRecord {
@@ -220,7 +225,9 @@ impl Episode {
     fn read_out(&mut self) {
         let bumps = self.arch.bumps(self.fields[3]);
         self.target_p = match (bumps.as_slice(), self.target_p) {
-            ([bump], Some(previous)) if (bump.centroid - previous).abs() < self.settings.min_target_change_cm => {
+            ([bump], Some(previous))
+                if (bump.centroid - previous).abs() < self.settings.min_target_change_cm =>
+            {
                 Some(previous)
             }
             ([bump], _) => Some(bump.centroid),
@@ -238,7 +245,9 @@ impl Episode {
             .filter(|&k| Perception::on_table(&self.scene, k, lifted))
             .filter(|&k| now - self.failed_at[k] >= self.settings.failed_pick_cooldown_s)
             .map(|k| {
-                let at = s.section.p_cm(self.scene.frames()[k].centre(self.scene.world()).y);
+                let at = s
+                    .section
+                    .p_cm(self.scene.frames()[k].centre(self.scene.world()).y);
                 (k, (at - p).abs())
             })
             .filter(|(_, d)| *d <= self.settings.target_tolerance_cm)
@@ -317,9 +326,14 @@ impl Episode {
                 let large = self.scene.frames()[k].kind == FrameKind::Large;
                 match (self.scene.robot().skill().cloned(), &status) {
                     (Some(Skill::Pick(_)), SkillStatus::Done) => {
-                        self.scene.command(if large { Skill::HoldWith(k) } else { Skill::Place });
+                        self.scene.command(if large {
+                            Skill::HoldWith(k)
+                        } else {
+                            Skill::Place
+                        });
                     }
-                    (Some(Skill::Place | Skill::HoldWith(_)), SkillStatus::Done) | (_, SkillStatus::Failed(_)) => {
+                    (Some(Skill::Place | Skill::HoldWith(_)), SkillStatus::Done)
+                    | (_, SkillStatus::Failed(_)) => {
                         self.intent = Intent::Idle;
                         match target {
                             Some(j) => self.approach(j),
@@ -444,7 +458,10 @@ impl Episode {
 
     /// [`Episode::run`] with `observer` told of every physics step and every control cycle:
     /// the one loop and end condition, so the outcome is the one `run` gives.
-    pub fn run_observed(mut self, observer: &mut dyn EpisodeObserver) -> Result<EpisodeOutcome, SceneError> {
+    pub fn run_observed(
+        mut self,
+        observer: &mut dyn EpisodeObserver,
+    ) -> Result<EpisodeOutcome, SceneError> {
         let start = Instant::now();
         let mut over_since: Option<f64> = None;
         observer.control_cycle(&self);

@@ -97,8 +97,17 @@ impl EmbodiedEvaluator {
     /// objective and the fraction of right episodes. The objective is 1 when every response of every episode was right, every frame handled and
     /// nothing failed; otherwise 0.89 times the fraction of right episodes, so that the run's
     /// stop rule (every objective >= 0.90) asks for all of them.
-    fn episodes(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Result<(f64, f64, f64), crate::SceneError> {
-        let named = self.settings.episodes.scenarios.len().min(self.scenarios.len());
+    fn episodes(
+        &self,
+        spec: &controller::ArchitectureSpec,
+        seed: u64,
+    ) -> Result<(f64, f64, f64), crate::SceneError> {
+        let named = self
+            .settings
+            .episodes
+            .scenarios
+            .len()
+            .min(self.scenarios.len());
         let (first, rest) = self.scenarios.split_at(named);
         let all = self.scenarios.len().max(1) as f64;
         let right = |r: &crate::fitness::ScenarioResult| {
@@ -111,7 +120,13 @@ impl EmbodiedEvaluator {
             if stage.is_empty() {
                 continue;
             }
-            let (_, stage_results) = embodied_fitness(spec, &self.dnf, stage, &self.settings, seed.wrapping_add(offset as u64))?;
+            let (_, stage_results) = embodied_fitness(
+                spec,
+                &self.dnf,
+                stage,
+                &self.settings,
+                seed.wrapping_add(offset as u64),
+            )?;
             self.episodes.fetch_add(stage.len(), Ordering::Relaxed);
             let stage_right = stage_results.iter().all(right);
             results.extend(stage_results);

@@ -55,7 +55,10 @@ pub struct EpisodeSet {
 impl Default for EpisodeSet {
     fn default() -> Self {
         Self {
-            scenarios: scenarios::scenario::BUILTIN.iter().map(|s| s.to_string()).collect(),
+            scenarios: scenarios::scenario::BUILTIN
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
             random: 32,
             random_seed: 1_000,
         }
@@ -138,7 +141,11 @@ pub fn score_episode(
         .map_or(0.0, |t| (1.0 - t / max_time_s).clamp(0.0, 1.0));
     let sum = weights.correctness + weights.packed + weights.safety + weights.time;
     let total = if sum > 0.0 {
-        (weights.correctness * correctness + weights.packed * packed + weights.safety * safety + weights.time * time) / sum
+        (weights.correctness * correctness
+            + weights.packed * packed
+            + weights.safety * safety
+            + weights.time * time)
+            / sum
     } else {
         0.0
     };
@@ -183,7 +190,12 @@ pub fn run_scenario(
     )?;
     let outcome = episode.run()?;
     let judgement = judge(&outcome.record, &settings.oracle);
-    let fitness = score_episode(&outcome, &judgement, &settings.weights, settings.control.max_time_s);
+    let fitness = score_episode(
+        &outcome,
+        &judgement,
+        &settings.weights,
+        settings.control.max_time_s,
+    );
     Ok(ScenarioResult {
         name: scenario.name.clone(),
         outcome,

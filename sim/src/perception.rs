@@ -62,7 +62,10 @@ impl PerceptionSettings {
         ] {
             let bad = !value.is_finite() || value < 0.0 || (positive && value == 0.0);
             if bad {
-                problems.push(format!("perception.{name} must be a {} number, not {value}", if positive { "positive" } else { "non-negative" }));
+                problems.push(format!(
+                    "perception.{name} must be a {} number, not {value}",
+                    if positive { "positive" } else { "non-negative" }
+                ));
             }
         }
         if !(0.0..=1.0).contains(&self.drop_probability) {
@@ -137,7 +140,10 @@ impl Perception {
         let Some(frame) = scene.frames().get(k) else {
             return false;
         };
-        if matches!(scene.frame_states()[k], FrameState::InContainer | FrameState::Dropped) {
+        if matches!(
+            scene.frame_states()[k],
+            FrameState::InContainer | FrameState::Dropped
+        ) {
             return false;
         }
         let rest = scene.settings().table.top_z + 0.5 * frame.spec.height;
@@ -188,7 +194,12 @@ impl Perception {
         if self.settings.jitter_cm > 0.0 {
             if let Ok(normal) = Normal::new(0.0, self.settings.jitter_cm) {
                 let rng = &mut self.rng;
-                for p in now.small.iter_mut().chain(now.large.iter_mut()).chain(now.hand.iter_mut()) {
+                for p in now
+                    .small
+                    .iter_mut()
+                    .chain(now.large.iter_mut())
+                    .chain(now.hand.iter_mut())
+                {
                     *p += normal.sample(rng);
                 }
             }
@@ -200,7 +211,8 @@ impl Perception {
             self.history.pop_front();
         }
         let ready = self.history.front().filter(|p| p.t <= due + 1e-9).cloned();
-        let dropped = self.settings.drop_probability > 0.0 && self.rng.random::<f64>() < self.settings.drop_probability;
+        let dropped = self.settings.drop_probability > 0.0
+            && self.rng.random::<f64>() < self.settings.drop_probability;
         let percept = match (dropped, &self.delivered, ready) {
             (true, Some(previous), _) => previous.clone(),
             (_, _, Some(ready)) => ready,

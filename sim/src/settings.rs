@@ -273,7 +273,6 @@ pub struct HumanPlacement {
     pub grip_gap: f64,
 }
 
-
 impl Default for HumanPlacement {
     fn default() -> Self {
         Self {

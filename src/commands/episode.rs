@@ -65,7 +65,16 @@ pub fn run(args: Args) -> Result<()> {
         (None, None) => bail!("give --scenario, or --layout with --script"),
     };
     let (result, recording) = match &args.record {
-        None => (run_scenario(&genome.architecture(), &dnf, &scenario, &settings, args.seed)?, None),
+        None => (
+            run_scenario(
+                &genome.architecture(),
+                &dnf,
+                &scenario,
+                &settings,
+                args.seed,
+            )?,
+            None,
+        ),
         Some(path) => {
             let inputs = logs::EpisodeInputs {
                 genome,
@@ -88,7 +97,10 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&episode_json(&scenario, &result))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&episode_json(&scenario, &result))?
+        );
     } else {
         print_episode(&scenario, &result);
     }
@@ -113,7 +125,8 @@ fn report_recording(stats: &logs::RecordingStats) {
 
 /// A position in cm of object `k`, or null.
 fn position(scenario: &Scenario, k: Option<usize>) -> Value {
-    k.and_then(|k| scenario.layout.objects.get(k)).map_or(Value::Null, |o| json!(o.p))
+    k.and_then(|k| scenario.layout.objects.get(k))
+        .map_or(Value::Null, |o| json!(o.p))
 }
 
 /// One response in the documented JSON shape (positions in cm, not indices).
@@ -163,7 +176,10 @@ fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
             format!("{:?}", r.robot).to_lowercase(),
             p(r.object),
             if r.correct { "ok" } else { "WRONG" },
-            r.reason.as_ref().map(|s| format!(": {s}")).unwrap_or_default()
+            r.reason
+                .as_ref()
+                .map(|s| format!(": {s}"))
+                .unwrap_or_default()
         );
     }
     let c = &result.judgement.counts;
@@ -187,6 +203,10 @@ fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
         "{:.2} s simulated in {:.3} s{}",
         report.sim_time_s,
         report.wall_time_s,
-        report.failure.as_ref().map(|f| format!("; FAILED: {f}")).unwrap_or_default()
+        report
+            .failure
+            .as_ref()
+            .map(|f| format!("; FAILED: {f}"))
+            .unwrap_or_default()
     );
 }

@@ -12,11 +12,11 @@ use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE, EMBODIED_FILE};
 use evolution::stats::GenerationRecord;
 // The protocol of a run is kept in its folder so that a resumed run scores as it started.
 use evolution::study::PROTOCOL_FILE;
-use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
-use sim::fitness::EmbodiedSettings;
 use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
+use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
+use sim::fitness::EmbodiedSettings;
 
 use super::options::SimulationOptions;
 
@@ -253,7 +253,10 @@ pub fn run_in_folder(
                     if let Err(error) = folder.append_line(EMBODIED_FILE, &entry) {
                         eprintln!("warning: {error}");
                     }
-                    line.push_str(&format!(", {} genomes ran {} episodes", counts.embodied, counts.episodes));
+                    line.push_str(&format!(
+                        ", {} genomes ran {} episodes",
+                        counts.embodied, counts.episodes
+                    ));
                 }
                 on_generation(record, &line);
             },
@@ -325,7 +328,10 @@ pub fn run(args: Args) -> Result<()> {
         setup.config.population.size,
         setup.config.population.generations,
     );
-    let (generations, first) = (setup.config.population.generations, setup.population.generation);
+    let (generations, first) = (
+        setup.config.population.generations,
+        setup.population.generation,
+    );
     // Made once the run is ready, so that an error before it leaves no bar on the screen.
     let bar: std::sync::OnceLock<ProgressBar> = std::sync::OnceLock::new();
     let end = run_in_folder(
@@ -335,8 +341,10 @@ pub fn run(args: Args) -> Result<()> {
             if interactive {
                 let b = ProgressBar::new(generations as u64);
                 b.set_style(
-                    ProgressStyle::with_template("{bar:30} gen {pos}/{len} {msg} [{elapsed_precise}]")
-                        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                    ProgressStyle::with_template(
+                        "{bar:30} gen {pos}/{len} {msg} [{elapsed_precise}]",
+                    )
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
                 );
                 b.set_position(first as u64);
                 let _ = bar.set(b);
@@ -400,7 +408,10 @@ pub fn run(args: Args) -> Result<()> {
 fn embodied_totals(path: &std::path::Path) -> EmbodiedCounts {
     let text = std::fs::read_to_string(path).unwrap_or_default();
     let mut totals = EmbodiedCounts::default();
-    for value in text.lines().filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok()) {
+    for value in text
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+    {
         let get = |k: &str| value.get(k).and_then(|v| v.as_u64()).unwrap_or(0) as usize;
         totals.genomes += get("genomes");
         totals.embodied += get("embodied");

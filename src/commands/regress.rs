@@ -53,7 +53,10 @@ pub fn run(args: Args) -> Result<()> {
     let scenarios: Vec<Scenario> = (0..args.layouts as u64)
         .map(|i| Scenario::random(args.seed + i, &LayoutRules::default(), &settings.scene.hand))
         .collect::<Result<_, _>>()?;
-    for dir in [&args.record_all, &args.record_failures].into_iter().flatten() {
+    for dir in [&args.record_all, &args.record_failures]
+        .into_iter()
+        .flatten()
+    {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let inputs = |i: usize, s: &Scenario| logs::EpisodeInputs {
@@ -71,7 +74,10 @@ pub fn run(args: Args) -> Result<()> {
                 let run = logs::record_scenario(&inputs(i, s), &recording_path(dir, s));
                 (run.result, run.recording.err().map(|e| e.to_string()))
             }
-            None => (run_scenario(&spec, &dnf, s, &settings, args.seed + i as u64), None),
+            None => (
+                run_scenario(&spec, &dnf, s, &settings, args.seed + i as u64),
+                None,
+            ),
         })
         .collect();
     let mut recording_errors: Vec<String> = Vec::new();
@@ -80,15 +86,27 @@ pub fn run(args: Args) -> Result<()> {
         results.push(result?);
         recording_errors.extend(error);
     }
-    let mut recorded = if args.record_all.is_some() { results.len() } else { 0 };
+    let mut recorded = if args.record_all.is_some() {
+        results.len()
+    } else {
+        0
+    };
     if let Some(dir) = &args.record_failures {
         let again: Vec<Option<String>> = scenarios
             .par_iter()
             .zip(&results)
             .enumerate()
             .filter(|(_, (_, r))| r.judgement.wrong > 0 || r.outcome.report.failure.is_some())
-            .filter(|(_, (s, _))| args.record_all.as_deref() != Some(dir.as_path()) || !recording_path(dir, s).exists())
-            .map(|(i, (s, _))| logs::record_scenario(&inputs(i, s), &recording_path(dir, s)).recording.err().map(|e| e.to_string()))
+            .filter(|(_, (s, _))| {
+                args.record_all.as_deref() != Some(dir.as_path())
+                    || !recording_path(dir, s).exists()
+            })
+            .map(|(i, (s, _))| {
+                logs::record_scenario(&inputs(i, s), &recording_path(dir, s))
+                    .recording
+                    .err()
+                    .map(|e| e.to_string())
+            })
             .collect();
         recorded += again.len();
         recording_errors.extend(again.into_iter().flatten());
@@ -109,7 +127,13 @@ pub fn run(args: Args) -> Result<()> {
     let failures: Vec<String> = scenarios
         .iter()
         .zip(&results)
-        .filter_map(|(s, r)| r.outcome.report.failure.as_ref().map(|f| format!("{}: {f}", s.name)))
+        .filter_map(|(s, r)| {
+            r.outcome
+                .report
+                .failure
+                .as_ref()
+                .map(|f| format!("{}: {f}", s.name))
+        })
         .collect();
     if args.json {
         let out = json!({
@@ -121,7 +145,11 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         for (s, r) in scenarios.iter().zip(&results) {
-            let mark = if r.judgement.wrong == 0 { "ok" } else { "WRONG" };
+            let mark = if r.judgement.wrong == 0 {
+                "ok"
+            } else {
+                "WRONG"
+            };
             println!(
                 "{:<11} {:<22} responses {:>2}, wrong {}, packed {}/{}  {mark}",
                 s.name,
@@ -132,7 +160,11 @@ pub fn run(args: Args) -> Result<()> {
                 s.layout.objects.len()
             );
             for resp in r.judgement.responses.iter().filter(|x| !x.correct) {
-                println!("    {:.2} s: {}", resp.t, resp.reason.clone().unwrap_or_default());
+                println!(
+                    "    {:.2} s: {}",
+                    resp.t,
+                    resp.reason.clone().unwrap_or_default()
+                );
             }
         }
         println!("{}", render_table1(&rows));
@@ -141,7 +173,10 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if !recording_errors.is_empty() {
-        bail!("{} recording(s) could not be written", recording_errors.len());
+        bail!(
+            "{} recording(s) could not be written",
+            recording_errors.len()
+        );
     }
     if wrong > 0 || !failures.is_empty() {
         bail!(
@@ -158,7 +193,13 @@ fn recording_path(dir: &Path, scenario: &Scenario) -> PathBuf {
     let name: String = scenario
         .name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     dir.join(format!("{name}.mcap"))
 }
