@@ -187,12 +187,12 @@ pub fn run_in_folder(
         std::fs::write(&kept, text).with_context(|| format!("cannot write {}", kept.display()))?;
     }
     protocol.settle_early.enabled |= info.settle_early;
-    let settings = info.settings.clone();
+    let settings = info.settings;
     let embodied = match info.fitness.as_str() {
         "abstract" => None,
         "embodied" => Some(EmbodiedEvaluator::new(
             protocol.clone(),
-            settings.clone(),
+            settings,
             EmbodiedSettings::default(),
             info.prefilter.unwrap_or(0.75),
         )?),
