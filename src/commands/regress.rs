@@ -62,7 +62,7 @@ pub fn run(args: Args) -> Result<()> {
     let inputs = |i: usize, s: &Scenario| logs::EpisodeInputs {
         genome: genome.clone(),
         scenario: s.clone(),
-        dnf: dnf.clone(),
+        dnf,
         settings: settings.clone(),
         seed: args.seed + i as u64,
     };
