@@ -220,9 +220,21 @@ impl Hand {
             vec![lifted, over, drop]
         } else {
             let back = lifted + retreat;
-            vec![lifted, Point3::new(back.x, back.y, level), over + retreat, over, drop]
+            vec![
+                lifted,
+                Point3::new(back.x, back.y, level),
+                over + retreat,
+                over,
+                drop,
+            ]
         };
-        let path = Path::through(t, self.position, &via, duration, self.settings.max_speed_m_s);
+        let path = Path::through(
+            t,
+            self.position,
+            &via,
+            duration,
+            self.settings.max_speed_m_s,
+        );
         self.activity = Activity::Carry { object, path };
     }
 

@@ -105,6 +105,29 @@ impl Script {
         Self::new(Vec::new())
     }
 
+    /// The human packs `objects` in order (reach, grasp, carry to the container and release
+    /// each one), then leaves the workspace.
+    pub fn packing(objects: &[usize]) -> Self {
+        let mut actions = Vec::with_capacity(4 * objects.len() + 1);
+        for &object in objects {
+            actions.extend([
+                Action::Reach {
+                    object,
+                    duration_s: None,
+                    offset_m: [0.0; 3],
+                },
+                Action::Grasp {},
+                Action::CarryToContainer { duration_s: None },
+                Action::Release {},
+            ]);
+        }
+        actions.push(Action::Leave {
+            duration_s: None,
+            offset_m: [0.0; 3],
+        });
+        Self::new(actions)
+    }
+
     /// Checks every action against a layout of `object_count` objects, naming the first bad one.
     pub fn validate(&self, object_count: usize) -> Result<(), ScriptError> {
         self.check(Some(object_count))

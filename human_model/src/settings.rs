@@ -155,7 +155,10 @@ impl HandSettings {
                 return bad(field, value, "must be finite and not negative");
             }
         }
-        for (field, vector) in [("carry_retreat_m", self.carry_retreat_m), ("reach_approach_m", self.reach_approach_m)] {
+        for (field, vector) in [
+            ("carry_retreat_m", self.carry_retreat_m),
+            ("reach_approach_m", self.reach_approach_m),
+        ] {
             if let Some(v) = vector.iter().find(|v| !v.is_finite()) {
                 return bad(field, *v, "must be three finite numbers");
             }
@@ -183,7 +186,11 @@ impl HandSettings {
             ("random_dwell_s", self.random_dwell_s),
         ];
         let linger = self.random_linger_s;
-        if !(linger.min.is_finite() && linger.min >= 0.0 && linger.max.is_finite() && linger.max >= linger.min) {
+        if !(linger.min.is_finite()
+            && linger.min >= 0.0
+            && linger.max.is_finite()
+            && linger.max >= linger.min)
+        {
             return bad(
                 "random_linger_s",
                 linger.max,

@@ -131,7 +131,10 @@ fn a_random_script_ends_by_packing_whatever_is_left() {
         let actions = Script::random(seed, &layout(), &settings).actions;
         // leave, wait, then reach-grasp-carry-release for every frame in order, then leave.
         let tail = &actions[actions.len() - (3 + 4 * n)..];
-        assert!(matches!(tail[0], Action::Leave { .. }), "seed {seed}: {tail:?}");
+        assert!(
+            matches!(tail[0], Action::Leave { .. }),
+            "seed {seed}: {tail:?}"
+        );
         assert_eq!(
             tail[1],
             Action::Wait {

@@ -86,25 +86,9 @@ pub fn script_objects(layout: &Layout) -> Vec<ScriptObject> {
 /// The human packs the frames in `order`: each large one carried with the robot, each small one
 /// alone, with a pause before the first reach, then leaves.
 fn packing_script(order: &[usize], pause_s: f64) -> Script {
-    let reach = |object| Action::Reach {
-        object,
-        duration_s: None,
-        offset_m: [0.0; 3],
-    };
-    let mut actions = vec![Action::Wait { seconds: pause_s }];
-    for &k in order {
-        actions.extend([
-            reach(k),
-            Action::Grasp {},
-            Action::CarryToContainer { duration_s: None },
-            Action::Release {},
-        ]);
-    }
-    actions.push(Action::Leave {
-        duration_s: None,
-        offset_m: [0.0; 3],
-    });
-    Script::new(actions)
+    let mut script = Script::packing(order);
+    script.actions.insert(0, Action::Wait { seconds: pause_s });
+    script
 }
 
 impl Scenario {
@@ -137,12 +121,18 @@ impl Scenario {
             return Ok(s);
         }
         // `random-N`: the regression layout N (the names `neatfield regress` prints).
-        if let Some(seed) = name_or_path.strip_prefix("random-").and_then(|n| n.parse::<u64>().ok()) {
-            return Self::random(seed, &LayoutRules::default(), &human_model::HandSettings::default()).map_err(|e| {
-                ScenarioFileError::Invalid {
-                    origin: name_or_path.to_string(),
-                    message: e.to_string(),
-                }
+        if let Some(seed) = name_or_path
+            .strip_prefix("random-")
+            .and_then(|n| n.parse::<u64>().ok())
+        {
+            return Self::random(
+                seed,
+                &LayoutRules::default(),
+                &human_model::HandSettings::default(),
+            )
+            .map_err(|e| ScenarioFileError::Invalid {
+                origin: name_or_path.to_string(),
+                message: e.to_string(),
             });
         }
         let path = Path::new(name_or_path);

@@ -346,7 +346,13 @@ fn tolerance_windows_hold_at_their_edges() {
         .collect();
     assert_eq!(
         correct,
-        vec![(0.75, true), (1.5, true), (2.25, false), (3.0, true), (3.5, true)]
+        vec![
+            (0.75, true),
+            (1.5, true),
+            (2.25, false),
+            (3.0, true),
+            (3.5, true)
+        ]
     );
 
     // With no tolerance only the moment itself counts.

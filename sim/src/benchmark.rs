@@ -17,25 +17,16 @@ pub const BENCHMARK_SECONDS: f64 = 20.0;
 pub fn benchmark_episode() -> (Layout, Script, &'static str) {
     let layout = Layout::parse("s:10,l:30,s:50", &LayoutRules::default())
         .unwrap_or_else(|e| unreachable!("the reference layout is valid: {e}"));
-    let script = Script::new(vec![
+    // A hover, then the joint carry of the large frame; the robot packs the small ones.
+    let mut script = Script::packing(&[1]);
+    script.actions.insert(
+        0,
         Action::Hover {
             p_cm: 20.0,
             duration_s: None,
             offset_m: [0.0; 3],
         },
-        Action::Reach {
-            object: 1,
-            duration_s: None,
-            offset_m: [0.0; 3],
-        },
-        Action::Grasp {},
-        Action::CarryToContainer { duration_s: None },
-        Action::Release {},
-        Action::Leave {
-            duration_s: None,
-            offset_m: [0.0; 3],
-        },
-    ]);
+    );
     (
         layout,
         script,

@@ -26,13 +26,21 @@ fn frames_become_stimuli_on_their_fields_and_the_hand_only_over_the_workspace() 
     let first = camera.observe(&s);
     assert_eq!(first.small.len(), 2);
     assert_eq!(first.large.len(), 1);
-    assert!((first.small[0] - 10.0).abs() < 0.1 && (first.small[1] - 50.0).abs() < 0.1, "{first:?}");
+    assert!(
+        (first.small[0] - 10.0).abs() < 0.1 && (first.small[1] - 50.0).abs() < 0.1,
+        "{first:?}"
+    );
     assert!((first.large[0] - 30.0).abs() < 0.1);
     // At rest the hand is away from the table: no hand stimulus.
     assert_eq!(first.hand, None);
     let stimuli = first.stimuli(camera.settings(), 60.0);
-    assert_eq!((stimuli[0].len(), stimuli[1].len(), stimuli[2].len()), (2, 1, 0));
-    assert!(stimuli[0].iter().all(|st| st.amplitude == 6.0 && st.sigma == 3.0));
+    assert_eq!(
+        (stimuli[0].len(), stimuli[1].len(), stimuli[2].len()),
+        (2, 1, 0)
+    );
+    assert!(stimuli[0]
+        .iter()
+        .all(|st| st.amplitude == 6.0 && st.sigma == 3.0));
     s.run_for(1.5);
     let hovering = camera.observe(&s);
     let p = hovering.hand.expect("the hovering hand is seen");
@@ -59,7 +67,11 @@ fn latency_delays_drops_repeat_and_jitter_moves_reproducibly() {
     };
     let (late, end) = run(latency, 1);
     let last = late.last().unwrap();
-    assert!((end - last.t - 0.5).abs() < 0.02, "percept from {} at {end}", last.t);
+    assert!(
+        (end - last.t - 0.5).abs() < 0.02,
+        "percept from {} at {end}",
+        last.t
+    );
     // The late camera reports the hand where the exact one saw it half a second earlier.
     let earlier = exact.iter().find(|p| (p.t - last.t).abs() < 1e-9).unwrap();
     assert_eq!(earlier.hand, last.hand);
@@ -69,7 +81,10 @@ fn latency_delays_drops_repeat_and_jitter_moves_reproducibly() {
         ..PerceptionSettings::default()
     };
     let (dropped, _) = run(all_dropped, 1);
-    assert!(dropped.windows(2).all(|w| w[0] == w[1]), "every image lost: the first percept stays");
+    assert!(
+        dropped.windows(2).all(|w| w[0] == w[1]),
+        "every image lost: the first percept stays"
+    );
 
     let jitter = PerceptionSettings {
         jitter_cm: 1.0,
@@ -80,7 +95,11 @@ fn latency_delays_drops_repeat_and_jitter_moves_reproducibly() {
     let (c, _) = run(jitter, 8);
     assert_eq!(a, b, "same seed, same percepts");
     assert_ne!(a, c);
-    let errors: Vec<f64> = a.iter().zip(&exact).map(|(j, e)| j.small[0] - e.small[0]).collect();
+    let errors: Vec<f64> = a
+        .iter()
+        .zip(&exact)
+        .map(|(j, e)| j.small[0] - e.small[0])
+        .collect();
     let sd = (errors.iter().map(|x| x * x).sum::<f64>() / errors.len() as f64).sqrt();
     assert!((0.7..1.3).contains(&sd), "jitter sd {sd}");
 }
@@ -93,5 +112,8 @@ fn bad_perception_settings_are_named() {
         ..PerceptionSettings::default()
     };
     let problems = bad.problems().join("; ");
-    assert!(problems.contains("drop_probability") && problems.contains("sigma"), "{problems}");
+    assert!(
+        problems.contains("drop_probability") && problems.contains("sigma"),
+        "{problems}"
+    );
 }

@@ -27,20 +27,7 @@ fn run(scene: &mut Scene, robot: &str, seconds: f64, mut each: impl FnMut(&Scene
 }
 
 fn co_carry_script(object: usize) -> Script {
-    Script::new(vec![
-        Action::Reach {
-            object,
-            duration_s: None,
-            offset_m: [0.0; 3],
-        },
-        Action::Grasp {},
-        Action::CarryToContainer { duration_s: None },
-        Action::Release {},
-        Action::Leave {
-            duration_s: None,
-            offset_m: [0.0; 3],
-        },
-    ])
+    Script::packing(&[object])
 }
 
 #[test]

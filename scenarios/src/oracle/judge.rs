@@ -139,8 +139,8 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
                 // human who reaches for it after, or just as, the robot closes is no fault).
                 let reaction = settings.reaction_time();
                 let window = timeline.during(t - reaction, t);
-                let taken = !window.is_empty()
-                    && window.iter().all(|s| timeline.target(s) == Some(object));
+                let taken =
+                    !window.is_empty() && window.iter().all(|s| timeline.target(s) == Some(object));
                 let reason = taken.then(|| {
                     format!(
                         "grasped the small frame {} that the human is taking",
