@@ -4,9 +4,8 @@
 use std::fs::File;
 use std::path::Path;
 
-use scenarios::oracle::judge;
 use sim::closed_loop::{Episode, EpisodeObserver};
-use sim::fitness::{run_scenario, score_episode, ScenarioResult};
+use sim::fitness::{judged, run_scenario, ScenarioResult};
 use sim::SceneError;
 
 use crate::error::RecordError;
@@ -27,21 +26,8 @@ pub fn run_observed(
     inputs: &EpisodeInputs,
     observer: &mut dyn EpisodeObserver,
 ) -> Result<ScenarioResult, SceneError> {
-    let settings = &inputs.settings;
     let outcome = new_episode(inputs)?.run_observed(observer)?;
-    let judgement = judge(&outcome.record, &settings.oracle);
-    let fitness = score_episode(
-        &outcome,
-        &judgement,
-        &settings.weights,
-        settings.control.max_time_s,
-    );
-    Ok(ScenarioResult {
-        name: inputs.scenario.name.clone(),
-        outcome,
-        judgement,
-        fitness,
-    })
+    Ok(judged(&inputs.scenario.name, outcome, &inputs.settings))
 }
 
 /// Runs the inputs' episode without a recording (`run_scenario`).

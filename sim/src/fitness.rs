@@ -188,7 +188,11 @@ pub fn run_scenario(
         settings.control.clone(),
         seed,
     )?;
-    let outcome = episode.run()?;
+    Ok(judged(&scenario.name, episode.run()?, settings))
+}
+
+/// An episode's outcome judged by the oracle and scored (however the episode was run).
+pub fn judged(name: &str, outcome: EpisodeOutcome, settings: &EmbodiedSettings) -> ScenarioResult {
     let judgement = judge(&outcome.record, &settings.oracle);
     let fitness = score_episode(
         &outcome,
@@ -196,12 +200,12 @@ pub fn run_scenario(
         &settings.weights,
         settings.control.max_time_s,
     );
-    Ok(ScenarioResult {
-        name: scenario.name.clone(),
+    ScenarioResult {
+        name: name.to_string(),
         outcome,
         judgement,
         fitness,
-    })
+    }
 }
 
 /// The embodied score of an architecture: the mean of its episodes' components, episodes run

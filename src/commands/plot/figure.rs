@@ -46,3 +46,12 @@ pub fn save(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>
     }
     Ok(vec![png, svg])
 }
+
+/// Axis labels on whole numbers only (generations and counts have no fractional ticks).
+pub fn whole_number(v: &f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        String::new()
+    }
+}

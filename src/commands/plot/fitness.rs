@@ -5,7 +5,7 @@ use evolution::stats::GenerationRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{fail, Figure};
+use super::figure::{fail, whole_number, Figure};
 
 /// Fitness of one run.
 pub struct FitnessFigure {
@@ -56,13 +56,7 @@ impl FitnessFigure {
             .light_line_style(WHITE)
             .x_desc("generation")
             .y_desc("total fitness")
-            .x_label_formatter(&|v| {
-                if v.fract() == 0.0 {
-                    format!("{v:.0}")
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&whole_number)
             .draw()
             .map_err(fail)?;
         type Value = fn(&GenerationRecord) -> f64;

@@ -4,7 +4,7 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{fail, Figure};
+use super::figure::{fail, whole_number, Figure};
 
 /// Generations to success of the successful runs of an experiment.
 pub struct GenerationsFigure {
@@ -50,13 +50,7 @@ impl Figure for GenerationsFigure {
             .y_desc("runs")
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_labels(top as usize + 1)
-            .y_label_formatter(&|v| {
-                if v.fract() == 0.0 {
-                    format!("{v:.0}")
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&whole_number)
             .draw()
             .map_err(fail)?;
         chart

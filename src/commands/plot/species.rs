@@ -8,7 +8,7 @@ use evolution::stats::SpeciesRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{fail, Figure};
+use super::figure::{fail, whole_number, Figure};
 
 /// Species sizes of one run.
 pub struct SpeciesFigure {
@@ -67,20 +67,8 @@ impl Figure for SpeciesFigure {
             .light_line_style(WHITE)
             .x_desc("generation")
             .y_desc("members")
-            .x_label_formatter(&|v| {
-                if v.fract() == 0.0 {
-                    format!("{v:.0}")
-                } else {
-                    String::new()
-                }
-            })
-            .y_label_formatter(&|v| {
-                if v.fract() == 0.0 {
-                    format!("{v:.0}")
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&whole_number)
+            .y_label_formatter(&whole_number)
             .draw()
             .map_err(fail)?;
         let mut below = vec![0.0; xs.len()];
