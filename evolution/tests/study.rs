@@ -85,10 +85,10 @@ fn spearman_of_known_samples() {
 }
 
 #[test]
-fn run_seeds_are_splitmix64_of_seed_plus_index() {
-    // The first output of SplitMix64 from state 0.
-    assert_eq!(study::run_seed(0, 0), 0xe220_a839_7b1d_cdaf);
-    assert_eq!(study::run_seed(5, 2), study::run_seed(6, 1));
+fn run_seeds_are_the_experiment_seed_plus_index() {
+    assert_eq!(study::run_seed(1, 0), 1);
+    assert_eq!(study::run_seed(1, 29), 30);
+    assert_eq!(study::run_seed(u64::MAX, 1), 0);
     let seeds: std::collections::HashSet<u64> = (0..100).map(|i| study::run_seed(1, i)).collect();
     assert_eq!(seeds.len(), 100);
     assert_eq!(study::run_name(7), "run-007");

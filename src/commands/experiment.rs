@@ -26,7 +26,7 @@ pub struct Args {
     /// Number of runs (default: the folder's, else the paper's 100).
     #[arg(long)]
     pub runs: Option<usize>,
-    /// Experiment seed: run i gets seed SplitMix64(seed + i) (default: the folder's, else 1).
+    /// Experiment seed: run i gets seed seed + i, the same as `evolve --seed <seed + i>` (default: the folder's, else 1).
     #[arg(long)]
     pub seed: Option<u64>,
     /// Evolution configuration TOML (default: the folder's, else the paper's).

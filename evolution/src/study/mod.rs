@@ -27,15 +27,10 @@ pub const SUMMARY_JSON: &str = "summary.json";
 /// The summary as Markdown tables.
 pub const SUMMARY_MD: &str = "summary.md";
 
-/// The seed of run `index` of an experiment: SplitMix64 of (experiment seed + index), so the
-/// same experiment seed always gives the same, well-spread run seeds.
+/// The seed of run `index` of an experiment: the experiment seed + index, so run i of
+/// `experiment --seed S` is exactly `evolve --seed S+i` (each run mixes its seed before use).
 pub fn run_seed(experiment_seed: u64, index: usize) -> u64 {
-    let mut z = experiment_seed
-        .wrapping_add(index as u64)
-        .wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    experiment_seed.wrapping_add(index as u64)
 }
 
 /// Folder name of run `index` inside an experiment folder.
