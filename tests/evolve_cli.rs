@@ -234,3 +234,84 @@ fn a_run_killed_mid_generation_resumes_to_the_same_end() {
     let _ = std::fs::remove_dir_all(&whole);
     let _ = std::fs::remove_dir_all(&killed);
 }
+
+/// The champions' recordings of a run folder: names and modification times.
+fn champion_files(dir: &Path) -> Vec<(String, std::time::SystemTime)> {
+    let mut files: Vec<_> = std::fs::read_dir(dir.join("champions"))
+        .expect("champions/")
+        .map(|e| {
+            let e = e.expect("entry");
+            let modified = e.metadata().expect("metadata").modified().expect("mtime");
+            (e.file_name().to_string_lossy().into_owned(), modified)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn record_champion_records_each_new_best_once_and_the_recording_replays() {
+    let dir = scratch("record-champion");
+    let path = dir.to_str().expect("path");
+    let mut args = vec![
+        "evolve",
+        "--seed",
+        "3",
+        "--population",
+        "30",
+        "--generations",
+        "2",
+        "--threads",
+        "2",
+        "--quiet",
+        "--settle-early",
+        "--out",
+        path,
+        "--record-champion",
+        "--record-scenario",
+        "table1-s1l0",
+    ];
+    let out = neatfield(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let first = champion_files(&dir);
+    // Generation 0 always finds a champion; every file names a generation of the run.
+    assert_eq!(first[0].0, "gen-0000.mcap");
+    for (name, _) in &first {
+        let n: usize = name
+            .strip_prefix("gen-")
+            .and_then(|s| s.strip_suffix(".mcap"))
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("unexpected file {name}"));
+        assert!(n < 2, "{name}");
+    }
+    // Continuing the run records only champions found after it: earlier files stay untouched.
+    let config = dir.join("config.toml");
+    let text = std::fs::read_to_string(&config)
+        .expect("config")
+        .replace("generations = 2", "generations = 3");
+    std::fs::write(&config, text).expect("config");
+    args = vec!["evolve", "--resume", path, "--quiet", "--record-champion"];
+    let out = neatfield(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let after = champion_files(&dir);
+    assert!(after.len() >= first.len());
+    assert_eq!(&after[..first.len()], &first[..]);
+    let (last, _) = after.last().expect("a recording");
+    let file = dir.join("champions").join(last);
+    let out = neatfield(&["replay", file.to_str().expect("path"), "--check"]);
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -18,6 +18,7 @@ use scenarios::Protocol;
 use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
 use sim::fitness::EmbodiedSettings;
 
+use super::champion_recording::ChampionRecorder;
 use super::options::SimulationOptions;
 
 /// Options of `neatfield evolve`.
@@ -64,6 +65,18 @@ pub struct Args {
     /// settings are taken from the run folder).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter"])]
     pub resume: Option<PathBuf>,
+    /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
+    /// (open them in Foxglove; recording does not change the run).
+    #[arg(long)]
+    pub record_champion: bool,
+    /// The scenario recorded with --record-champion: a file or a built-in name.
+    #[arg(
+        long,
+        value_name = "FILE|NAME",
+        default_value = "table1-s2l1",
+        requires = "record_champion"
+    )]
+    pub record_scenario: String,
     /// Print only the final summary.
     #[arg(long)]
     pub quiet: bool,
@@ -160,12 +173,13 @@ pub struct RunEnd {
 
 /// Runs (or continues) the run of `setup` to its end on `threads` worker threads (0: all cores).
 /// `on_start` hears the protocol name and the thread count once everything is ready;
-/// `on_generation` hears each generation's record and a one-line report of it.
+/// `on_generation` hears each generation's record, a one-line report of it and the population
+/// (after its checkpoint).
 pub fn run_in_folder(
     setup: RunSetup,
     threads: usize,
     on_start: impl FnOnce(&str, usize),
-    mut on_generation: impl FnMut(&GenerationRecord, &str) + Send,
+    mut on_generation: impl FnMut(&GenerationRecord, &str, &Population) + Send,
 ) -> Result<RunEnd> {
     let RunSetup {
         folder,
@@ -230,7 +244,7 @@ pub fn run_in_folder(
             &config,
             evaluator,
             Some(&folder),
-            |record, _| {
+            |record, population| {
                 let rate = config.population.size as f64 / record.wall_time_s.max(1e-9);
                 let mut line = format!(
                     "best {:.4} mean {:.4} species {:>3} hidden {} couplings {:>2} {:.0} eval/s",
@@ -258,7 +272,7 @@ pub fn run_in_folder(
                         counts.embodied, counts.episodes
                     ));
                 }
-                on_generation(record, &line);
+                on_generation(record, &line, population);
             },
         )
     })?;
@@ -319,6 +333,16 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     };
+    let recorder = if args.record_champion {
+        Some(ChampionRecorder::new(
+            &args.record_scenario,
+            setup.folder.dir(),
+            setup.info.settings,
+            setup.info.seed,
+        )?)
+    } else {
+        None
+    };
     let interactive = std::io::stderr().is_terminal() && !args.quiet;
     let quiet = args.quiet;
     let heading = format!(
@@ -353,13 +377,27 @@ pub fn run(args: Args) -> Result<()> {
                 eprintln!("{heading}, protocol `{protocol}`, {threads} threads)");
             }
         },
-        |record, line| match bar.get() {
-            Some(bar) => {
-                bar.set_position(record.generation as u64 + 1);
-                bar.set_message(line.to_string());
+        |record, line, population| {
+            match bar.get() {
+                Some(bar) => {
+                    bar.set_position(record.generation as u64 + 1);
+                    bar.set_message(line.to_string());
+                }
+                None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
+                None => {}
             }
-            None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
-            None => {}
+            if let Some(file) = recorder
+                .as_ref()
+                .and_then(|r| r.after_generation(population))
+            {
+                if !quiet {
+                    let message = format!("recorded the new champion: {}", file.display());
+                    match bar.get() {
+                        Some(bar) => bar.println(message),
+                        None => eprintln!("{message}"),
+                    }
+                }
+            }
         },
     )?;
     if let Some(bar) = bar.get() {

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod champion_recording;
 pub mod episode;
 pub mod evaluate;
 pub mod evolve;

@@ -73,7 +73,7 @@ fn run_one(
         setup,
         threads,
         |_, _| {},
-        |record, line| progress.generation(&bar, record, line),
+        |record, line, _| progress.generation(&bar, record, line),
     );
     let end = match result {
         Ok(end) => end,
