@@ -315,3 +315,54 @@ fn record_champion_records_each_new_best_once_and_the_recording_replays() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
+    for (confirm, expected) in [(None, 2), (Some("0"), 0)] {
+        let dir = scratch(&format!("embodied-{expected}"));
+        let path = dir.to_str().expect("path");
+        let mut args = vec![
+            "evolve",
+            "--fitness",
+            "embodied",
+            "--seed",
+            "2",
+            "--population",
+            "20",
+            "--generations",
+            "2",
+            "--threads",
+            "2",
+            "--quiet",
+            "--settle-early",
+            "--out",
+            path,
+        ];
+        if let Some(n) = confirm {
+            args.extend(["--confirm", n]);
+        }
+        let out = neatfield(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(dir.join("embodied.jsonl")).expect("embodied.jsonl");
+        let lines: Vec<serde_json::Value> = text
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("JSON line"))
+            .collect();
+        assert_eq!(lines.len(), 2);
+        for line in &lines {
+            assert_eq!(line["genomes"], 20);
+            let (embodied, saved) = (line["embodied"].as_u64(), line["saved"].as_u64());
+            assert_eq!(embodied.zip(saved).map(|(e, s)| e + s), Some(20), "{line}");
+        }
+        let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
+        assert!(
+            config.contains(&format!("confirmation_evaluations = {expected}")),
+            "{config}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

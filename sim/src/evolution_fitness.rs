@@ -10,7 +10,7 @@ use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
 
-use crate::fitness::{embodied_fitness, EmbodiedSettings};
+use crate::fitness::{embodied_fitness, EmbodiedSettings, RandomDraw};
 
 /// How many genomes a stretch of evolution scored, and how many needed episodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -30,7 +30,10 @@ pub struct EmbodiedEvaluator {
     protocol: Protocol,
     dnf: DnfSettings,
     settings: EmbodiedSettings,
-    scenarios: Vec<Scenario>,
+    /// The named scenarios (first stage).
+    named: Vec<Scenario>,
+    /// The random layouts when they are the same for every evaluation.
+    fixed_random: Option<Vec<Scenario>>,
     prefilter: f64,
     genomes: AtomicUsize,
     embodied: AtomicUsize,
@@ -52,12 +55,16 @@ impl EmbodiedEvaluator {
                 message: format!("the pre-filter threshold must be in [0, 1], not {prefilter}"),
             });
         }
-        let scenarios = settings.episodes.resolve(&settings.scene)?;
+        let named = settings.episodes.named()?;
+        // Drawn once to check the settings even when each evaluation draws its own.
+        let random = settings.episodes.random_for(0, &settings.scene)?;
+        let fixed_random = (settings.episodes.random_draw == RandomDraw::Fixed).then_some(random);
         Ok(Self {
             protocol,
             dnf,
             settings,
-            scenarios,
+            named,
+            fixed_random,
             prefilter,
             genomes: AtomicUsize::new(0),
             embodied: AtomicUsize::new(0),
@@ -79,7 +86,12 @@ impl EmbodiedEvaluator {
 
     /// Episodes per embodied genome.
     pub fn episodes_per_genome(&self) -> usize {
-        self.scenarios.len()
+        self.named.len() + self.settings.episodes.random
+    }
+
+    /// Further evaluations a stop candidate must pass (the episode set's `confirmations`).
+    pub fn confirmations(&self) -> usize {
+        self.settings.episodes.confirmations
     }
 
     /// The names of the fitness objectives: the protocol's, the embodied score, and whether
@@ -91,25 +103,32 @@ impl EmbodiedEvaluator {
         names
     }
 
-    /// Runs the episodes in two stages (the named scenarios, then the random layouts only if
-    /// every named one was right: a genome already wrong there needs no more evidence, and
-    /// the episodes not run score 0). Returns the embodied score, the "episodes right"
-    /// objective and the fraction of right episodes. The objective is 1 when every response of every episode was right, every frame handled and
-    /// nothing failed; otherwise 0.89 times the fraction of right episodes, so that the run's
-    /// stop rule (every objective >= 0.90) asks for all of them.
+    /// Runs the episodes in two stages (the named scenarios, then the random layouts, fixed or
+    /// drawn from `seed`, only if every named one was right: a genome already wrong there
+    /// needs no more evidence, and the episodes not run score 0). Returns the embodied score,
+    /// the "episodes right" objective and the fraction of right episodes. The objective is 1
+    /// when every response of every episode was right, every frame handled and nothing
+    /// failed; otherwise 0.89 times the fraction of right episodes, so that the run's stop
+    /// rule (every objective >= 0.90) asks for all of them.
     fn episodes(
         &self,
         spec: &controller::ArchitectureSpec,
         seed: u64,
     ) -> Result<(f64, f64, f64), crate::SceneError> {
-        let named = self
-            .settings
-            .episodes
-            .scenarios
-            .len()
-            .min(self.scenarios.len());
-        let (first, rest) = self.scenarios.split_at(named);
-        let all = self.scenarios.len().max(1) as f64;
+        let drawn;
+        let rest = match &self.fixed_random {
+            Some(fixed) => fixed.as_slice(),
+            None => {
+                drawn = self
+                    .settings
+                    .episodes
+                    .random_for(seed, &self.settings.scene)?;
+                drawn.as_slice()
+            }
+        };
+        let (first, named) = (self.named.as_slice(), self.named.len());
+        let total = named + rest.len();
+        let all = total.max(1) as f64;
         let right = |r: &crate::fitness::ScenarioResult| {
             r.judgement.wrong == 0
                 && r.outcome.report.failure.is_none()
@@ -137,7 +156,7 @@ impl EmbodiedEvaluator {
         let score = results.iter().map(|r| r.fitness.total).sum::<f64>() / all;
         let right_count = results.iter().filter(|r| right(r)).count();
         let fraction = right_count as f64 / all;
-        let right = if right_count == self.scenarios.len() {
+        let right = if right_count == total {
             1.0
         } else {
             0.89 * fraction

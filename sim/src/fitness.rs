@@ -40,6 +40,18 @@ impl Default for FitnessWeights {
     }
 }
 
+/// Where the random layouts of an evaluation come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RandomDraw {
+    /// The same layouts for every evaluation: seeds `random_seed`, `random_seed + 1`, ...
+    Fixed,
+    /// Layouts drawn from each evaluation's seed, so every genome and every generation meets
+    /// new ones (still reproducible: evaluation seeds follow from the run's seed). A controller
+    /// selected this way has to handle layouts it was not tuned on.
+    PerEvaluation,
+}
+
 /// The episodes an embodied fitness runs: built-in or file scenarios plus random ones.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -48,8 +60,14 @@ pub struct EpisodeSet {
     pub scenarios: Vec<String>,
     /// Random layouts with random human scripts.
     pub random: usize,
-    /// Seed of the first random layout (the others follow).
+    /// Seed of the first fixed random layout (the others follow).
     pub random_seed: u64,
+    /// Whether the random layouts are fixed or drawn anew for each evaluation.
+    pub random_draw: RandomDraw,
+    /// Evolution: further evaluations (each with its own random layouts) a genome that meets
+    /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
+    /// embodied run unless the configuration or `--confirm` says otherwise).
+    pub confirmations: usize,
 }
 
 impl Default for EpisodeSet {
@@ -61,26 +79,59 @@ impl Default for EpisodeSet {
                 .collect(),
             random: 32,
             random_seed: 1_000,
+            random_draw: RandomDraw::PerEvaluation,
+            confirmations: 2,
         }
     }
 }
 
 impl EpisodeSet {
-    /// The scenarios, built-in and random, in a fixed order.
+    /// The scenarios, built-in and the fixed random ones, in a fixed order.
     pub fn resolve(&self, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
-        let mut all = Vec::new();
-        for name in &self.scenarios {
-            all.push(Scenario::resolve(name).map_err(|e| SceneError::Scenario(e.to_string()))?);
-        }
-        for i in 0..self.random as u64 {
-            let seed = self.random_seed + i;
-            all.push(
-                Scenario::random(seed, &LayoutRules::default(), &scene.hand)
-                    .map_err(|e| SceneError::Scenario(e.to_string()))?,
-            );
-        }
+        let mut all = self.named()?;
+        all.extend(self.random_from(self.random_seed, scene)?);
         Ok(all)
     }
+
+    /// The named scenarios (built-in or files), in order.
+    pub fn named(&self) -> Result<Vec<Scenario>, SceneError> {
+        self.scenarios
+            .iter()
+            .map(|name| Scenario::resolve(name).map_err(|e| SceneError::Scenario(e.to_string())))
+            .collect()
+    }
+
+    /// The random scenarios of an evaluation with this seed: the fixed ones, or ones drawn
+    /// from the seed.
+    pub fn random_for(
+        &self,
+        seed: u64,
+        scene: &SceneSettings,
+    ) -> Result<Vec<Scenario>, SceneError> {
+        match self.random_draw {
+            RandomDraw::Fixed => self.random_from(self.random_seed, scene),
+            // Mixed so that evaluation seeds that differ by one share no layouts.
+            RandomDraw::PerEvaluation => self.random_from(mix(seed), scene),
+        }
+    }
+
+    /// `random` random scenarios from seeds `first`, `first + 1`, ...
+    fn random_from(&self, first: u64, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
+        (0..self.random as u64)
+            .map(|i| {
+                Scenario::random(first.wrapping_add(i), &LayoutRules::default(), &scene.hand)
+                    .map_err(|e| SceneError::Scenario(e.to_string()))
+            })
+            .collect()
+    }
+}
+
+/// SplitMix64's finaliser (a bijection): well-spread layout seeds from an evaluation seed.
+fn mix(seed: u64) -> u64 {
+    let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
 }
 
 /// Everything an embodied evaluation needs besides the architecture.

@@ -38,7 +38,8 @@ pub struct Args {
     #[arg(long)]
     pub generations: Option<usize>,
     /// Before a run counts as a success, its candidate must also pass N further evaluations with
-    /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0).
+    /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0; an embodied run: 2, each
+    /// with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
     /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
@@ -48,7 +49,8 @@ pub struct Args {
     #[arg(long)]
     pub settle_early: bool,
     /// What a genome is scored by: the abstract seven-objective evaluation, or closed-loop
-    /// episodes (the eight Table 1 scenarios and 32 random layouts) behind it as a pre-filter.
+    /// episodes (the eight Table 1 scenarios and 32 random layouts drawn for each evaluation)
+    /// behind it as a pre-filter.
     #[arg(long, value_enum, default_value = "abstract")]
     pub fitness: FitnessKind,
     /// Embodied fitness: the abstract score every objective must reach before a genome runs
@@ -118,11 +120,14 @@ pub fn timestamp() -> String {
 }
 
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
+/// An embodied run confirms a stop candidate on the episode set's further evaluations unless
+/// `--confirm` or the file sets `stop.confirmation_evaluations`.
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
     generations: Option<usize>,
     confirm: Option<usize>,
+    embodied: bool,
 ) -> Result<EvolutionConfig> {
     let mut config = match path {
         Some(path) => EvolutionConfig::load(path)?,
@@ -136,11 +141,29 @@ pub fn load_config(
     }
     if let Some(n) = confirm {
         config.stop.confirmation_evaluations = n;
+    } else if embodied && !sets_confirmations(path)? {
+        config.stop.confirmation_evaluations = EmbodiedSettings::default().episodes.confirmations;
     }
     if let Err(problems) = config.validate() {
         bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
     }
     Ok(config)
+}
+
+/// Whether the configuration file sets `stop.confirmation_evaluations` itself.
+fn sets_confirmations(path: Option<&Path>) -> Result<bool> {
+    let Some(path) = path else {
+        return Ok(false);
+    };
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let table: toml::Table = text
+        .parse()
+        .with_context(|| format!("{} is not valid TOML", path.display()))?;
+    Ok(table
+        .get("stop")
+        .and_then(|s| s.get("confirmation_evaluations"))
+        .is_some())
 }
 
 /// A run ready to start or continue in its folder.
@@ -300,13 +323,14 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         None => {
+            let embodied = args.fitness == FitnessKind::Embodied;
             let config = load_config(
                 args.config.as_deref(),
                 args.population,
                 args.generations,
                 args.confirm,
+                embodied,
             )?;
-            let embodied = args.fitness == FitnessKind::Embodied;
             if embodied && !(0.0..=1.0).contains(&args.prefilter) {
                 bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
             }

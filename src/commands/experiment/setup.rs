@@ -116,11 +116,22 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
         };
     let stored_config_path: Option<PathBuf> = stored.as_ref().map(|_| dir.join(CONFIG_FILE));
     let base = args.config.as_deref().or(stored_config_path.as_deref());
-    let config = load_config(base, args.population, args.generations, args.confirm)?;
     let fitness = args.fitness.map(|f| match f {
         FitnessKind::Abstract => "abstract".to_string(),
         FitnessKind::Embodied => "embodied".to_string(),
     });
+    let embodied = fitness
+        .as_deref()
+        .or(stored.as_ref().map(|s| s.fitness.as_str()))
+        == Some("embodied");
+    // A stored experiment's configuration already holds its confirmations.
+    let config = load_config(
+        base,
+        args.population,
+        args.generations,
+        args.confirm,
+        embodied && stored.is_none(),
+    )?;
     let simulation_given = args.simulation.settings.is_some()
         || args.simulation.no_noise
         || args.simulation.convolution.is_some();
