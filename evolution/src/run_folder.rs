@@ -112,8 +112,12 @@ impl RunFolder {
         write_atomic(&folder.path(CONFIG_FILE), config.to_toml().as_bytes())?;
         let run = serde_json::to_string_pretty(info).unwrap_or_default();
         write_atomic(&folder.path(RUN_FILE), run.as_bytes())?;
-        for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE] {
+        for file in [GENERATIONS_FILE, SPECIES_FILE] {
             write_atomic(&folder.path(file), b"")?;
+        }
+        // Only runs scored by episodes keep their episode counts.
+        if info.fitness == "embodied" {
+            write_atomic(&folder.path(EMBODIED_FILE), b"")?;
         }
         Ok(folder)
     }
@@ -136,7 +140,9 @@ impl RunFolder {
         let info: RunInfo = folder.read_json(RUN_FILE, "run description")?;
         let population: Population = folder.read_json(CHECKPOINT_FILE, "checkpoint")?;
         for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE] {
-            folder.truncate_after(file, population.generation)?;
+            if file != EMBODIED_FILE || folder.path(file).exists() {
+                folder.truncate_after(file, population.generation)?;
+            }
         }
         Ok((folder, config, info, population))
     }
