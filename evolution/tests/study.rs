@@ -312,9 +312,10 @@ fn the_summary_of_hand_made_run_folders() {
     let summary = Summary::of(&runs);
     assert_eq!((summary.runs.ours, summary.runs.paper), (6, 100));
     assert_eq!(summary.finished, 5);
+    // The success rate is over finished runs: the unfinished one has not failed (yet).
     assert_eq!(
         (summary.successes.ours.count, summary.successes.ours.of),
-        (4, 6)
+        (4, 5)
     );
     assert_eq!(summary.successes.paper.count, 97);
     let g = summary

@@ -9,7 +9,7 @@ mod setup;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use evolution::study::{load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
 
 use super::evolve::{timestamp, FitnessKind};
@@ -67,12 +67,22 @@ pub struct Args {
     /// Print only the final summary.
     #[arg(long)]
     pub quiet: bool,
+    /// Only write summary.json, summary.md and the figures of the experiment in --out from its
+    /// run folders as they are now (runs not finished are listed as such); runs nothing.
+    #[arg(long, requires = "out", conflicts_with_all = ["runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "jobs", "threads"])]
+    pub summarize: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    if let (true, Some(dir)) = (args.summarize, &args.out) {
+        if !dir.is_dir() {
+            bail!("{} is not an experiment folder", dir.display());
+        }
+        return summarize(dir);
+    }
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "experiments/{}-seed{}",

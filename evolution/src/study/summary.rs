@@ -192,22 +192,24 @@ impl Summary {
                     .map(|s| s as f64 / r.population.max(1) as f64)
             })
             .collect();
+        let finished = runs
+            .iter()
+            .filter(|r| r.state != RunState::Unfinished)
+            .count();
         Summary {
             runs: Compared {
                 ours: runs.len(),
                 paper: paper::RUNS,
             },
-            finished: runs
-                .iter()
-                .filter(|r| r.state != RunState::Unfinished)
-                .count(),
+            finished,
             threshold: runs
                 .first()
                 .map_or(0.9, |r| r.config.stop.objective_threshold),
+            // A run still going has neither succeeded nor failed yet.
             successes: Compared {
                 ours: Count {
                     count: n,
-                    of: runs.len(),
+                    of: finished,
                 },
                 paper: Count {
                     count: paper::SUCCESSES,
