@@ -22,7 +22,8 @@ fn inputs() -> EpisodeInputs {
 
 fn recording(c: &mut Criterion) {
     let inputs = inputs();
-    let dir = std::env::temp_dir().join(format!("neatfield-recording-bench-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("neatfield-recording-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch folder");
     let file = dir.join("episode.mcap");
     let mut group = c.benchmark_group("recording");
