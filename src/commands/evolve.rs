@@ -180,6 +180,21 @@ pub struct RunSetup {
     pub resumed: bool,
 }
 
+impl RunSetup {
+    /// The run in `dir`, to continue from its last checkpoint.
+    pub fn resume(dir: &Path) -> Result<Self> {
+        let (folder, config, info, population) =
+            RunFolder::open(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
+        Ok(Self {
+            folder,
+            config,
+            info,
+            population,
+            resumed: true,
+        })
+    }
+}
+
 /// How a run in a folder ended.
 pub struct RunEnd {
     /// The run folder.
@@ -311,17 +326,7 @@ pub fn run_in_folder(
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let setup = match &args.resume {
-        Some(dir) => {
-            let (folder, config, info, population) =
-                RunFolder::open(dir).with_context(|| format!("cannot resume {}", dir.display()))?;
-            RunSetup {
-                folder,
-                config,
-                info,
-                population,
-                resumed: true,
-            }
-        }
+        Some(dir) => RunSetup::resume(dir)?,
         None => {
             let embodied = args.fitness == FitnessKind::Embodied;
             let config = load_config(

@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
 use evolution::population::Population;
 use evolution::run_folder::RunFolder;
@@ -51,17 +51,7 @@ fn run_one(
                 resumed: false,
             }
         }
-        Step::Resume(_) => {
-            let (folder, config, info, population) = RunFolder::open(&plan.dir)
-                .with_context(|| format!("cannot resume {}", plan.dir.display()))?;
-            RunSetup {
-                folder,
-                config,
-                info,
-                population,
-                resumed: true,
-            }
-        }
+        Step::Resume(_) => RunSetup::resume(&plan.dir)?,
         Step::Done { .. } => return Ok(()),
     };
     let bar = progress.start(
