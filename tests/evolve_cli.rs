@@ -235,6 +235,24 @@ fn a_run_killed_mid_generation_resumes_to_the_same_end() {
     let _ = std::fs::remove_dir_all(&killed);
 }
 
+/// A two-generation run on two threads into `dir`, with `options` (seed, population, ...).
+fn small_run(dir: &Path, options: &[&str]) -> Output {
+    let path = dir.to_str().expect("path");
+    let mut args = vec![
+        "evolve",
+        "--generations",
+        "2",
+        "--threads",
+        "2",
+        "--quiet",
+        "--settle-early",
+        "--out",
+        path,
+    ];
+    args.extend_from_slice(options);
+    neatfield(&args)
+}
+
 /// The champions' recordings of a run folder: names and modification times.
 fn champion_files(dir: &Path) -> Vec<(String, std::time::SystemTime)> {
     let mut files: Vec<_> = std::fs::read_dir(dir.join("champions"))
@@ -253,25 +271,18 @@ fn champion_files(dir: &Path) -> Vec<(String, std::time::SystemTime)> {
 fn record_champion_records_each_new_best_once_and_the_recording_replays() {
     let dir = scratch("record-champion");
     let path = dir.to_str().expect("path");
-    let mut args = vec![
-        "evolve",
-        "--seed",
-        "3",
-        "--population",
-        "30",
-        "--generations",
-        "2",
-        "--threads",
-        "2",
-        "--quiet",
-        "--settle-early",
-        "--out",
-        path,
-        "--record-champion",
-        "--record-scenario",
-        "table1-s1l0",
-    ];
-    let out = neatfield(&args);
+    let out = small_run(
+        &dir,
+        &[
+            "--seed",
+            "3",
+            "--population",
+            "30",
+            "--record-champion",
+            "--record-scenario",
+            "table1-s1l0",
+        ],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -294,8 +305,7 @@ fn record_champion_records_each_new_best_once_and_the_recording_replays() {
         .expect("config")
         .replace("generations = 2", "generations = 3");
     std::fs::write(&config, text).expect("config");
-    args = vec!["evolve", "--resume", path, "--quiet", "--record-champion"];
-    let out = neatfield(&args);
+    let out = neatfield(&["evolve", "--resume", path, "--quiet", "--record-champion"]);
     assert!(
         out.status.success(),
         "{}",
@@ -320,28 +330,11 @@ fn record_champion_records_each_new_best_once_and_the_recording_replays() {
 fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
     for (confirm, expected) in [(None, 2), (Some("0"), 0)] {
         let dir = scratch(&format!("embodied-{expected}"));
-        let path = dir.to_str().expect("path");
-        let mut args = vec![
-            "evolve",
-            "--fitness",
-            "embodied",
-            "--seed",
-            "2",
-            "--population",
-            "20",
-            "--generations",
-            "2",
-            "--threads",
-            "2",
-            "--quiet",
-            "--settle-early",
-            "--out",
-            path,
-        ];
+        let mut args = vec!["--fitness", "embodied", "--seed", "2", "--population", "20"];
         if let Some(n) = confirm {
             args.extend(["--confirm", n]);
         }
-        let out = neatfield(&args);
+        let out = small_run(&dir, &args);
         assert!(
             out.status.success(),
             "{}",
