@@ -16,7 +16,9 @@ pub struct GenerationRecord {
     pub mean_fitness: f64,
     /// Objectives of the generation's best member.
     pub best_objectives: Vec<f64>,
-    /// Whether the generation's best member meets the stop rule.
+    /// Whether the run's stop rule holds after this generation: its champion meets it and passed
+    /// any confirmation evaluations (so it is true only on the last generation of a successful
+    /// run; a candidate that fails its confirmations does not count).
     pub success: bool,
     /// Number of species.
     pub species: usize,
@@ -82,7 +84,7 @@ pub fn record(
         best_objectives: best_fitness
             .map(|f| f.objectives.clone())
             .unwrap_or_default(),
-        success: best_fitness.is_some_and(|f| f.meets(config)),
+        success: population.succeeded(config),
         species: population.species.len(),
         species_sizes: population.species.iter().map(|s| s.members.len()).collect(),
         species_ages: population

@@ -180,7 +180,16 @@ fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
     c.stop.objective_threshold = 0.9;
     c.stop.confirmation_evaluations = 12;
     let mut population = Population::new(&c, 2);
-    evolve(&mut population, &c, &lucky, None, |_, _| {}).expect("run");
+    let mut successes = Vec::new();
+    evolve(&mut population, &c, &lucky, None, |r, _| {
+        successes.push(r.success)
+    })
+    .expect("run");
+    assert_eq!(
+        successes,
+        vec![false; 4],
+        "a candidate that fails its confirmations is no success in generations.jsonl either"
+    );
     assert!(
         !population.succeeded(&c),
         "twelve more coin flips all landing well is a 1 in 4096 chance"
@@ -206,7 +215,16 @@ fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
         total: 1.0,
     };
     let mut population = Population::new(&c, 2);
-    evolve(&mut population, &c, &robust, None, |_, _| {}).expect("run");
+    let mut successes = Vec::new();
+    evolve(&mut population, &c, &robust, None, |r, _| {
+        successes.push(r.success)
+    })
+    .expect("run");
+    assert_eq!(
+        successes,
+        vec![true],
+        "the confirmed generation is the success"
+    );
     assert!(population.succeeded(&c));
     assert!(population.champion.as_ref().is_some_and(|ch| ch.confirmed));
     assert_eq!(population.evaluations, 20 + 12);
