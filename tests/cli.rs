@@ -148,6 +148,20 @@ fn imported_composer_file_scores_like_the_shipped_genome() {
 
 #[test]
 fn bad_input_gets_a_message_not_a_panic() {
+    for (option, value) in [("--prefilter", "1.5"), ("--embodied-share", "0")] {
+        fails_cleanly(
+            &[
+                "evolve",
+                "--fitness",
+                "embodied",
+                option,
+                value,
+                "--out",
+                "/tmp/never-made",
+            ],
+            option,
+        );
+    }
     fails_cleanly(
         &["evaluate", "--genome", "/no/such/genome.json"],
         "/no/such/genome.json",

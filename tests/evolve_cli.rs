@@ -350,7 +350,12 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
             assert_eq!(line["genomes"], 20);
             let (embodied, saved) = (line["embodied"].as_u64(), line["saved"].as_u64());
             assert_eq!(embodied.zip(saved).map(|(e, s)| e + s), Some(20), "{line}");
+            // The default share: at most a tenth of the 20 genomes run episodes.
+            assert!(embodied.is_some_and(|e| e <= 2), "{line}");
+            assert!(line["beyond_share"].is_u64(), "{line}");
         }
+        let info = std::fs::read_to_string(dir.join("run.json")).expect("run.json");
+        assert!(info.contains("\"embodied_share\": 0.1"), "{info}");
         let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
         assert!(
             config.contains(&format!("confirmation_evaluations = {expected}")),

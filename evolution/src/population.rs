@@ -45,6 +45,16 @@ impl Fitness {
 pub trait Evaluator: Sync {
     /// Evaluates `genome`, drawing any noise from `seed`.
     fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness;
+
+    /// Evaluates a generation's genomes, each with its seed, in order. The default evaluates
+    /// each on its own, in parallel; an evaluator that spends an expensive stage only on the
+    /// most promising genomes of a generation overrides it (the result must still depend on
+    /// the genomes and seeds alone, never on the thread count).
+    fn evaluate_all(&self, jobs: &[(&Genome, u64)]) -> Vec<Fitness> {
+        jobs.par_iter()
+            .map(|&(genome, seed)| self.evaluate(genome, seed))
+            .collect()
+    }
 }
 
 impl<F: Fn(&Genome, u64) -> Fitness + Sync> Evaluator for F {
@@ -134,20 +144,22 @@ impl Population {
     /// from (run seed, generation, member index), so thread count never changes a result.
     pub fn evaluate(&mut self, evaluator: &dyn Evaluator) {
         let (seed, generation) = (self.seed, self.generation);
-        let done: u64 = self
-            .members
-            .par_iter_mut()
-            .enumerate()
-            .filter(|(_, m)| m.fitness.is_none())
-            .map(|(i, m)| {
-                m.fitness = Some(evaluator.evaluate(
-                    &m.genome,
-                    seeds::derive(seed, generation, i, Purpose::Evaluation),
-                ));
-                1
+        let pending: Vec<usize> = (0..self.members.len())
+            .filter(|&i| self.members[i].fitness.is_none())
+            .collect();
+        let jobs: Vec<(&Genome, u64)> = pending
+            .iter()
+            .map(|&i| {
+                let seed = seeds::derive(seed, generation, i, Purpose::Evaluation);
+                (&self.members[i].genome, seed)
             })
-            .sum();
-        self.evaluations += done;
+            .collect();
+        let results = evaluator.evaluate_all(&jobs);
+        assert_eq!(results.len(), jobs.len(), "one fitness per genome");
+        for (&i, fitness) in pending.iter().zip(results) {
+            self.members[i].fitness = Some(fitness);
+        }
+        self.evaluations += pending.len() as u64;
     }
 
     fn total(&self, i: usize) -> f64 {

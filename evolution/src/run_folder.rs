@@ -76,6 +76,10 @@ pub struct RunInfo {
     /// episodes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prefilter: Option<f64>,
+    /// Embodied runs: the largest share of a generation's genomes that runs episodes (absent:
+    /// every genome that passes the pre-filter, as runs made before the share existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub embodied_share: Option<f64>,
 }
 
 /// A run folder on disk.

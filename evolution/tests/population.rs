@@ -109,6 +109,7 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
         settings: Default::default(),
         version: "test".into(),
         prefilter: None,
+        embodied_share: None,
     };
     // Uninterrupted.
     let whole = base.join("whole");

@@ -168,6 +168,7 @@ fn write_run(dir: &Path, seed: u64, run: &HandMade) {
         settings: controller::DnfSettings::default(),
         version: "test".to_string(),
         prefilter: None,
+        embodied_share: None,
     };
     let folder = RunFolder::create(dir, &config, &info).expect("create");
     let mut population = Population::new(&config, seed);

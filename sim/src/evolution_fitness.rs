@@ -10,7 +10,8 @@ use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
 
-use crate::fitness::{embodied_fitness, EmbodiedSettings, RandomDraw};
+use crate::fitness::{embodied_fitness, mix, EmbodiedSettings, RandomDraw};
+use rayon::prelude::*;
 
 /// How many genomes a stretch of evolution scored, and how many needed episodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -19,11 +20,16 @@ pub struct EmbodiedCounts {
     pub genomes: usize,
     /// Genomes that passed the pre-filter and ran episodes.
     pub embodied: usize,
-    /// Genomes the pre-filter spared an episode.
+    /// Genomes that ran no episode (below the pre-filter or beyond the generation's share).
     pub saved: usize,
+    /// Genomes that passed the pre-filter but were beyond the generation's share.
+    pub beyond_share: usize,
     /// Episodes run.
     pub episodes: usize,
 }
+
+/// The default largest share of a generation's genomes that runs episodes.
+pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
 /// The embodied evaluator: abstract pre-filter, then closed-loop episodes.
 pub struct EmbodiedEvaluator {
@@ -35,8 +41,11 @@ pub struct EmbodiedEvaluator {
     /// The random layouts when they are the same for every evaluation.
     fixed_random: Option<Vec<Scenario>>,
     prefilter: f64,
+    /// At most this share of a generation's genomes runs episodes (None: all that pass).
+    max_share: Option<f64>,
     genomes: AtomicUsize,
     embodied: AtomicUsize,
+    beyond_share: AtomicUsize,
     episodes: AtomicUsize,
 }
 
@@ -66,10 +75,29 @@ impl EmbodiedEvaluator {
             named,
             fixed_random,
             prefilter,
+            max_share: None,
             genomes: AtomicUsize::new(0),
             embodied: AtomicUsize::new(0),
+            beyond_share: AtomicUsize::new(0),
             episodes: AtomicUsize::new(0),
         })
+    }
+
+    /// Lets at most `share` of each generation's genomes run episodes: of those that pass the
+    /// pre-filter, the best by abstract total, ties drawn by their evaluation seeds. Once the
+    /// population has solved the abstract task nearly every genome passes the pre-filter, and
+    /// the episodes of a generation would grow with the population.
+    pub fn with_max_share(mut self, share: f64) -> Result<Self, crate::SceneError> {
+        if !(share > 0.0 && share <= 1.0) {
+            return Err(crate::SceneError::Settings {
+                origin: "embodied evaluation".to_string(),
+                message: format!(
+                    "the share of genomes that run episodes must be in (0, 1], not {share}"
+                ),
+            });
+        }
+        self.max_share = Some(share);
+        Ok(self)
     }
 
     /// The counts since the last call (then starts counting afresh).
@@ -80,6 +108,7 @@ impl EmbodiedEvaluator {
             genomes,
             embodied,
             saved: genomes - embodied.min(genomes),
+            beyond_share: self.beyond_share.swap(0, Ordering::Relaxed),
             episodes: self.episodes.swap(0, Ordering::Relaxed),
         }
     }
@@ -103,13 +132,13 @@ impl EmbodiedEvaluator {
         names
     }
 
-    /// Runs the episodes in two stages (the named scenarios, then the random layouts, fixed or
-    /// drawn from `seed`, only if every named one was right: a genome already wrong there
-    /// needs no more evidence, and the episodes not run score 0). Returns the embodied score,
-    /// the "episodes right" objective and the fraction of right episodes. The objective is 1
-    /// when every response of every episode was right, every frame handled and nothing
-    /// failed; otherwise 0.89 times the fraction of right episodes, so that the run's stop
-    /// rule (every objective >= 0.90) asks for all of them.
+    /// Runs the episodes in stages: the named scenarios, then the random layouts (fixed or
+    /// drawn from `seed`) in stages of `episodes.stage_size`, each only if every episode before
+    /// it was right: a genome already wrong needs no more evidence, and the episodes not run
+    /// score 0. Returns the embodied score, the "episodes right" objective and the fraction of
+    /// right episodes. The objective is 1 when every response of every episode was right, every
+    /// frame handled and nothing failed; otherwise 0.89 times the fraction of right episodes,
+    /// so that the run's stop rule (every objective >= 0.90) asks for all of them.
     fn episodes(
         &self,
         spec: &controller::ArchitectureSpec,
@@ -126,7 +155,7 @@ impl EmbodiedEvaluator {
                 drawn.as_slice()
             }
         };
-        let (first, named) = (self.named.as_slice(), self.named.len());
+        let named = self.named.len();
         let total = named + rest.len();
         let all = total.max(1) as f64;
         let right = |r: &crate::fitness::ScenarioResult| {
@@ -134,8 +163,19 @@ impl EmbodiedEvaluator {
                 && r.outcome.report.failure.is_none()
                 && r.judgement.task_complete(&r.outcome.record.kinds)
         };
+        let stage_size = match self.settings.episodes.stage_size {
+            0 => rest.len().max(1),
+            n => n,
+        };
+        // (offset of the stage's first episode, its scenarios): episode seeds are the same
+        // whatever the stage size.
+        let stages = std::iter::once((0, self.named.as_slice())).chain(
+            rest.chunks(stage_size)
+                .enumerate()
+                .map(|(k, chunk)| (named + k * stage_size, chunk)),
+        );
         let mut results = Vec::new();
-        for (offset, stage) in [(0, first), (named, rest)] {
+        for (offset, stage) in stages {
             if stage.is_empty() {
                 continue;
             }
@@ -163,31 +203,44 @@ impl EmbodiedEvaluator {
         };
         Ok((score, right, fraction))
     }
-}
 
-impl Evaluator for EmbodiedEvaluator {
-    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
-        self.genomes.fetch_add(1, Ordering::Relaxed);
-        let spec = genome.architecture();
-        let zero = || Fitness {
-            objectives: vec![0.0; self.protocol.objective_names().len() + 2],
+    /// The abstract evaluation: its objectives and total, or None if it cannot run.
+    fn abstract_stage(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Option<Fitness> {
+        let evaluation = scenarios::evaluate(spec, &self.protocol, &self.dnf, seed).ok()?;
+        Some(Fitness {
+            objectives: evaluation.scores(),
+            total: evaluation.total,
+        })
+    }
+
+    /// Whether an abstract result earns episodes.
+    fn passes(&self, first: &Fitness) -> bool {
+        first.objectives.iter().all(|&o| o >= self.prefilter)
+    }
+
+    /// A genome that runs no episodes: its abstract total (at most 1, below any embodied
+    /// fitness, which is 1 + score), embodied objectives 0.
+    fn without_episodes(&self, first: Option<Fitness>) -> Fitness {
+        let names = self.protocol.objective_names().len();
+        let mut fitness = first.unwrap_or(Fitness {
+            objectives: vec![0.0; names],
             total: 0.0,
-        };
-        let Ok(evaluation) = scenarios::evaluate(&spec, &self.protocol, &self.dnf, seed) else {
-            return zero();
-        };
-        let mut objectives = evaluation.scores();
-        if objectives.iter().any(|&o| o < self.prefilter) {
-            // Below any embodied fitness (those are 1 + score): the abstract total is at most 1.
-            objectives.extend([0.0, 0.0]);
-            return Fitness {
-                objectives,
-                total: evaluation.total,
-            };
-        }
+        });
+        fitness.objectives.extend([0.0, 0.0]);
+        fitness
+    }
+
+    /// A genome that passed the pre-filter: its episodes on top of its abstract result.
+    fn with_episodes(
+        &self,
+        spec: &controller::ArchitectureSpec,
+        first: Fitness,
+        seed: u64,
+    ) -> Fitness {
         self.embodied.fetch_add(1, Ordering::Relaxed);
-        match self.episodes(&spec, seed) {
+        match self.episodes(spec, seed) {
             Ok((score, right, fraction)) => {
+                let mut objectives = first.objectives;
                 objectives.extend([score, right]);
                 // Selection weighs whole episodes done right as much as the graded score: one
                 // wrong response among many episodes barely moves the mean of the graded
@@ -198,13 +251,64 @@ impl Evaluator for EmbodiedEvaluator {
                 }
             }
             // An episode that cannot even be set up scores as a pre-filter failure.
-            Err(_) => {
-                objectives.extend([0.0, 0.0]);
-                Fitness {
-                    objectives,
-                    total: evaluation.total,
-                }
-            }
+            Err(_) => self.without_episodes(Some(first)),
         }
+    }
+}
+
+impl Evaluator for EmbodiedEvaluator {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        self.genomes.fetch_add(1, Ordering::Relaxed);
+        let spec = genome.architecture();
+        match self.abstract_stage(&spec, seed) {
+            Some(first) if self.passes(&first) => self.with_episodes(&spec, first, seed),
+            first => self.without_episodes(first),
+        }
+    }
+
+    fn evaluate_all(&self, jobs: &[(&Genome, u64)]) -> Vec<Fitness> {
+        let Some(share) = self.max_share else {
+            return jobs
+                .par_iter()
+                .map(|&(genome, seed)| self.evaluate(genome, seed))
+                .collect();
+        };
+        self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
+        let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> = jobs
+            .par_iter()
+            .map(|&(genome, seed)| {
+                let spec = genome.architecture();
+                let first = self.abstract_stage(&spec, seed);
+                (spec, first)
+            })
+            .collect();
+        let mut passed: Vec<usize> = (0..jobs.len())
+            .filter(|&i| first[i].1.as_ref().is_some_and(|f| self.passes(f)))
+            .collect();
+        // Best abstract total first; ties (many genomes score 1 once the abstract task is
+        // solved) in an order drawn from their seeds, so the choice is arbitrary but fixed.
+        passed.sort_by(|&a, &b| {
+            let total = |i: usize| first[i].1.as_ref().map_or(0.0, |f| f.total);
+            total(b)
+                .total_cmp(&total(a))
+                .then_with(|| mix(jobs[a].1).cmp(&mix(jobs[b].1)))
+                .then(a.cmp(&b))
+        });
+        let budget = ((share * jobs.len() as f64).ceil() as usize).max(1);
+        let mut chosen = vec![false; jobs.len()];
+        for &i in passed.iter().take(budget) {
+            chosen[i] = true;
+        }
+        self.beyond_share
+            .fetch_add(passed.len().saturating_sub(budget), Ordering::Relaxed);
+        first
+            .into_par_iter()
+            .zip(jobs.par_iter())
+            .zip(chosen.into_par_iter())
+            .map(|(((spec, first), &(_, seed)), chosen)| match first {
+                Some(first) if chosen => self.with_episodes(&spec, first, seed),
+                first => self.without_episodes(first),
+            })
+            .collect()
     }
 }

@@ -68,6 +68,9 @@ pub struct EpisodeSet {
     /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
     /// embodied run unless the configuration or `--confirm` says otherwise).
     pub confirmations: usize,
+    /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
+    /// wrong in one stage runs no further ones, as it already misses "every episode right".
+    pub stage_size: usize,
 }
 
 impl Default for EpisodeSet {
@@ -81,6 +84,7 @@ impl Default for EpisodeSet {
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
             confirmations: 2,
+            stage_size: 8,
         }
     }
 }
@@ -127,7 +131,7 @@ impl EpisodeSet {
 }
 
 /// SplitMix64's finaliser (a bijection): well-spread layout seeds from an evaluation seed.
-fn mix(seed: u64) -> u64 {
+pub(crate) fn mix(seed: u64) -> u64 {
     let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);

@@ -90,3 +90,98 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
     assert_eq!(evaluator.confirmations(), 2);
     assert_eq!(evaluator.episodes_per_genome(), 3);
 }
+
+#[test]
+fn with_a_share_only_the_best_of_a_generation_run_episodes() {
+    let settings = small_set(RandomDraw::PerEvaluation);
+    let deployed = builtin("paper-fig5");
+    let minimal = builtin("minimal");
+    let jobs: Vec<(&Genome, u64)> = vec![
+        (&minimal, 1),
+        (&deployed, 2),
+        (&deployed, 3),
+        (&deployed, 4),
+    ];
+    // A share of a quarter of four genomes: one runs episodes.
+    let capped = evaluator(settings.clone())
+        .with_max_share(0.25)
+        .expect("share");
+    let results = capped.evaluate_all(&jobs);
+    let counts = capped.take_counts();
+    assert_eq!(results.len(), 4);
+    assert_eq!(
+        (
+            counts.genomes,
+            counts.embodied,
+            counts.saved,
+            counts.beyond_share
+        ),
+        (4, 1, 3, 2)
+    );
+    let ran: Vec<usize> = (0..4).filter(|&i| results[i].total > 1.0).collect();
+    assert_eq!(ran.len(), 1, "{results:?}");
+    assert_ne!(
+        ran[0], 0,
+        "the genome below the pre-filter never runs episodes"
+    );
+    // The chosen genome scores as it would alone; the others keep their abstract result.
+    let alone = evaluator(settings.clone());
+    let (genome, seed) = jobs[ran[0]];
+    assert_eq!(results[ran[0]], alone.evaluate(genome, seed));
+    for i in (1..4).filter(|&i| i != ran[0]) {
+        assert!(results[i].total <= 1.0);
+        assert_eq!(&results[i].objectives[7..], &[0.0, 0.0]);
+    }
+    // The same choice on one thread or two, and without a share every passing genome runs.
+    let on = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(|| capped.evaluate_all(&jobs))
+    };
+    assert_eq!(on(1), results);
+    assert_eq!(on(2), results);
+    let uncapped = evaluator(settings);
+    uncapped.evaluate_all(&jobs);
+    assert_eq!(uncapped.take_counts().embodied, 3);
+    assert!(evaluator(small_set(RandomDraw::Fixed))
+        .with_max_share(0.0)
+        .is_err());
+}
+
+#[test]
+fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/no-hand-inhibition.json"
+    ))
+    .expect("fixture");
+    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
+    let mut settings = EmbodiedSettings::default();
+    settings.episodes.scenarios = Vec::new();
+    settings.episodes.random = 16;
+    let run = |stage_size| {
+        let mut settings = settings.clone();
+        settings.episodes.stage_size = stage_size;
+        let protocol = Protocol::resolve("paper").expect("paper protocol");
+        // No pre-filter: this genome fails the abstract inhibition test too.
+        let evaluator =
+            EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.0)
+                .expect("evaluator");
+        let fitness = evaluator.evaluate(&wrong, 5);
+        (fitness, evaluator.take_counts().episodes)
+    };
+    let (all, episodes) = run(0);
+    assert_eq!(episodes, 16, "one stage: every episode runs");
+    assert!(
+        all.objectives[8] < 0.9,
+        "the genome is wrong somewhere: {all:?}"
+    );
+    let (staged, episodes) = run(4);
+    assert!(
+        episodes < 16 && episodes % 4 == 0,
+        "{episodes} episodes in stages of 4"
+    );
+    assert!(staged.total <= all.total, "{staged:?} {all:?}");
+}

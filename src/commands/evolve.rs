@@ -15,7 +15,7 @@ use evolution::study::PROTOCOL_FILE;
 use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
-use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator};
+use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE};
 use sim::fitness::EmbodiedSettings;
 
 use super::champion_recording::ChampionRecorder;
@@ -57,6 +57,10 @@ pub struct Args {
     /// episodes.
     #[arg(long, default_value_t = 0.75)]
     pub prefilter: f64,
+    /// Embodied fitness: the largest share of a generation's genomes that runs episodes (those
+    /// that pass the pre-filter with the best abstract totals).
+    #[arg(long, value_name = "SHARE", default_value_t = DEFAULT_EMBODIED_SHARE)]
+    pub embodied_share: f64,
     /// Worker threads for evaluations (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -65,7 +69,7 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share"])]
     pub resume: Option<PathBuf>,
     /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
     /// (open them in Foxglove; recording does not change the run).
@@ -242,12 +246,18 @@ pub fn run_in_folder(
     let settings = info.settings;
     let embodied = match info.fitness.as_str() {
         "abstract" => None,
-        "embodied" => Some(EmbodiedEvaluator::new(
-            protocol.clone(),
-            settings,
-            EmbodiedSettings::default(),
-            info.prefilter.unwrap_or(0.75),
-        )?),
+        "embodied" => {
+            let evaluator = EmbodiedEvaluator::new(
+                protocol.clone(),
+                settings,
+                EmbodiedSettings::default(),
+                info.prefilter.unwrap_or(0.75),
+            )?;
+            Some(match info.embodied_share {
+                Some(share) => evaluator.with_max_share(share)?,
+                None => evaluator,
+            })
+        }
         other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
     };
     let abstract_evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
@@ -300,6 +310,7 @@ pub fn run_in_folder(
                         "genomes": counts.genomes,
                         "embodied": counts.embodied,
                         "saved": counts.saved,
+                        "beyond_share": counts.beyond_share,
                         "episodes": counts.episodes,
                     });
                     if let Err(error) = folder.append_line(EMBODIED_FILE, &entry) {
@@ -339,10 +350,17 @@ pub fn run(args: Args) -> Result<()> {
             if embodied && !(0.0..=1.0).contains(&args.prefilter) {
                 bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
             }
+            if embodied && !(args.embodied_share > 0.0 && args.embodied_share <= 1.0) {
+                bail!(
+                    "--embodied-share must be in (0, 1], not {}",
+                    args.embodied_share
+                );
+            }
             let info = RunInfo {
                 seed: args.seed,
                 fitness: if embodied { "embodied" } else { "abstract" }.to_string(),
                 prefilter: embodied.then_some(args.prefilter),
+                embodied_share: embodied.then_some(args.embodied_share),
                 protocol: args.protocol.clone(),
                 settle_early: args.settle_early,
                 settings: args.simulation.settings()?,
@@ -459,12 +477,13 @@ pub fn run(args: Args) -> Result<()> {
     if embodied {
         let totals = embodied_totals(&folder.path(EMBODIED_FILE));
         println!(
-            "episodes: {} run for {} genomes; the pre-filter spared {} of {} genomes ({:.1}%)",
+            "episodes: {} run for {} genomes; {} of {} genomes ({:.1}%) ran none ({} of them passed the pre-filter but were beyond the generation's share)",
             totals.episodes,
             totals.embodied,
             totals.saved,
             totals.genomes,
-            100.0 * totals.saved as f64 / totals.genomes.max(1) as f64
+            100.0 * totals.saved as f64 / totals.genomes.max(1) as f64,
+            totals.beyond_share
         );
     }
     println!("champion: {}", folder.path(CHAMPION_FILE).display());
@@ -483,6 +502,7 @@ fn embodied_totals(path: &std::path::Path) -> EmbodiedCounts {
         totals.genomes += get("genomes");
         totals.embodied += get("embodied");
         totals.saved += get("saved");
+        totals.beyond_share += get("beyond_share");
         totals.episodes += get("episodes");
     }
     totals

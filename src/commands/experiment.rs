@@ -55,6 +55,9 @@ pub struct Args {
     /// Embodied fitness: the abstract score every objective must reach before episodes (0.75).
     #[arg(long)]
     pub prefilter: Option<f64>,
+    /// Embodied fitness: the largest share of a generation's genomes that runs episodes (0.1).
+    #[arg(long, value_name = "SHARE")]
+    pub embodied_share: Option<f64>,
     /// Experiment folder (default: experiments/<timestamp>-seed<N>); give it again to resume.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -69,7 +72,7 @@ pub struct Args {
     pub quiet: bool,
     /// Only write summary.json, summary.md and the figures of the experiment in --out from its
     /// run folders as they are now (runs not finished are listed as such); runs nothing.
-    #[arg(long, requires = "out", conflicts_with_all = ["runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "jobs", "threads"])]
+    #[arg(long, requires = "out", conflicts_with_all = ["runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "embodied_share", "jobs", "threads"])]
     pub summarize: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,

@@ -8,6 +8,7 @@ use controller::DnfSettings;
 use evolution::config::EvolutionConfig;
 use evolution::run_folder::{RunInfo, CONFIG_FILE};
 use serde::{Deserialize, Serialize};
+use sim::evolution_fitness::DEFAULT_EMBODIED_SHARE;
 
 use super::super::evolve::{load_config, FitnessKind};
 use super::Args;
@@ -31,6 +32,9 @@ pub struct Experiment {
     /// Embodied runs: the pre-filter score.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prefilter: Option<f64>,
+    /// Embodied runs: the largest share of a generation's genomes that runs episodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub embodied_share: Option<f64>,
     /// Numerical settings of the field simulation.
     pub settings: DnfSettings,
     /// neatfield version that started the experiment.
@@ -48,6 +52,7 @@ impl Experiment {
             settings: self.settings,
             version: env!("CARGO_PKG_VERSION").to_string(),
             prefilter: self.prefilter,
+            embodied_share: self.embodied_share,
         }
     }
 
@@ -148,6 +153,16 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             bail!("--prefilter must be in [0, 1], not {p}");
         }
     }
+    let embodied_share = (fitness == "embodied").then(|| {
+        args.embodied_share
+            .or_else(|| stored.as_ref().and_then(|s| s.embodied_share))
+            .unwrap_or(DEFAULT_EMBODIED_SHARE)
+    });
+    if let Some(share) = embodied_share {
+        if !(share > 0.0 && share <= 1.0) {
+            bail!("--embodied-share must be in (0, 1], not {share}");
+        }
+    }
     let settings = match (&stored, simulation_given) {
         (Some(s), false) => s.settings,
         _ => args.simulation.settings()?,
@@ -166,6 +181,7 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             .unwrap_or_else(|| "paper".to_string()),
         settle_early: args.settle_early || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
+        embodied_share,
         settings,
         version: stored.as_ref().map_or_else(
             || env!("CARGO_PKG_VERSION").to_string(),
@@ -201,6 +217,11 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             "--prefilter",
             format!("{:?}", s.prefilter),
             format!("{:?}", experiment.prefilter),
+        )?;
+        differ(
+            "--embodied-share",
+            format!("{:?}", s.embodied_share),
+            format!("{:?}", experiment.embodied_share),
         )?;
         differ(
             "the simulation settings",
