@@ -356,6 +356,23 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
         }
         let info = std::fs::read_to_string(dir.join("run.json")).expect("run.json");
         assert!(info.contains("\"embodied_share\": 0.1"), "{info}");
+        // The episode settings are kept in the folder, whole.
+        let kept = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
+        let kept: sim::fitness::EmbodiedSettings = toml::from_str(&kept).expect("settings");
+        assert_eq!(kept, sim::fitness::EmbodiedSettings::default());
+        // A damaged copy stops a resume with the file named, the checkpoint untouched.
+        let checkpoint = std::fs::read(dir.join("checkpoint.json")).expect("checkpoint");
+        std::fs::write(dir.join("embodied.toml"), "[episodes\n").expect("write");
+        let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))
+            .args(["evolve", "--resume", dir.to_str().expect("path")])
+            .output()
+            .expect("run");
+        assert!(!out.status.success());
+        assert!(String::from_utf8_lossy(&out.stderr).contains("embodied.toml"));
+        assert_eq!(
+            std::fs::read(dir.join("checkpoint.json")).ok(),
+            Some(checkpoint)
+        );
         let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
         assert!(
             config.contains(&format!("confirmation_evaluations = {expected}")),

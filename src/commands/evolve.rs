@@ -21,6 +21,9 @@ use sim::fitness::EmbodiedSettings;
 use super::champion_recording::ChampionRecorder;
 use super::options::SimulationOptions;
 
+/// The embodied settings of an embodied run, kept in its folder (see `embodied_settings`).
+const EMBODIED_SETTINGS_FILE: &str = "embodied.toml";
+
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -250,7 +253,7 @@ pub fn run_in_folder(
             let evaluator = EmbodiedEvaluator::new(
                 protocol.clone(),
                 settings,
-                EmbodiedSettings::default(),
+                embodied_settings(&folder, resumed)?,
                 info.prefilter.unwrap_or(0.75),
             )?;
             Some(match info.embodied_share {
@@ -488,6 +491,26 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!("champion: {}", folder.path(CHAMPION_FILE).display());
     Ok(())
+}
+
+/// The embodied settings of a run: the defaults, written to the folder's `embodied.toml` when
+/// the run starts and read from it when it resumes, so that a resumed run scores as it started
+/// (a folder from before the file existed resumes with the defaults).
+fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettings> {
+    let path = folder.path(EMBODIED_SETTINGS_FILE);
+    if resumed {
+        if !path.exists() {
+            return Ok(EmbodiedSettings::default());
+        }
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        return toml::from_str(&text)
+            .with_context(|| format!("{}: not valid embodied settings", path.display()));
+    }
+    let settings = EmbodiedSettings::default();
+    let text = toml::to_string(&settings).context("cannot write the embodied settings")?;
+    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(settings)
 }
 
 /// The counts of every generation in an embodied run's `embodied.jsonl`, summed.
