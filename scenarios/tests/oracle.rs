@@ -241,6 +241,56 @@ fn a_missing_cooperative_response_is_detected_after_the_response_time_only() {
 }
 
 #[test]
+fn giving_up_on_a_large_frame_the_human_waits_at_is_wrong_unless_the_robot_comes_back() {
+    // Human at the large frame from 1.0 to 15.0; the robot starts at 2.0 and withdraws at 6.0.
+    let missing = |events: &[(f64, RobotEventKind)]| {
+        let mut rec = record("l:30");
+        reach(&mut rec, 0, 1.0, 15.0, 20.0);
+        for &(t, kind) in events {
+            event(&mut rec, t, kind);
+        }
+        judged(&rec)
+            .responses
+            .iter()
+            .filter(|r| !r.correct)
+            .map(|r| (r.t, r.reason.clone().unwrap()))
+            .collect::<Vec<_>>()
+    };
+    let gave_up = [(2.0, Approach { object: 0 }), (6.0, Withdraw { object: 0 })];
+    assert_eq!(
+        missing(&gave_up),
+        vec![(
+            10.0,
+            "withdrew from the large frame at 30 cm the human is waiting at and did not come back"
+                .to_string()
+        )]
+    );
+    // Back within the response time, or the human gone before it ran out: nothing owed.
+    let came_back = [
+        (2.0, Approach { object: 0 }),
+        (6.0, Withdraw { object: 0 }),
+        (9.5, Approach { object: 0 }),
+    ];
+    assert!(missing(&came_back).is_empty());
+    let late = [
+        (2.0, Approach { object: 0 }),
+        (12.0, Withdraw { object: 0 }),
+    ];
+    assert!(
+        missing(&late).is_empty(),
+        "the human left at 15.0, within 4 s"
+    );
+    // A withdrawal from a frame the human is not waiting at owes nothing.
+    let mut rec = record("l:30,l:50");
+    reach(&mut rec, 0, 1.0, 15.0, 20.0);
+    event(&mut rec, 2.0, Approach { object: 0 });
+    event(&mut rec, 3.0, Grasp { object: 0 });
+    event(&mut rec, 0.5, Approach { object: 1 });
+    event(&mut rec, 1.5, Withdraw { object: 1 });
+    assert!(judged(&rec).responses.iter().all(|r| r.correct));
+}
+
+#[test]
 fn a_missing_complementary_response_needs_an_idle_robot() {
     let run = |layout: &str, busy: (f64, f64), events: &[(f64, RobotEventKind)]| {
         let mut rec = record(layout);

@@ -61,29 +61,64 @@ fn kind_of(timeline: &Timeline<'_>, s: &Sample) -> Option<(usize, FrameKind)> {
     timeline.target(s).map(|k| (k, timeline.kinds[k]))
 }
 
-/// The robot did not start toward the large frame the human waits at within the response time.
+/// The robot did not start toward the large frame the human waits at within the response time,
+/// or withdrew from it while the human kept waiting and did not come back within the response
+/// time (a robot that starts and gives up leaves the human as alone as one that never starts).
 fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -> Vec<Response> {
     let key = |s: &Sample| match kind_of(timeline, s) {
         Some((k, FrameKind::Large)) if timeline.available(s, k) => Some(k),
         _ => None,
     };
-    periods(&timeline.samples, key)
-        .into_iter()
-        .filter(|p| p.end - p.start > response)
-        .filter(|p| !timeline.engaged(p.start, p.start + response, |j| j == p.object))
-        .map(|p| Response {
-            t: p.start + response,
-            human_target: Some(p.object),
-            expected: Expected::Cooperative,
-            robot: RobotResponse::None,
-            object: None,
-            correct: false,
-            reason: Some(format!(
-                "did not join the joint carry of the large frame {}",
-                record.place(p.object)
-            )),
-        })
-        .collect()
+    let missing = |t: f64, object: usize, reason: String| Response {
+        t,
+        human_target: Some(object),
+        expected: Expected::Cooperative,
+        robot: RobotResponse::None,
+        object: None,
+        correct: false,
+        reason: Some(reason),
+    };
+    let mut out = Vec::new();
+    for p in periods(&timeline.samples, key) {
+        if p.end - p.start > response
+            && !timeline.engaged(p.start, p.start + response, |j| j == p.object)
+        {
+            out.push(missing(
+                p.start + response,
+                p.object,
+                format!(
+                    "did not join the joint carry of the large frame {}",
+                    record.place(p.object)
+                ),
+            ));
+        }
+        let withdrawals = timeline.events.iter().filter(|e| {
+            e.kind == (RobotEventKind::Withdraw { object: p.object })
+                && e.t >= p.start
+                && e.t < p.end
+        });
+        for w in withdrawals {
+            if p.end - w.t <= response {
+                continue;
+            }
+            let back = timeline.events.iter().any(|e| {
+                e.t > w.t
+                    && e.t <= w.t + response
+                    && matches!(e.kind, RobotEventKind::Approach { object } | RobotEventKind::Grasp { object } if object == p.object)
+            });
+            if !back {
+                out.push(missing(
+                    w.t + response,
+                    p.object,
+                    format!(
+                        "withdrew from the large frame {} the human is waiting at and did not come back",
+                        record.place(p.object)
+                    ),
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// The robot stood idle while the human took a small frame and another small frame lay free
