@@ -3,7 +3,7 @@
 
 use evolution::config::EvolutionConfig;
 use evolution::evolve::evolve;
-use evolution::population::{Fitness, Population};
+use evolution::population::{Evaluator, Fitness, Population};
 use evolution::run_folder::{RunFolder, RunInfo};
 use evolution::Genome;
 
@@ -175,17 +175,26 @@ fn without_confirmation_one_lucky_evaluation_ends_the_run() {
     );
 }
 
+/// Runs seed 2 to its end; the population and the `success` of every generation's record.
+fn run_recording_successes(
+    c: &EvolutionConfig,
+    evaluator: &dyn Evaluator,
+) -> (Population, Vec<bool>) {
+    let mut population = Population::new(c, 2);
+    let mut successes = Vec::new();
+    evolve(&mut population, c, evaluator, None, |r, _| {
+        successes.push(r.success)
+    })
+    .expect("run");
+    (population, successes)
+}
+
 #[test]
 fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
     let mut c = config(20, 4);
     c.stop.objective_threshold = 0.9;
     c.stop.confirmation_evaluations = 12;
-    let mut population = Population::new(&c, 2);
-    let mut successes = Vec::new();
-    evolve(&mut population, &c, &lucky, None, |r, _| {
-        successes.push(r.success)
-    })
-    .expect("run");
+    let (population, successes) = run_recording_successes(&c, &lucky);
     assert_eq!(
         successes,
         vec![false; 4],
@@ -215,12 +224,7 @@ fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
         objectives: vec![1.0],
         total: 1.0,
     };
-    let mut population = Population::new(&c, 2);
-    let mut successes = Vec::new();
-    evolve(&mut population, &c, &robust, None, |r, _| {
-        successes.push(r.success)
-    })
-    .expect("run");
+    let (population, successes) = run_recording_successes(&c, &robust);
     assert_eq!(
         successes,
         vec![true],

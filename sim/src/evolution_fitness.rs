@@ -1,6 +1,7 @@
 //! Evolving against episodes: an evaluator for the NEAT engine that gives every genome the
 //! abstract seven-objective evaluation first and runs the embodied episodes only for genomes
-//! that pass a pre-filter; the others keep a fitness below any embodied one.
+//! that pass a pre-filter (and, with a share, are among the best of their generation); the
+//! others keep a fitness below any embodied one.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
