@@ -101,11 +101,7 @@ fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -
             if p.end - w.t <= response {
                 continue;
             }
-            let back = timeline.events.iter().any(|e| {
-                e.t > w.t
-                    && e.t <= w.t + response
-                    && matches!(e.kind, RobotEventKind::Approach { object } | RobotEventKind::Grasp { object } if object == p.object)
-            });
+            let back = timeline.started(w.t, w.t + response, |j| j == p.object);
             if !back {
                 out.push(missing(
                     w.t + response,

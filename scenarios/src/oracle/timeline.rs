@@ -72,18 +72,30 @@ impl<'a> Timeline<'a> {
     /// grasped one in the window, or its last action before `start` was an approach or grasp of
     /// one (it was already on its way when the situation began).
     pub fn engaged(&self, start: f64, end: f64, wanted: impl Fn(usize) -> bool) -> bool {
-        let acts = |e: &RobotEvent| match e.kind {
-            RobotEventKind::Approach { object } | RobotEventKind::Grasp { object } => {
-                wanted(object)
-            }
-            RobotEventKind::Withdraw { .. } => false,
-        };
         let before = self.events.partition_point(|e| e.t < start);
-        let already = before > 0 && acts(self.events[before - 1]);
+        let already = before > 0 && acts(self.events[before - 1], &wanted);
         already
             || self.events[before..]
                 .iter()
                 .take_while(|e| e.t <= end)
-                .any(|e| acts(e))
+                .any(|e| acts(e, &wanted))
+    }
+
+    /// Whether the robot approached or grasped a frame `wanted` accepts after `after` (strictly)
+    /// and up to `end`: a new start, whatever it was doing before.
+    pub fn started(&self, after: f64, end: f64, wanted: impl Fn(usize) -> bool) -> bool {
+        let first = self.events.partition_point(|e| e.t <= after);
+        self.events[first..]
+            .iter()
+            .take_while(|e| e.t <= end)
+            .any(|e| acts(e, &wanted))
+    }
+}
+
+/// Whether `e` is an approach or grasp of a frame `wanted` accepts.
+fn acts(e: &RobotEvent, wanted: impl Fn(usize) -> bool) -> bool {
+    match e.kind {
+        RobotEventKind::Approach { object } | RobotEventKind::Grasp { object } => wanted(object),
+        RobotEventKind::Withdraw { .. } => false,
     }
 }
