@@ -32,6 +32,17 @@ pub struct EmbodiedCounts {
 /// The default largest share of a generation's genomes that runs episodes.
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
+/// Checks a share of genomes that run episodes: in (0, 1].
+pub fn check_share(share: f64) -> Result<(), crate::SceneError> {
+    if share > 0.0 && share <= 1.0 {
+        return Ok(());
+    }
+    Err(crate::SceneError::Settings {
+        origin: "embodied evaluation".to_string(),
+        message: format!("the share of genomes that run episodes must be in (0, 1], not {share}"),
+    })
+}
+
 /// The embodied evaluator: abstract pre-filter, then closed-loop episodes.
 pub struct EmbodiedEvaluator {
     protocol: Protocol,
@@ -89,14 +100,7 @@ impl EmbodiedEvaluator {
     /// population has solved the abstract task nearly every genome passes the pre-filter, and
     /// the episodes of a generation would grow with the population.
     pub fn with_max_share(mut self, share: f64) -> Result<Self, crate::SceneError> {
-        if !(share > 0.0 && share <= 1.0) {
-            return Err(crate::SceneError::Settings {
-                origin: "embodied evaluation".to_string(),
-                message: format!(
-                    "the share of genomes that run episodes must be in (0, 1], not {share}"
-                ),
-            });
-        }
+        check_share(share)?;
         self.max_share = Some(share);
         Ok(self)
     }

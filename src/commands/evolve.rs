@@ -15,7 +15,9 @@ use evolution::study::PROTOCOL_FILE;
 use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
-use sim::evolution_fitness::{EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE};
+use sim::evolution_fitness::{
+    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE,
+};
 use sim::fitness::EmbodiedSettings;
 
 use super::champion_recording::ChampionRecorder;
@@ -353,11 +355,8 @@ pub fn run(args: Args) -> Result<()> {
             if embodied && !(0.0..=1.0).contains(&args.prefilter) {
                 bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
             }
-            if embodied && !(args.embodied_share > 0.0 && args.embodied_share <= 1.0) {
-                bail!(
-                    "--embodied-share must be in (0, 1], not {}",
-                    args.embodied_share
-                );
+            if embodied {
+                check_share(args.embodied_share).context("--embodied-share")?;
             }
             let info = RunInfo {
                 seed: args.seed,

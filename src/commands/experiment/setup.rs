@@ -8,7 +8,7 @@ use controller::DnfSettings;
 use evolution::config::EvolutionConfig;
 use evolution::run_folder::{RunInfo, CONFIG_FILE};
 use serde::{Deserialize, Serialize};
-use sim::evolution_fitness::DEFAULT_EMBODIED_SHARE;
+use sim::evolution_fitness::{check_share, DEFAULT_EMBODIED_SHARE};
 
 use super::super::evolve::{load_config, FitnessKind};
 use super::Args;
@@ -159,9 +159,7 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             .unwrap_or(DEFAULT_EMBODIED_SHARE)
     });
     if let Some(share) = embodied_share {
-        if !(share > 0.0 && share <= 1.0) {
-            bail!("--embodied-share must be in (0, 1], not {share}");
-        }
+        check_share(share).context("--embodied-share")?;
     }
     let settings = match (&stored, simulation_given) {
         (Some(s), false) => s.settings,
