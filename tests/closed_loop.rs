@@ -72,6 +72,14 @@ fn the_deployed_genome_passes_regress_on_100_layouts_and_every_frame_is_handled(
     let v = stdout_json(&out);
     assert_eq!(v["wrong"], 0);
     assert_eq!(v["episodes"].as_array().map(Vec::len), Some(100));
+    // Every frame on these layouts is within the arm's reach: a pick may fail for physical
+    // reasons, but never because inverse kinematics got stuck short of a reachable pose.
+    for e in v["episodes"].as_array().expect("episodes") {
+        for f in e["skill_failures"].as_array().expect("skill_failures") {
+            let reason = f["reason"].as_str().unwrap_or("");
+            assert!(!reason.contains("out of reach"), "{}: {f}", e["scenario"]);
+        }
+    }
     for row in v["table"].as_array().expect("table") {
         let get = |key: &str| {
             row[key]
@@ -164,6 +172,57 @@ fn an_episode_reports_its_responses_counts_and_fitness() {
     assert_eq!(v["packed"], 3);
     assert!(v["sim_time_s"].as_f64().unwrap() > 5.0);
     assert!(v["wall_time_s"].is_f64());
+}
+
+#[test]
+fn a_regression_layout_reruns_as_regress_ran_it() {
+    // regress runs layout N with seed N; `episode --scenario random-N` takes the same seed.
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "1",
+        "--seed",
+        "57",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let regress = stdout_json(&out)["episodes"][0].clone();
+    assert_eq!(regress["scenario"], "random-57");
+    let out = neatfield(&[
+        "episode",
+        "--genome",
+        "paper-fig5",
+        "--scenario",
+        "random-57",
+        "--json",
+    ]);
+    let episode = stdout_json(&out);
+    for key in [
+        "responses",
+        "counts",
+        "fitness",
+        "packed",
+        "skill_failures",
+        "sim_time_s",
+    ] {
+        assert_eq!(episode[key], regress[key], "{key}");
+    }
+    // A robot skill that could not be done is reported with its time and reason.
+    for f in episode["skill_failures"]
+        .as_array()
+        .expect("skill_failures")
+    {
+        assert!(
+            f["t"].is_f64() && f["skill"].is_string() && f["reason"].is_string(),
+            "{f}"
+        );
+    }
 }
 
 #[test]

@@ -564,7 +564,7 @@ impl Robot {
             ..IkOptions::default()
         };
         let p = target.translation.vector;
-        match ik::solve(&self.chain, &local, seed, &options) {
+        let attempt = |seed: &[f64]| match ik::solve(&self.chain, &local, seed, &options) {
             Ok(solution) => Ok(solution.q),
             Err(crate::IkError::NotConverged { best })
                 if best.position_error <= self.settings.reach_tolerance_m
@@ -572,11 +572,19 @@ impl Robot {
             {
                 Ok(best.q)
             }
-            Err(e) => Err(format!(
-                "pose ({:.3}, {:.3}, {:.3}) m is out of reach: {e}",
-                p.x, p.y, p.z
-            )),
-        }
+            Err(e) => Err(e),
+        };
+        // From an arm bent far from home the solver can settle in a local minimum tens of
+        // centimetres off a pose that is well within reach; a second start from the home
+        // posture (the planner then moves the arm over in joint space) finds it.
+        attempt(seed)
+            .or_else(|first| attempt(&self.settings.home).map_err(|_| first))
+            .map_err(|e| {
+                format!(
+                    "pose ({:.3}, {:.3}, {:.3}) m is out of reach: {e}",
+                    p.x, p.y, p.z
+                )
+            })
     }
 
     /// The best joint angles toward `target` from the current goal; used while moving with an

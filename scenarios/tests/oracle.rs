@@ -432,6 +432,32 @@ fn tolerance_windows_hold_at_their_edges() {
     }
 }
 
+#[test]
+fn an_approach_called_off_when_the_reaction_time_runs_out_is_in_time() {
+    // The robot heads for small frame 0 from 0.5 s; the human reaches for it from 1.0 s, so the
+    // reaction time (1 s) runs out at the first sample after 2.0 s, 2.25 s.
+    let kept_going = |withdraw: f64| -> Vec<f64> {
+        let mut rec = record("s:10,s:50");
+        reach(&mut rec, 0, 1.0, 4.0, 6.0);
+        event(&mut rec, 0.5, Approach { object: 0 });
+        event(&mut rec, withdraw, Withdraw { object: 0 });
+        judged(&rec)
+            .responses
+            .iter()
+            .filter(|r| {
+                r.reason
+                    .as_deref()
+                    .is_some_and(|m| m.starts_with("kept going"))
+            })
+            .map(|r| r.t)
+            .collect()
+    };
+    for t in [1.5, 2.0, 2.25] {
+        assert_eq!(kept_going(t), [] as [f64; 0], "withdrawn at {t}");
+    }
+    assert_eq!(kept_going(2.5), [2.25]);
+}
+
 /// s:10, l:30, s:50: the human takes small 0 while the robot takes small 2, then they carry the
 /// large frame together.
 fn full_episode() -> EpisodeRecord {

@@ -83,7 +83,7 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 2,
+            confirmations: 3,
             stage_size: 8,
         }
     }

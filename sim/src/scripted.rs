@@ -64,6 +64,22 @@ pub struct SceneReport {
     pub events: Vec<SceneEvent>,
 }
 
+impl SceneReport {
+    /// The robot skills that could not be done, in order: (time s, skill, why). A grip lost in
+    /// transfer or a frame dropped while lifting shows here even when the episode goes on.
+    pub fn skill_failures(&self) -> Vec<(f64, &str, &str)> {
+        self.events
+            .iter()
+            .filter_map(|e| match &e.kind {
+                SceneEventKind::SkillFailed { skill, reason } => {
+                    Some((e.t, skill.as_str(), reason.as_str()))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+}
+
 /// Runs one scripted episode.
 pub fn run_scripted(
     layout: &Layout,

@@ -28,9 +28,10 @@ pub struct Args {
     /// The hand's script with --layout: a JSON or TOML file, "random" or "none".
     #[arg(long, value_name = "FILE|random|none", default_value = "random")]
     pub script: String,
-    /// Seed of the field noise and of random layouts and scripts.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Seed of the field noise and of random layouts and scripts [default: 1, or N for the
+    /// scenario random-N, so that a layout `neatfield regress` names runs as it did there].
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Print JSON: {"responses", "counts", "fitness", "packed", "sim_time_s", "wall_time_s"}.
     #[arg(long)]
     pub json: bool,
@@ -41,21 +42,33 @@ pub struct Args {
     pub simulation: SimulationOptions,
 }
 
+/// The seed when none is given: N for the regression layout `random-N` (regress runs layout N
+/// with seed N), otherwise 1.
+fn default_seed(scenario: Option<&str>) -> u64 {
+    scenario
+        .and_then(|name| name.strip_prefix("random-"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(1)
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let dnf = args.simulation.settings()?;
     let settings = EmbodiedSettings::default();
+    let seed = args
+        .seed
+        .unwrap_or_else(|| default_seed(args.scenario.as_deref()));
     let scenario = match (&args.scenario, &args.layout) {
         (Some(name), _) => Scenario::resolve(name)?,
         (None, Some(layout)) => {
             let rules = LayoutRules::default();
             let layout = if layout == "random" {
-                Layout::random(args.seed, &rules)?
+                Layout::random(seed, &rules)?
             } else {
                 Layout::parse(layout, &rules).with_context(|| format!("--layout {layout}"))?
             };
-            let script = hand_script(&args.script, args.seed, &layout, &settings.scene)?;
+            let script = hand_script(&args.script, seed, &layout, &settings.scene)?;
             Scenario {
                 name: format!("{layout}"),
                 layout,
@@ -66,13 +79,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let (result, recording) = match &args.record {
         None => (
-            run_scenario(
-                &genome.architecture(),
-                &dnf,
-                &scenario,
-                &settings,
-                args.seed,
-            )?,
+            run_scenario(&genome.architecture(), &dnf, &scenario, &settings, seed)?,
             None,
         ),
         Some(path) => {
@@ -81,7 +88,7 @@ pub fn run(args: Args) -> Result<()> {
                 scenario: scenario.clone(),
                 dnf,
                 settings,
-                seed: args.seed,
+                seed,
             };
             let recorded = logs::record_scenario(&inputs, path);
             match recorded.result {
@@ -154,6 +161,9 @@ pub fn episode_json(scenario: &Scenario, result: &ScenarioResult) -> Value {
         "fitness": result.fitness,
         "packed": result.outcome.packed,
         "failure": result.outcome.report.failure,
+        "skill_failures": result.outcome.report.skill_failures().iter()
+            .map(|(t, skill, reason)| json!({"t": t, "skill": skill, "reason": reason}))
+            .collect::<Vec<_>>(),
         "robot_hand_contacts": result.outcome.report.robot_hand_contacts,
         "min_robot_hand_distance_m": result.outcome.report.min_robot_hand_distance_m,
         "sim_time_s": result.outcome.report.sim_time_s,

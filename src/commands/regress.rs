@@ -168,6 +168,7 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         println!("{}", render_table1(&rows));
+        print_skill_failures(&results);
         for f in &failures {
             println!("episode failed: {f}");
         }
@@ -186,6 +187,28 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// How often the robot's skills failed (a frame dropped, a grip lost): physics trouble that the
+/// controller then has to recover from, reported apart from the oracle's verdicts.
+fn print_skill_failures(results: &[ScenarioResult]) {
+    let mut by_skill: std::collections::BTreeMap<&str, usize> = Default::default();
+    let mut episodes = 0;
+    for r in results {
+        let failures = r.outcome.report.skill_failures();
+        episodes += usize::from(!failures.is_empty());
+        for (_, skill, _) in failures {
+            *by_skill.entry(skill).or_default() += 1;
+        }
+    }
+    if episodes > 0 {
+        let list: Vec<String> = by_skill.iter().map(|(s, n)| format!("{s} {n}")).collect();
+        println!(
+            "robot skill failures in {episodes} of {} episodes: {}",
+            results.len(),
+            list.join(", ")
+        );
+    }
 }
 
 /// Where an episode's recording goes: DIR/<scenario name>.mcap.

@@ -197,7 +197,9 @@ pub(super) fn persistent_approaches(
         // whole reaction time.
         let mut claimed_since: Option<f64> = None;
         for s in timeline.during(event.t, end) {
-            if s.t > end {
+            // The sample at the approach's end already shows the robot turning away: an approach
+            // called off in the very cycle its reaction time ran out was called off in time.
+            if s.t >= end {
                 break;
             }
             if timeline.target(s) == Some(object) {
