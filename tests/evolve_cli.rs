@@ -328,7 +328,9 @@ fn record_champion_records_each_new_best_once_and_the_recording_replays() {
 
 #[test]
 fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
-    let default = sim::fitness::EmbodiedSettings::default().episodes.confirmations;
+    let default = sim::fitness::EmbodiedSettings::default()
+        .episodes
+        .confirmations;
     assert!(default > 0, "an embodied run confirms by default");
     for (confirm, expected) in [(None, default), (Some("0"), 0)] {
         let dir = scratch(&format!("embodied-{expected}"));
