@@ -577,8 +577,15 @@ impl Robot {
         // From an arm bent far from home the solver can settle in a local minimum tens of
         // centimetres off a pose that is well within reach; a second start from the home
         // posture (the planner then moves the arm over in joint space) finds it.
+        let home = &self.settings.home[..];
         attempt(seed)
-            .or_else(|first| attempt(&self.settings.home).map_err(|_| first))
+            .or_else(|first| {
+                if seed == home {
+                    Err(first)
+                } else {
+                    attempt(home).map_err(|_| first)
+                }
+            })
             .map_err(|e| {
                 format!(
                     "pose ({:.3}, {:.3}, {:.3}) m is out of reach: {e}",

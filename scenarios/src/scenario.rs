@@ -115,16 +115,18 @@ impl Scenario {
         })
     }
 
+    /// N for `random-N`, the name of regression layout N (the names `neatfield regress` prints;
+    /// it runs layout N with seed N); None for any other name.
+    pub fn regression_seed(name: &str) -> Option<u64> {
+        name.strip_prefix("random-")?.parse().ok()
+    }
+
     /// A built-in scenario by name, or a scenario file (JSON or TOML).
     pub fn resolve(name_or_path: &str) -> Result<Self, ScenarioFileError> {
         if let Some(s) = Self::builtin(name_or_path) {
             return Ok(s);
         }
-        // `random-N`: the regression layout N (the names `neatfield regress` prints).
-        if let Some(seed) = name_or_path
-            .strip_prefix("random-")
-            .and_then(|n| n.parse::<u64>().ok())
-        {
+        if let Some(seed) = Self::regression_seed(name_or_path) {
             return Self::random(
                 seed,
                 &LayoutRules::default(),

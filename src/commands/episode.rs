@@ -42,23 +42,16 @@ pub struct Args {
     pub simulation: SimulationOptions,
 }
 
-/// The seed when none is given: N for the regression layout `random-N` (regress runs layout N
-/// with seed N), otherwise 1.
-fn default_seed(scenario: Option<&str>) -> u64 {
-    scenario
-        .and_then(|name| name.strip_prefix("random-"))
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(1)
-}
-
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let dnf = args.simulation.settings()?;
     let settings = EmbodiedSettings::default();
+    // A regression layout runs with the seed regress gave it unless --seed says otherwise.
     let seed = args
         .seed
-        .unwrap_or_else(|| default_seed(args.scenario.as_deref()));
+        .or_else(|| args.scenario.as_deref().and_then(Scenario::regression_seed))
+        .unwrap_or(1);
     let scenario = match (&args.scenario, &args.layout) {
         (Some(name), _) => Scenario::resolve(name)?,
         (None, Some(layout)) => {
