@@ -18,7 +18,7 @@ fn structure(genome: &Genome, _seed: u64) -> Fitness {
         1.0 / (1.0 + (genome.hidden_count() as f64 - 2.0).abs()),
     ];
     let total = objectives.iter().sum::<f64>() / 2.0;
-    Fitness { objectives, total }
+    Fitness::new(objectives, total)
 }
 
 fn generation(c: &mut Criterion) {
@@ -36,10 +36,7 @@ fn generation(c: &mut Criterion) {
     let evaluate = |genome: &Genome, seed: u64| {
         let e = scenarios::evaluate(&genome.architecture(), &protocol, &settings, seed)
             .expect("evaluation");
-        Fitness {
-            objectives: e.scores(),
-            total: e.total,
-        }
+        Fitness::new(e.scores(), e.total)
     };
     let mut group = c.benchmark_group("generation");
     group.sample_size(10);

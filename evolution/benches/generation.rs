@@ -14,7 +14,7 @@ fn toy(genome: &Genome, seed: u64) -> Fitness {
     let jitter = (seed % 997) as f64 * 1e-5;
     let objectives = vec![couplings, hidden, 0.5 + jitter];
     let total = objectives.iter().sum::<f64>() / 3.0;
-    Fitness { objectives, total }
+    Fitness::new(objectives, total)
 }
 
 fn mid_run() -> (Population, EvolutionConfig) {

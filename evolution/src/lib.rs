@@ -28,6 +28,7 @@ pub mod innovation;
 pub mod mutation;
 mod perturb;
 
+pub mod evidence;
 pub mod evolve;
 pub mod population;
 pub mod reproduction;

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{EvolutionConfig, StopRule};
 use crate::crossover::crossover_with;
+use crate::evidence::Evidence;
 use crate::genome::Genome;
 use crate::init::minimal_genome;
 use crate::innovation::InnovationTracker;
@@ -21,9 +22,22 @@ pub struct Fitness {
     pub objectives: Vec<f64>,
     /// Weighted mean of the objectives.
     pub total: f64,
+    /// What an evaluator that pools evidence across generations knows of the genome (None for
+    /// one-off evaluations).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<Evidence>,
 }
 
 impl Fitness {
+    /// A fitness from one evaluation, with no pooled evidence.
+    pub fn new(objectives: Vec<f64>, total: f64) -> Fitness {
+        Fitness {
+            objectives,
+            total,
+            evidence: None,
+        }
+    }
+
     /// Whether the stop rule of `config` holds for this fitness.
     pub fn meets(&self, config: &EvolutionConfig) -> bool {
         let threshold = config.stop.objective_threshold;
@@ -55,6 +69,19 @@ pub trait Evaluator: Sync {
             .map(|&(genome, seed)| self.evaluate(genome, seed))
             .collect()
     }
+
+    /// Evaluates a generation's genomes as `evaluate_all` does, given what earlier evaluations
+    /// learned of each (`priors[i]`: the fitness, with its evidence, of the genome `jobs[i]`
+    /// continues, for a species elite carried over unchanged). An evaluator that pools evidence
+    /// returns the pooled fitness; the default ignores the priors.
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        let _ = priors;
+        self.evaluate_all(jobs)
+    }
 }
 
 impl<F: Fn(&Genome, u64) -> Fitness + Sync> Evaluator for F {
@@ -74,6 +101,10 @@ pub struct Individual {
     pub species: Option<u32>,
     /// The species of its parents (none for the initial population).
     pub parent_species: Option<u32>,
+    /// For an elite carried over unchanged: its last fitness, when that holds pooled evidence
+    /// for the evaluator to build on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior: Option<Fitness>,
 }
 
 /// The best genome found so far.
@@ -124,6 +155,7 @@ impl Population {
                 fitness: None,
                 species: None,
                 parent_species: None,
+                prior: None,
             })
             .collect();
         Population {
@@ -154,7 +186,15 @@ impl Population {
                 (&self.members[i].genome, seed)
             })
             .collect();
-        let results = evaluator.evaluate_all(&jobs);
+        let priors: Vec<Option<&Fitness>> = pending
+            .iter()
+            .map(|&i| self.members[i].prior.as_ref())
+            .collect();
+        let results = if priors.iter().any(Option::is_some) {
+            evaluator.evaluate_all_with_priors(&jobs, &priors)
+        } else {
+            evaluator.evaluate_all(&jobs)
+        };
         assert_eq!(results.len(), jobs.len(), "one fitness per genome");
         for (&i, fitness) in pending.iter().zip(results) {
             self.members[i].fitness = Some(fitness);
@@ -197,11 +237,12 @@ impl Population {
                 species.last_improved = generation;
             }
         }
+        self.refresh_champion();
         if let Some(best) = self.best_index(config) {
-            let fitness = self.members[best].fitness.clone().unwrap_or(Fitness {
-                objectives: vec![],
-                total: 0.0,
-            });
+            let fitness = self.members[best]
+                .fitness
+                .clone()
+                .unwrap_or(Fitness::new(vec![], 0.0));
             if fitness.total > self.best_fitness {
                 self.best_fitness = fitness.total;
                 self.last_improved = generation;
@@ -218,6 +259,27 @@ impl Population {
                     confirmed: false,
                 });
             }
+        }
+    }
+
+    /// When the champion lives on as an elite whose evaluator pools evidence, its record takes
+    /// the newer, better-founded fitness (which may be lower: a lucky first draw does not keep
+    /// the title once more evidence is in).
+    fn refresh_champion(&mut self) {
+        let Some(champion) = self.champion.as_mut() else {
+            return;
+        };
+        let pooled = |f: &Fitness| f.evidence.map_or(0, |e| e.evaluations);
+        let known = pooled(&champion.fitness);
+        let newer = self
+            .members
+            .iter()
+            .filter(|m| m.prior.is_some() && m.genome == champion.genome)
+            .filter_map(|m| m.fitness.as_ref())
+            .filter(|f| pooled(f) > known)
+            .max_by_key(|f| pooled(f));
+        if let Some(fitness) = newer {
+            champion.fitness = fitness.clone();
         }
     }
 
@@ -259,12 +321,18 @@ impl Population {
         }
         let genome = &champion.genome;
         let generation = champion.generation;
+        // A champion whose record grew since a failed confirmation meets fresh seeds.
+        let first = champion
+            .fitness
+            .evidence
+            .map_or(0, |e| e.evaluations as usize)
+            * extra;
         let results: Vec<Fitness> = (0..extra)
             .into_par_iter()
             .map(|i| {
                 evaluator.evaluate(
                     genome,
-                    seeds::derive(seed, generation, i, Purpose::Confirmation),
+                    seeds::derive(seed, generation, first + i, Purpose::Confirmation),
                 )
             })
             .collect();
@@ -312,11 +380,13 @@ impl Population {
         for ((species, members), &count) in self.species.iter().zip(&ranked).zip(&counts) {
             let mut count = count;
             if count > 0 && keeps_champion(members.len(), config) {
+                let elite = &self.members[members[0]];
                 next.push(Individual {
-                    genome: self.members[members[0]].genome.clone(),
+                    genome: elite.genome.clone(),
                     fitness: None,
                     species: None,
                     parent_species: Some(species.id),
+                    prior: elite.fitness.clone().filter(|f| f.evidence.is_some()),
                 });
                 count -= 1;
             }
@@ -349,6 +419,7 @@ impl Population {
                     fitness: None,
                     species: None,
                     parent_species: Some(species.id),
+                    prior: None,
                 });
             }
         }

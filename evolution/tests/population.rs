@@ -15,7 +15,7 @@ fn toy(genome: &Genome, seed: u64) -> Fitness {
     let noise = (seed % 1000) as f64 * 1e-6;
     let objectives = vec![couplings, hidden, (tau + noise).min(1.0)];
     let total = objectives.iter().sum::<f64>() / 3.0;
-    Fitness { objectives, total }
+    Fitness::new(objectives, total)
 }
 
 fn config(size: usize, generations: usize) -> EvolutionConfig {
@@ -156,10 +156,7 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
 /// Passes the stop rule only under noise seeds whose lowest bit is clear: a lucky evaluation.
 fn lucky(_genome: &Genome, seed: u64) -> Fitness {
     let score = if seed & 1 == 0 { 1.0 } else { 0.5 };
-    Fitness {
-        objectives: vec![score],
-        total: score,
-    }
+    Fitness::new(vec![score], score)
 }
 
 #[test]
@@ -220,10 +217,7 @@ fn confirmation_rejects_a_lucky_champion_and_accepts_a_robust_one() {
         "{confirmations} confirmation evaluations"
     );
 
-    let robust = |_: &Genome, _: u64| Fitness {
-        objectives: vec![1.0],
-        total: 1.0,
-    };
+    let robust = |_: &Genome, _: u64| Fitness::new(vec![1.0], 1.0);
     let (population, successes) = run_recording_successes(&c, &robust);
     assert_eq!(
         successes,

@@ -212,19 +212,16 @@ fn write_run(dir: &Path, seed: u64, run: &HandMade) {
             .collect();
         folder.record(&record, &species).expect("record");
     }
-    let fitness = Fitness {
-        objectives: run.objectives.clone(),
-        total,
-    };
+    let fitness = Fitness::new(run.objectives.clone(), total);
     population.generation = last;
     for (i, m) in population.members.iter_mut().enumerate() {
         if i == 0 {
             m.genome = champion.clone();
         }
-        m.fitness = Some(Fitness {
-            objectives: vec![0.0; run.objectives.len()],
-            total: if i == 0 { total } else { 0.1 },
-        });
+        m.fitness = Some(Fitness::new(
+            vec![0.0; run.objectives.len()],
+            if i == 0 { total } else { 0.1 },
+        ));
         m.species = Some(if i < 8 { 1 } else { 2 });
     }
     population.members[0].fitness = Some(fitness.clone());

@@ -6,6 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use controller::DnfSettings;
+use evolution::evidence::Evidence;
 use evolution::population::{Evaluator, Fitness};
 use evolution::Genome;
 use scenarios::{Protocol, Scenario};
@@ -139,16 +140,15 @@ impl EmbodiedEvaluator {
 
     /// Runs the episodes in stages: the named scenarios, then the random layouts (fixed or
     /// drawn from `seed`) in stages of `episodes.stage_size`, each only if every episode before
-    /// it was right: a genome already wrong needs no more evidence, and the episodes not run
-    /// score 0. Returns the embodied score, the "episodes right" objective and the fraction of
-    /// right episodes. The objective is 1 when every response of every episode was right, every
-    /// frame handled and nothing failed; otherwise 0.89 times the fraction of right episodes,
-    /// so that the run's stop rule (every objective >= 0.90) asks for all of them.
+    /// it was right: a genome already wrong needs no more evidence. Returns `prior` with the
+    /// episodes run added: an episode passes when every response in it was right, every frame
+    /// handled and nothing failed; its graded score is its fitness total.
     fn episodes(
         &self,
         spec: &controller::ArchitectureSpec,
         seed: u64,
-    ) -> Result<(f64, f64, f64), crate::SceneError> {
+        prior: Evidence,
+    ) -> Result<Evidence, crate::SceneError> {
         let drawn;
         let rest = match &self.fixed_random {
             Some(fixed) => fixed.as_slice(),
@@ -161,8 +161,6 @@ impl EmbodiedEvaluator {
             }
         };
         let named = self.named.len();
-        let total = named + rest.len();
-        let all = total.max(1) as f64;
         let right = |r: &crate::fitness::ScenarioResult| {
             r.judgement.wrong == 0
                 && r.outcome.report.failure.is_none()
@@ -198,24 +196,15 @@ impl EmbodiedEvaluator {
                 break;
             }
         }
-        let score = results.iter().map(|r| r.fitness.total).sum::<f64>() / all;
-        let right_count = results.iter().filter(|r| right(r)).count();
-        let fraction = right_count as f64 / all;
-        let right = if right_count == total {
-            1.0
-        } else {
-            0.89 * fraction
-        };
-        Ok((score, right, fraction))
+        let score_sum = results.iter().map(|r| r.fitness.total).sum::<f64>();
+        let successes = results.iter().filter(|r| right(r)).count();
+        Ok(prior.add(results.len() as u64, successes as u64, score_sum))
     }
 
     /// The abstract evaluation: its objectives and total, or None if it cannot run.
     fn abstract_stage(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Option<Fitness> {
         let evaluation = scenarios::evaluate(spec, &self.protocol, &self.dnf, seed).ok()?;
-        Some(Fitness {
-            objectives: evaluation.scores(),
-            total: evaluation.total,
-        })
+        Some(Fitness::new(evaluation.scores(), evaluation.total))
     }
 
     /// Whether an abstract result earns episodes.
@@ -227,32 +216,47 @@ impl EmbodiedEvaluator {
     /// fitness, which is 1 + score), embodied objectives 0.
     fn without_episodes(&self, first: Option<Fitness>) -> Fitness {
         let names = self.protocol.objective_names().len();
-        let mut fitness = first.unwrap_or(Fitness {
-            objectives: vec![0.0; names],
-            total: 0.0,
-        });
+        let mut fitness = first.unwrap_or(Fitness::new(vec![0.0; names], 0.0));
         fitness.objectives.extend([0.0, 0.0]);
         fitness
     }
 
-    /// A genome that passed the pre-filter: its episodes on top of its abstract result.
+    /// A genome that passed the pre-filter: its episodes on top of its abstract result, pooled
+    /// with what `prior` (its fitness as an elite of the generation before) already knew of it
+    /// when the episode set pools evidence.
     fn with_episodes(
         &self,
         spec: &controller::ArchitectureSpec,
         first: Fitness,
         seed: u64,
+        prior: Option<&Fitness>,
     ) -> Fitness {
         self.embodied.fetch_add(1, Ordering::Relaxed);
-        match self.episodes(spec, seed) {
-            Ok((score, right, fraction)) => {
+        let known = prior
+            .filter(|_| self.settings.episodes.pool_evidence)
+            .and_then(|p| p.evidence)
+            .unwrap_or_default();
+        match self.episodes(spec, seed, known) {
+            Ok(evidence) => {
+                let score = evidence.mean_score();
+                // 1 only when every episode ever seen of the genome was right, so that the
+                // run's stop rule (every objective >= 0.90) asks for all of them.
+                let right = if evidence.flawless() {
+                    1.0
+                } else {
+                    0.89 * evidence.successes as f64 / evidence.trials.max(1) as f64
+                };
                 let mut objectives = first.objectives;
                 objectives.extend([score, right]);
                 // Selection weighs whole episodes done right as much as the graded score: one
                 // wrong response among many episodes barely moves the mean of the graded
-                // components, and a genome wrong somewhere is not yet a controller.
+                // components, and a genome wrong somewhere is not yet a controller. The
+                // estimate of an episode's chance to be right grows with the evidence, so a
+                // genome right in every episode of many generations outranks a lucky newcomer.
                 Fitness {
                     objectives,
-                    total: 1.0 + 0.5 * (score + fraction),
+                    total: 1.0 + 0.5 * (score + evidence.success_estimate()),
+                    evidence: self.settings.episodes.pool_evidence.then_some(evidence),
                 }
             }
             // An episode that cannot even be set up scores as a pre-filter failure.
@@ -266,16 +270,34 @@ impl Evaluator for EmbodiedEvaluator {
         self.genomes.fetch_add(1, Ordering::Relaxed);
         let spec = genome.architecture();
         match self.abstract_stage(&spec, seed) {
-            Some(first) if self.passes(&first) => self.with_episodes(&spec, first, seed),
+            Some(first) if self.passes(&first) => self.with_episodes(&spec, first, seed, None),
             first => self.without_episodes(first),
         }
     }
 
     fn evaluate_all(&self, jobs: &[(&Genome, u64)]) -> Vec<Fitness> {
+        self.evaluate_all_with_priors(jobs, &vec![None; jobs.len()])
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
         let Some(share) = self.max_share else {
+            self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
             return jobs
                 .par_iter()
-                .map(|&(genome, seed)| self.evaluate(genome, seed))
+                .zip(priors.par_iter())
+                .map(|(&(genome, seed), &prior)| {
+                    let spec = genome.architecture();
+                    match self.abstract_stage(&spec, seed) {
+                        Some(first) if self.passes(&first) => {
+                            self.with_episodes(&spec, first, seed, prior)
+                        }
+                        first => self.without_episodes(first),
+                    }
+                })
                 .collect();
         };
         self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
@@ -290,12 +312,20 @@ impl Evaluator for EmbodiedEvaluator {
         let mut passed: Vec<usize> = (0..jobs.len())
             .filter(|&i| first[i].1.as_ref().is_some_and(|f| self.passes(f)))
             .collect();
-        // Best abstract total first; ties (many genomes score 1 once the abstract task is
-        // solved) in an order drawn from their seeds, so the choice is arbitrary but fixed.
+        // Elites with embodied evidence first (their record is what selection for robustness
+        // rests on; they are one per species, far fewer than the share), then the best abstract
+        // total; ties (many genomes score 1 once the abstract task is solved) in an order drawn
+        // from their seeds, so the choice is arbitrary but fixed.
+        let has_evidence = |i: usize| {
+            priors
+                .get(i)
+                .is_some_and(|p| p.is_some_and(|p| p.evidence.is_some()))
+        };
         passed.sort_by(|&a, &b| {
             let total = |i: usize| first[i].1.as_ref().map_or(0.0, |f| f.total);
-            total(b)
-                .total_cmp(&total(a))
+            has_evidence(b)
+                .cmp(&has_evidence(a))
+                .then_with(|| total(b).total_cmp(&total(a)))
                 .then_with(|| mix(jobs[a].1).cmp(&mix(jobs[b].1)))
                 .then(a.cmp(&b))
         });
@@ -310,10 +340,13 @@ impl Evaluator for EmbodiedEvaluator {
             .into_par_iter()
             .zip(jobs.par_iter())
             .zip(chosen.into_par_iter())
-            .map(|(((spec, first), &(_, seed)), chosen)| match first {
-                Some(first) if chosen => self.with_episodes(&spec, first, seed),
-                first => self.without_episodes(first),
-            })
+            .zip(priors.par_iter())
+            .map(
+                |((((spec, first), &(_, seed)), chosen), &prior)| match first {
+                    Some(first) if chosen => self.with_episodes(&spec, first, seed, prior),
+                    first => self.without_episodes(first),
+                },
+            )
             .collect()
     }
 }

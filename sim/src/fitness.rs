@@ -71,6 +71,10 @@ pub struct EpisodeSet {
     /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
     /// wrong in one stage runs no further ones, as it already misses "every episode right".
     pub stage_size: usize,
+    /// Evolution: a species elite carried over unchanged pools its new episodes with those of
+    /// its earlier generations, so selection rests on everything seen of it rather than on one
+    /// noisy evaluation.
+    pub pool_evidence: bool,
 }
 
 impl Default for EpisodeSet {
@@ -85,6 +89,7 @@ impl Default for EpisodeSet {
             random_draw: RandomDraw::PerEvaluation,
             confirmations: 3,
             stage_size: 8,
+            pool_evidence: true,
         }
     }
 }

@@ -185,3 +185,42 @@ fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
     );
     assert!(staged.total <= all.total, "{staged:?} {all:?}");
 }
+
+#[test]
+fn an_elite_pools_its_episodes_and_runs_them_ahead_of_the_share() {
+    let settings = small_set(RandomDraw::PerEvaluation);
+    let deployed = builtin("paper-fig5");
+    let single = evaluator(settings.clone());
+    let first = single.evaluate(&deployed, 21);
+    let evidence = first.evidence.expect("pooled evidence");
+    assert_eq!((evidence.evaluations, evidence.trials), (1, 3));
+    assert_eq!(evidence.successes, 3, "{first:?}");
+
+    // Four copies, a share of one: the copy with a record runs, whatever the draw.
+    let jobs: Vec<(&Genome, u64)> = (0..4).map(|i| (&deployed, 30 + i)).collect();
+    let priors = [None, None, None, Some(&first)];
+    let capped = evaluator(settings.clone())
+        .with_max_share(0.25)
+        .expect("share");
+    let results = capped.evaluate_all_with_priors(&jobs, &priors);
+    let pooled = results[3].evidence.expect("the elite ran episodes");
+    assert_eq!((pooled.evaluations, pooled.trials), (2, 6));
+    assert!((evidence.successes..=evidence.successes + 3).contains(&pooled.successes));
+    assert!(results[..3]
+        .iter()
+        .all(|r| r.total <= 1.0 && r.evidence.is_none()));
+    // More flawless evidence ranks higher than the same record once.
+    if pooled.successes == pooled.trials {
+        assert!(results[3].total > first.total, "{results:?}");
+        assert_eq!(results[3].objectives[8], 1.0);
+    }
+
+    let mut off = settings;
+    off.episodes.pool_evidence = false;
+    let plain = evaluator(off);
+    let again = plain.evaluate_all_with_priors(&jobs[3..], &priors[3..]);
+    assert_eq!(
+        again[0].evidence, None,
+        "a set that does not pool keeps no record"
+    );
+}

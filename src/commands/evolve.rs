@@ -271,15 +271,9 @@ pub fn run_in_folder(
         &settings,
         seed,
     ) {
-        Ok(e) => Fitness {
-            objectives: e.scores(),
-            total: e.total,
-        },
+        Ok(e) => Fitness::new(e.scores(), e.total),
         // Genomes of a run are valid by construction; a failure scores nothing rather than stopping the run.
-        Err(_) => Fitness {
-            objectives: vec![0.0; protocol.objective_names().len()],
-            total: 0.0,
-        },
+        Err(_) => Fitness::new(vec![0.0; protocol.objective_names().len()], 0.0),
     };
     let evaluator: &dyn Evaluator = match &embodied {
         Some(e) => e,

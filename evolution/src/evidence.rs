@@ -1,0 +1,51 @@
+//! Evidence pooled over a genome's evaluations: when fitness is noisy, a genome that survives
+//! as its species' elite is scored again each generation, and what its evaluator learned before
+//! is carried along so that selection weighs everything seen of it, not one lucky draw.
+
+use serde::{Deserialize, Serialize};
+
+/// Pass/fail trials seen of one genome, over every evaluation its record has pooled.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Evidence {
+    /// Evaluations pooled.
+    pub evaluations: u32,
+    /// Trials run (for example episodes).
+    pub trials: u64,
+    /// Trials passed.
+    pub successes: u64,
+    /// Sum of a graded score in [0, 1] over the trials.
+    pub score_sum: f64,
+}
+
+impl Evidence {
+    /// This record with one more evaluation's trials added.
+    pub fn add(self, trials: u64, successes: u64, score_sum: f64) -> Evidence {
+        Evidence {
+            evaluations: self.evaluations + 1,
+            trials: self.trials + trials,
+            successes: self.successes + successes,
+            score_sum: self.score_sum + score_sum,
+        }
+    }
+
+    /// The chance of the next trial passing by Laplace's rule of succession, (s + 1) / (n + 2):
+    /// with no failure seen it still grows with the evidence, so a genome right in 400 trials
+    /// ranks above one right in 40.
+    pub fn success_estimate(&self) -> f64 {
+        (self.successes as f64 + 1.0) / (self.trials as f64 + 2.0)
+    }
+
+    /// The mean graded score per trial (0 with no trial).
+    pub fn mean_score(&self) -> f64 {
+        if self.trials == 0 {
+            0.0
+        } else {
+            self.score_sum / self.trials as f64
+        }
+    }
+
+    /// Whether every trial seen passed (and there was one).
+    pub fn flawless(&self) -> bool {
+        self.trials > 0 && self.successes == self.trials
+    }
+}

@@ -1,0 +1,119 @@
+//! Evidence pooled across generations: a species elite carried over unchanged hands its fitness
+//! to the evaluator, which pools; the champion's record follows the pooled fitness; evaluators
+//! that pool nothing leave runs as they were; a resumed run still ends as the uninterrupted one.
+
+use evolution::config::EvolutionConfig;
+use evolution::evidence::Evidence;
+use evolution::evolve::evolve;
+use evolution::population::{Evaluator, Fitness, Population};
+use evolution::Genome;
+
+/// Rewards couplings; each evaluation is one trial that passes under seeds with a clear lowest
+/// bit, and the total is the pooled Laplace estimate of passing plus the structural reward.
+struct Pooling;
+
+impl Pooling {
+    fn score(genome: &Genome, seed: u64, prior: Option<&Fitness>) -> Fitness {
+        let couplings = (genome.enabled_count() as f64 / 5.0).min(1.0);
+        let passed = u64::from(seed & 1 == 0);
+        let evidence =
+            prior
+                .and_then(|p| p.evidence)
+                .unwrap_or_default()
+                .add(1, passed, passed as f64);
+        let estimate = evidence.success_estimate();
+        Fitness {
+            objectives: vec![couplings, estimate],
+            total: 0.5 * (couplings + estimate),
+            evidence: Some(evidence),
+        }
+    }
+}
+
+impl Evaluator for Pooling {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        Self::score(genome, seed, None)
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        jobs.iter()
+            .zip(priors)
+            .map(|(&(genome, seed), &prior)| Self::score(genome, seed, prior))
+            .collect()
+    }
+}
+
+fn config() -> EvolutionConfig {
+    let mut c = EvolutionConfig::default();
+    c.population.size = 120;
+    c.population.generations = 12;
+    c.stop.objective_threshold = 2.0; // never met: the run goes the whole way
+    c
+}
+
+fn evaluations(f: &Fitness) -> u32 {
+    f.evidence.map_or(0, |e: Evidence| e.evaluations)
+}
+
+#[test]
+fn elites_pool_their_evaluations_and_the_champion_follows() {
+    let config = config();
+    let mut population = Population::new(&config, 11);
+    let mut longest = 0;
+    evolve(&mut population, &config, &Pooling, None, |_, p| {
+        for m in &p.members {
+            let fitness = m.fitness.as_ref().expect("evaluated");
+            match &m.prior {
+                // An elite: one evaluation more than its record had.
+                Some(prior) => assert_eq!(evaluations(fitness), evaluations(prior) + 1),
+                None => assert_eq!(evaluations(fitness), 1),
+            }
+            longest = longest.max(evaluations(fitness));
+        }
+        let champion = p.champion.as_ref().expect("champion");
+        for m in p.members.iter().filter(|m| m.genome == champion.genome) {
+            let fitness = m.fitness.as_ref().expect("evaluated");
+            assert!(
+                evaluations(&champion.fitness) >= evaluations(fitness) || m.prior.is_none(),
+                "the champion's record is older than its elite's"
+            );
+        }
+    })
+    .expect("run");
+    assert!(longest >= 3, "no elite lived three generations ({longest})");
+}
+
+#[test]
+fn without_evidence_no_elite_carries_a_prior() {
+    let config = config();
+    let toy = |genome: &Genome, seed: u64| {
+        let couplings = (genome.enabled_count() as f64 / 5.0).min(1.0);
+        Fitness::new(vec![couplings], couplings + (seed % 7) as f64 * 1e-3)
+    };
+    let mut population = Population::new(&config, 11);
+    evolve(&mut population, &config, &toy, None, |_, p| {
+        assert!(p.members.iter().all(|m| m.prior.is_none()));
+    })
+    .expect("run");
+}
+
+#[test]
+fn a_resumed_pooling_run_ends_as_the_uninterrupted_one() {
+    let config = config();
+    let mut whole = Population::new(&config, 4);
+    evolve(&mut whole, &config, &Pooling, None, |_, _| {}).expect("run");
+    let mut short = config.clone();
+    short.population.generations = 5;
+    let mut part = Population::new(&config, 4);
+    evolve(&mut part, &short, &Pooling, None, |_, _| {}).expect("first part");
+    // Through the checkpoint's JSON, as a resumed run reads it.
+    let text = serde_json::to_string(&part).expect("checkpoint");
+    let mut resumed: Population = serde_json::from_str(&text).expect("read back");
+    assert!(resumed.members.iter().any(|m| m.prior.is_some()));
+    evolve(&mut resumed, &config, &Pooling, None, |_, _| {}).expect("resumed");
+    assert_eq!(resumed, whole);
+}
