@@ -264,3 +264,32 @@ fn bad_episode_input_gets_a_message() {
         );
     }
 }
+
+#[test]
+fn a_pick_that_fails_is_not_retried_before_its_cooldown() {
+    // The robot stands too far from the table to reach anything: every pick fails.
+    let mut settings = EmbodiedSettings::default();
+    settings.scene.robot.base[0] -= 2.0;
+    settings.control.max_time_s = 12.0;
+    // The human takes one small frame; the robot goes for the other.
+    let scenario = Scenario::builtin("table1-s2l0").expect("built-in scenario");
+    let spec = deployed().architecture();
+    let result =
+        run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
+    let failures = result.outcome.report.skill_failures();
+    assert!(!failures.is_empty(), "no pick failed");
+    let cooldown = settings.control.failed_pick_cooldown_s;
+    let mut last = std::collections::HashMap::new();
+    for e in &result.outcome.record.robot {
+        if let scenarios::oracle::RobotEventKind::Approach { object } = e.kind {
+            if let Some(&t) = last.get(&object) {
+                assert!(
+                    e.t - t >= cooldown - 1e-6,
+                    "frame {object} approached again {:.2} s after a failed pick",
+                    e.t - t
+                );
+            }
+            last.insert(object, e.t);
+        }
+    }
+}

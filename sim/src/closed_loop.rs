@@ -305,6 +305,11 @@ impl Episode {
                 match (target, &status) {
                     (_, SkillStatus::Failed(_)) => {
                         self.failed_at[k] = self.scene.time();
+                        // The read-out held on k must not outlive the failure: it would
+                        // send the robot straight back to a pick it cannot do.
+                        if self.settled == Some(k) {
+                            self.settled = None;
+                        }
                         self.scene.command(Skill::Withdraw);
                         self.event(RobotEventKind::Withdraw { object: k });
                         self.intent = Intent::Withdrawing;
