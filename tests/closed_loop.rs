@@ -72,6 +72,7 @@ fn the_deployed_genome_passes_regress_on_100_layouts_and_every_frame_is_handled(
     let v = stdout_json(&out);
     assert_eq!(v["wrong"], 0);
     assert_eq!(v["episodes"].as_array().map(Vec::len), Some(100));
+    assert_eq!(v["unfinished"], serde_json::json!([]), "frames left");
     // Every frame on these layouts is within the arm's reach: a pick may fail for physical
     // reasons, but never because inverse kinematics got stuck short of a reachable pose.
     for e in v["episodes"].as_array().expect("episodes") {

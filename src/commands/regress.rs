@@ -135,8 +135,16 @@ pub fn run(args: Args) -> Result<()> {
                 .map(|f| format!("{}: {f}", s.name))
         })
         .collect();
+    // Frames left when the episode hit its time limit: no verdict is wrong, but the task is not done.
+    let unfinished: Vec<&str> = scenarios
+        .iter()
+        .zip(&results)
+        .filter(|(s, r)| r.outcome.packed < s.layout.objects.len())
+        .map(|(s, _)| s.name.as_str())
+        .collect();
     if args.json {
         let out = json!({
+            "unfinished": unfinished,
             "episodes": scenarios.iter().zip(&results).map(|(s, r)| episode_json(s, r)).collect::<Vec<_>>(),
             "table": rows,
             "wrong": wrong,
@@ -169,6 +177,13 @@ pub fn run(args: Args) -> Result<()> {
         }
         println!("{}", render_table1(&rows));
         print_skill_failures(&results);
+        if !unfinished.is_empty() {
+            println!(
+                "episodes that ended with frames left: {} ({})",
+                unfinished.len(),
+                unfinished.join(", ")
+            );
+        }
         for f in &failures {
             println!("episode failed: {f}");
         }
