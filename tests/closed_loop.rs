@@ -277,20 +277,49 @@ fn a_pick_that_fails_is_not_retried_before_its_cooldown() {
     let spec = deployed().architecture();
     let result =
         run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
-    let failures = result.outcome.report.skill_failures();
-    assert!(!failures.is_empty(), "no pick failed");
+    let failed: Vec<f64> = result
+        .outcome
+        .report
+        .skill_failures()
+        .iter()
+        .filter(|(_, skill, _)| *skill == "pick")
+        .map(|(t, _, _)| *t)
+        .collect();
+    assert!(!failed.is_empty(), "no pick failed");
+    let approaches: Vec<(f64, usize)> = result
+        .outcome
+        .record
+        .robot
+        .iter()
+        .filter_map(|e| match e.kind {
+            scenarios::oracle::RobotEventKind::Approach { object } => Some((e.t, object)),
+            _ => None,
+        })
+        .collect();
     let cooldown = settings.control.failed_pick_cooldown_s;
-    let mut last = std::collections::HashMap::new();
-    for e in &result.outcome.record.robot {
-        if let scenarios::oracle::RobotEventKind::Approach { object } = e.kind {
-            if let Some(&t) = last.get(&object) {
-                assert!(
-                    e.t - t >= cooldown - 1e-6,
-                    "frame {object} approached again {:.2} s after a failed pick",
-                    e.t - t
-                );
-            }
-            last.insert(object, e.t);
+    let mut retries = 0;
+    for &tf in &failed {
+        // The frame of the failed pick: the one last approached.
+        let &(_, object) = approaches
+            .iter()
+            .rev()
+            .find(|(t, _)| *t <= tf + 1e-9)
+            .expect("an approach before the failure");
+        for &(t, _) in approaches
+            .iter()
+            .filter(|(t, o)| *o == object && *t > tf + 1e-9)
+            .take(1)
+        {
+            assert!(
+                t - tf >= cooldown - 1e-6,
+                "frame {object} approached again {:.2} s after a failed pick",
+                t - tf
+            );
+            retries += 1;
         }
     }
+    assert!(
+        retries > 0,
+        "the robot never tried again after the cooldown"
+    );
 }

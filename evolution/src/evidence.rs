@@ -28,6 +28,16 @@ impl Evidence {
         }
     }
 
+    /// Both records together (for example a champion's and its confirmation evaluations').
+    pub fn merged(self, other: Evidence) -> Evidence {
+        Evidence {
+            evaluations: self.evaluations + other.evaluations,
+            trials: self.trials + other.trials,
+            successes: self.successes + other.successes,
+            score_sum: self.score_sum + other.score_sum,
+        }
+    }
+
     /// The chance of the next trial passing by Laplace's rule of succession, (s + 1) / (n + 2):
     /// with no failure seen it still grows with the evidence, so a genome right in 400 trials
     /// ranks above one right in 40.

@@ -72,8 +72,9 @@ pub trait Evaluator: Sync {
 
     /// Evaluates a generation's genomes as `evaluate_all` does, given what earlier evaluations
     /// learned of each (`priors[i]`: the fitness, with its evidence, of the genome `jobs[i]`
-    /// continues, for a species elite carried over unchanged). An evaluator that pools evidence
-    /// returns the pooled fitness; the default ignores the priors.
+    /// continues, for a species elite carried over unchanged; `priors` is as long as `jobs`).
+    /// An evaluator that pools evidence returns the pooled fitness; the default ignores the
+    /// priors.
     fn evaluate_all_with_priors(
         &self,
         jobs: &[(&Genome, u64)],
@@ -114,7 +115,7 @@ pub struct Champion {
     pub genome: Genome,
     /// Its fitness.
     pub fitness: Fitness,
-    /// The generation it was evaluated in.
+    /// The generation it was first evaluated in (its fitness may pool later evaluations).
     pub generation: usize,
     /// Whether it passed the stop rule on its confirmation evaluations too.
     #[serde(default)]
@@ -190,11 +191,7 @@ impl Population {
             .iter()
             .map(|&i| self.members[i].prior.as_ref())
             .collect();
-        let results = if priors.iter().any(Option::is_some) {
-            evaluator.evaluate_all_with_priors(&jobs, &priors)
-        } else {
-            evaluator.evaluate_all(&jobs)
-        };
+        let results = evaluator.evaluate_all_with_priors(&jobs, &priors);
         assert_eq!(results.len(), jobs.len(), "one fitness per genome");
         for (&i, fitness) in pending.iter().zip(results) {
             self.members[i].fitness = Some(fitness);
@@ -204,6 +201,17 @@ impl Population {
 
     fn total(&self, i: usize) -> f64 {
         self.members[i].fitness.as_ref().map_or(0.0, |f| f.total)
+    }
+
+    /// The total of a member as evidence of progress: an elite's pooled fitness grows with its
+    /// record alone (the estimate of a flawless record rises each generation), which is not
+    /// improvement, so only members evaluated afresh count.
+    fn fresh_total(&self, i: usize) -> f64 {
+        if self.members[i].prior.is_some() {
+            -1.0
+        } else {
+            self.total(i)
+        }
     }
 
     /// Groups the evaluated members into species and updates species, population and champion
@@ -229,7 +237,7 @@ impl Population {
             let best = self.species[s]
                 .members
                 .iter()
-                .map(|&i| self.total(i))
+                .map(|&i| self.fresh_total(i))
                 .fold(-1.0, f64::max);
             let species = &mut self.species[s];
             if best > species.best_fitness {
@@ -243,8 +251,14 @@ impl Population {
                 .fitness
                 .clone()
                 .unwrap_or(Fitness::new(vec![], 0.0));
-            if fitness.total > self.best_fitness {
-                self.best_fitness = fitness.total;
+            let progress = match self.members[best].prior {
+                None => fitness.total,
+                Some(_) => (0..self.members.len())
+                    .map(|i| self.fresh_total(i))
+                    .fold(-1.0, f64::max),
+            };
+            if progress > self.best_fitness {
+                self.best_fitness = progress;
                 self.last_improved = generation;
             }
             let better = match &self.champion {
@@ -310,6 +324,8 @@ impl Population {
     /// Re-evaluates a champion that meets the stop rule with `stop.confirmation_evaluations`
     /// further noise seeds. If every one passes it is confirmed; otherwise its fitness becomes the
     /// worst of its evaluations (objective by objective), so a lucky genome no longer ends the run.
+    /// With pooled evidence, the confirmations join the record of the champion and of its copies
+    /// in the generation, so an elite carried on keeps the failure in its evidence.
     pub fn confirm_champion(&mut self, evaluator: &dyn Evaluator, config: &EvolutionConfig) {
         let extra = config.stop.confirmation_evaluations;
         let seed = self.seed;
@@ -322,11 +338,11 @@ impl Population {
         let genome = &champion.genome;
         let generation = champion.generation;
         // A champion whose record grew since a failed confirmation meets fresh seeds.
-        let first = champion
+        let pooled = champion
             .fitness
             .evidence
-            .map_or(0, |e| e.evaluations as usize)
-            * extra;
+            .map_or(1, |e| e.evaluations as usize);
+        let first = pooled.saturating_sub(1) * extra;
         let results: Vec<Fitness> = (0..extra)
             .into_par_iter()
             .map(|i| {
@@ -340,14 +356,27 @@ impl Population {
         if results.iter().all(|f| f.meets(config)) {
             champion.confirmed = true;
         } else {
-            let mut worst = champion.fitness.clone();
+            let before = champion.fitness.clone();
+            let mut worst = before.clone();
             for f in &results {
                 for (w, &o) in worst.objectives.iter_mut().zip(&f.objectives) {
                     *w = w.min(o);
                 }
                 worst.total = worst.total.min(f.total);
             }
-            champion.fitness = worst;
+            if let Some(evidence) = before.evidence {
+                let more = results.iter().filter_map(|f| f.evidence);
+                worst.evidence = Some(more.fold(evidence, Evidence::merged));
+            }
+            let genome = champion.genome.clone();
+            champion.fitness = worst.clone();
+            if before.evidence.is_some() {
+                for m in &mut self.members {
+                    if m.fitness.as_ref() == Some(&before) && m.genome == genome {
+                        m.fitness = Some(worst.clone());
+                    }
+                }
+            }
         }
     }
 

@@ -117,3 +117,78 @@ fn a_resumed_pooling_run_ends_as_the_uninterrupted_one() {
     evolve(&mut resumed, &config, &Pooling, None, |_, _| {}).expect("resumed");
     assert_eq!(resumed, whole);
 }
+
+/// Right in every generation's evaluation and wrong in every confirmation (a one-off
+/// evaluation): a champion that cannot be confirmed.
+struct Unconfirmable;
+
+impl Unconfirmable {
+    fn fitness(evidence: Evidence) -> Fitness {
+        let flawless = f64::from(u8::from(evidence.flawless()));
+        Fitness {
+            objectives: vec![flawless],
+            total: evidence.success_estimate(),
+            evidence: Some(evidence),
+        }
+    }
+}
+
+impl Evaluator for Unconfirmable {
+    fn evaluate(&self, _genome: &Genome, _seed: u64) -> Fitness {
+        Self::fitness(Evidence::default().add(4, 0, 0.0))
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        priors
+            .iter()
+            .take(jobs.len())
+            .map(|p| {
+                let known = p.and_then(|p| p.evidence).unwrap_or_default();
+                Self::fitness(known.add(4, 4, 4.0))
+            })
+            .collect()
+    }
+}
+
+#[test]
+fn a_failed_confirmation_stays_in_the_record() {
+    let mut config = config();
+    config.stop.objective_threshold = 0.9;
+    config.stop.confirmation_evaluations = 2;
+    let mut population = Population::new(&config, 5);
+    let mut failed: Vec<Genome> = Vec::new();
+    let mut copies = 0;
+    evolve(&mut population, &config, &Unconfirmable, None, |_, p| {
+        for m in p.members.iter().filter(|m| m.prior.is_some()) {
+            if failed.contains(&m.genome) {
+                let fitness = m.fitness.as_ref().expect("evaluated");
+                let e = fitness.evidence.expect("evidence");
+                assert!(
+                    e.successes < e.trials,
+                    "a failed confirmation was forgotten"
+                );
+                assert!(!fitness.meets(&config));
+            }
+        }
+        let champion = p.champion.as_ref().expect("champion");
+        assert!(!champion.confirmed);
+        let e = champion.fitness.evidence.expect("evidence");
+        if e.successes < e.trials && !failed.contains(&champion.genome) {
+            failed.push(champion.genome.clone());
+            // Its copy in the generation holds the same record, for an elite to carry on.
+            assert!(p
+                .members
+                .iter()
+                .any(|m| m.fitness.as_ref() == Some(&champion.fitness)));
+            copies += 1;
+        }
+    })
+    .expect("run");
+    assert!(!population.succeeded(&config));
+    assert!(!failed.is_empty(), "no confirmation failed");
+    assert!(copies > 0);
+}

@@ -96,8 +96,9 @@ impl EmbodiedEvaluator {
         })
     }
 
-    /// Lets at most `share` of each generation's genomes run episodes: of those that pass the
-    /// pre-filter, the best by abstract total, ties drawn by their evaluation seeds. Once the
+    /// Lets at most `share` of each generation's genomes run episodes: elites with an embodied
+    /// record (they always run), then, of those that pass the pre-filter, the best by abstract
+    /// total, ties drawn by their evaluation seeds. Once the
     /// population has solved the abstract task nearly every genome passes the pre-filter, and
     /// the episodes of a generation would grow with the population.
     pub fn with_max_share(mut self, share: f64) -> Result<Self, crate::SceneError> {
@@ -284,23 +285,17 @@ impl Evaluator for EmbodiedEvaluator {
         jobs: &[(&Genome, u64)],
         priors: &[Option<&Fitness>],
     ) -> Vec<Fitness> {
-        let Some(share) = self.max_share else {
-            self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
-            return jobs
-                .par_iter()
-                .zip(priors.par_iter())
-                .map(|(&(genome, seed), &prior)| {
-                    let spec = genome.architecture();
-                    match self.abstract_stage(&spec, seed) {
-                        Some(first) if self.passes(&first) => {
-                            self.with_episodes(&spec, first, seed, prior)
-                        }
-                        first => self.without_episodes(first),
-                    }
-                })
-                .collect();
-        };
+        assert_eq!(priors.len(), jobs.len(), "one prior per genome");
         self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
+        // An elite with an embodied record runs its episodes whatever its abstract draw and
+        // whatever the share: its record is what selection for robustness rests on, and there
+        // is one per species at most, far fewer than the share.
+        let record: Vec<bool> = priors
+            .iter()
+            .map(|p| {
+                self.settings.episodes.pool_evidence && p.is_some_and(|p| p.evidence.is_some())
+            })
+            .collect();
         let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> = jobs
             .par_iter()
             .map(|&(genome, seed)| {
@@ -310,32 +305,40 @@ impl Evaluator for EmbodiedEvaluator {
             })
             .collect();
         let mut passed: Vec<usize> = (0..jobs.len())
-            .filter(|&i| first[i].1.as_ref().is_some_and(|f| self.passes(f)))
+            .filter(|&i| {
+                first[i]
+                    .1
+                    .as_ref()
+                    .is_some_and(|f| record[i] || self.passes(f))
+            })
             .collect();
-        // Elites with embodied evidence first (their record is what selection for robustness
-        // rests on; they are one per species, far fewer than the share), then the best abstract
-        // total; ties (many genomes score 1 once the abstract task is solved) in an order drawn
-        // from their seeds, so the choice is arbitrary but fixed.
-        let has_evidence = |i: usize| {
-            priors
-                .get(i)
-                .is_some_and(|p| p.is_some_and(|p| p.evidence.is_some()))
-        };
-        passed.sort_by(|&a, &b| {
-            let total = |i: usize| first[i].1.as_ref().map_or(0.0, |f| f.total);
-            has_evidence(b)
-                .cmp(&has_evidence(a))
-                .then_with(|| total(b).total_cmp(&total(a)))
-                .then_with(|| mix(jobs[a].1).cmp(&mix(jobs[b].1)))
-                .then(a.cmp(&b))
-        });
-        let budget = ((share * jobs.len() as f64).ceil() as usize).max(1);
         let mut chosen = vec![false; jobs.len()];
-        for &i in passed.iter().take(budget) {
-            chosen[i] = true;
+        match self.max_share {
+            None => passed.iter().for_each(|&i| chosen[i] = true),
+            Some(share) => {
+                // Records first, then the best abstract total; ties (many genomes score 1 once
+                // the abstract task is solved) in an order drawn from their seeds, so the
+                // choice is arbitrary but fixed.
+                passed.sort_by(|&a, &b| {
+                    let total = |i: usize| first[i].1.as_ref().map_or(0.0, |f| f.total);
+                    record[b]
+                        .cmp(&record[a])
+                        .then_with(|| total(b).total_cmp(&total(a)))
+                        .then_with(|| mix(jobs[a].1).cmp(&mix(jobs[b].1)))
+                        .then(a.cmp(&b))
+                });
+                let budget = ((share * jobs.len() as f64).ceil() as usize).max(1);
+                let mut taken = 0;
+                for &i in &passed {
+                    if record[i] || taken < budget {
+                        chosen[i] = true;
+                        taken += 1;
+                    }
+                }
+                self.beyond_share
+                    .fetch_add(passed.len() - taken, Ordering::Relaxed);
+            }
         }
-        self.beyond_share
-            .fetch_add(passed.len().saturating_sub(budget), Ordering::Relaxed);
         first
             .into_par_iter()
             .zip(jobs.par_iter())

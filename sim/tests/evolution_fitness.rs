@@ -183,7 +183,13 @@ fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
         episodes < 16 && episodes % 4 == 0,
         "{episodes} episodes in stages of 4"
     );
-    assert!(staged.total <= all.total, "{staged:?} {all:?}");
+    assert!(staged.objectives[8] < 0.9, "{staged:?}");
+    let evidence = staged.evidence.expect("evidence");
+    assert_eq!(
+        evidence.trials as usize, episodes,
+        "the record counts the episodes run"
+    );
+    assert!(evidence.successes < evidence.trials, "{evidence:?}");
 }
 
 #[test]
@@ -214,6 +220,11 @@ fn an_elite_pools_its_episodes_and_runs_them_ahead_of_the_share() {
         assert!(results[3].total > first.total, "{results:?}");
         assert_eq!(results[3].objectives[8], 1.0);
     }
+
+    // A record runs its episodes even when this generation's abstract draw misses the pre-filter.
+    let minimal = builtin("minimal");
+    let rescued = capped.evaluate_all_with_priors(&[(&minimal, 5)], &[Some(&first)]);
+    assert_eq!(rescued[0].evidence.map(|e| e.evaluations), Some(2));
 
     let mut off = settings;
     off.episodes.pool_evidence = false;

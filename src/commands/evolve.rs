@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use evolution::config::EvolutionConfig;
 use evolution::evolve::evolve;
 use evolution::population::{Evaluator, Fitness, Population};
@@ -487,18 +487,37 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The embodied settings of a run: the defaults, written to the folder's `embodied.toml` when
-/// the run starts and read from it when it resumes, so that a resumed run scores as it started
-/// (a folder from before the file existed resumes with the defaults).
+/// the run starts and read from it when it resumes, so that a resumed run scores as it started.
+/// A folder whose settings predate pooled evidence (`episodes.pool_evidence`) was scored by
+/// another fitness and is refused rather than continued under this one.
 fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettings> {
     let path = folder.path(EMBODIED_SETTINGS_FILE);
     if resumed {
+        let earlier = || {
+            anyhow!(
+                "{} was made by an earlier neatfield whose embodied fitness differs (no \
+                 episodes.pool_evidence in {}): resume it with that version, or start a new run",
+                folder.path(".").display(),
+                EMBODIED_SETTINGS_FILE
+            )
+        };
         if !path.exists() {
-            return Ok(EmbodiedSettings::default());
+            return Err(earlier());
         }
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read {}", path.display()))?;
-        return toml::from_str(&text)
-            .with_context(|| format!("{}: not valid embodied settings", path.display()));
+        let settings: EmbodiedSettings = toml::from_str(&text)
+            .with_context(|| format!("{}: not valid embodied settings", path.display()))?;
+        let table: toml::Table =
+            toml::from_str(&text).with_context(|| format!("{}: not valid TOML", path.display()))?;
+        if table
+            .get("episodes")
+            .and_then(|e| e.get("pool_evidence"))
+            .is_none()
+        {
+            return Err(earlier());
+        }
+        return Ok(settings);
     }
     let settings = EmbodiedSettings::default();
     let text = toml::to_string(&settings).context("cannot write the embodied settings")?;

@@ -135,7 +135,8 @@ pub fn run(args: Args) -> Result<()> {
                 .map(|f| format!("{}: {f}", s.name))
         })
         .collect();
-    // Frames left when the episode hit its time limit: no verdict is wrong, but the task is not done.
+    // Frames left at the end of an episode (time limit, a frame dropped, a failure): no verdict
+    // need be wrong, but the task is not done.
     let unfinished: Vec<&str> = scenarios
         .iter()
         .zip(&results)
