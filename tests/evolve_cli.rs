@@ -364,19 +364,33 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
         let kept = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
         let kept: sim::fitness::EmbodiedSettings = toml::from_str(&kept).expect("settings");
         assert_eq!(kept, sim::fitness::EmbodiedSettings::default());
-        // A damaged copy stops a resume with the file named, the checkpoint untouched.
+        // A damaged copy, or one from before pooled evidence, stops a resume with the file
+        // named, the checkpoint untouched.
         let checkpoint = std::fs::read(dir.join("checkpoint.json")).expect("checkpoint");
-        std::fs::write(dir.join("embodied.toml"), "[episodes\n").expect("write");
-        let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))
-            .args(["evolve", "--resume", dir.to_str().expect("path")])
-            .output()
-            .expect("run");
-        assert!(!out.status.success());
-        assert!(String::from_utf8_lossy(&out.stderr).contains("embodied.toml"));
-        assert_eq!(
-            std::fs::read(dir.join("checkpoint.json")).ok(),
-            Some(checkpoint)
-        );
+        let text = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
+        let earlier: String = text
+            .lines()
+            .filter(|l| !l.starts_with("pool_evidence"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_ne!(earlier, text);
+        for (copy, says) in [
+            ("[episodes\n", "embodied.toml"),
+            (earlier.as_str(), "earlier"),
+        ] {
+            std::fs::write(dir.join("embodied.toml"), copy).expect("write");
+            let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))
+                .args(["evolve", "--resume", dir.to_str().expect("path")])
+                .output()
+                .expect("run");
+            assert!(!out.status.success());
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(stderr.contains(says), "{stderr}");
+            assert_eq!(
+                std::fs::read(dir.join("checkpoint.json")).ok(),
+                Some(checkpoint.clone())
+            );
+        }
         let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
         assert!(
             config.contains(&format!("confirmation_evaluations = {expected}")),
