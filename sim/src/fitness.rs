@@ -87,7 +87,7 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 3,
+            confirmations: 8,
             stage_size: 8,
             pool_evidence: true,
         }

@@ -87,7 +87,7 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
     assert!(first.total > 1.5, "{first:?}");
     assert_eq!(first.objectives[8], 1.0, "{first:?}");
     assert_eq!(evaluator.evaluate(&genome, 11), first);
-    assert_eq!(evaluator.confirmations(), 3);
+    assert_eq!(evaluator.confirmations(), 8);
     assert_eq!(evaluator.episodes_per_genome(), 3);
 }
 
