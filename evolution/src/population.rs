@@ -203,17 +203,6 @@ impl Population {
         self.members[i].fitness.as_ref().map_or(0.0, |f| f.total)
     }
 
-    /// The total of a member as evidence of progress: an elite's pooled fitness grows with its
-    /// record alone (the estimate of a flawless record rises each generation), which is not
-    /// improvement, so only members evaluated afresh count.
-    fn fresh_total(&self, i: usize) -> f64 {
-        if self.members[i].prior.is_some() {
-            -1.0
-        } else {
-            self.total(i)
-        }
-    }
-
     /// Groups the evaluated members into species and updates species, population and champion
     /// records.
     pub fn speciate(&mut self, config: &EvolutionConfig) {
@@ -237,7 +226,7 @@ impl Population {
             let best = self.species[s]
                 .members
                 .iter()
-                .map(|&i| self.fresh_total(i))
+                .map(|&i| self.total(i))
                 .fold(-1.0, f64::max);
             let species = &mut self.species[s];
             if best > species.best_fitness {
@@ -251,14 +240,12 @@ impl Population {
                 .fitness
                 .clone()
                 .unwrap_or(Fitness::new(vec![], 0.0));
-            let progress = match self.members[best].prior {
-                None => fitness.total,
-                Some(_) => (0..self.members.len())
-                    .map(|i| self.fresh_total(i))
-                    .fold(-1.0, f64::max),
-            };
-            if progress > self.best_fitness {
-                self.best_fitness = progress;
+            // A pooled record that grows counts as progress: counting only genomes evaluated
+            // afresh let the species holding the record stagnate while young ones took its
+            // offspring, and in `evolve --fitness embodied --seed 1` the population split into
+            // 200 species too small to keep an elite.
+            if fitness.total > self.best_fitness {
+                self.best_fitness = fitness.total;
                 self.last_improved = generation;
             }
             let better = match &self.champion {
