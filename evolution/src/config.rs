@@ -93,6 +93,14 @@ pub struct SpeciationConfig {
     pub c_width: f64,
     /// N = 1 when the larger genome has fewer genes than this (paper: 5).
     pub small_genome_genes: usize,
+    /// Adapt the threshold each generation toward this many species (0: a fixed threshold,
+    /// as in the paper). With a fixed one, genomes whose kernels drift apart can split the
+    /// population into species too small to keep an elite.
+    pub target_species: usize,
+    /// How far the adaptive threshold moves per generation.
+    pub threshold_step: f64,
+    /// The adaptive threshold never falls below this.
+    pub threshold_min: f64,
 }
 
 impl Default for SpeciationConfig {
@@ -105,6 +113,9 @@ impl Default for SpeciationConfig {
             c_amplitude: 0.05,
             c_width: 0.05,
             small_genome_genes: 5,
+            target_species: 0,
+            threshold_step: 0.3,
+            threshold_min: 0.3,
         }
     }
 }
@@ -646,6 +657,8 @@ impl EvolutionConfig {
 
         let s = &self.speciation;
         c.non_negative("speciation.threshold", s.threshold);
+        c.non_negative("speciation.threshold_step", s.threshold_step);
+        c.non_negative("speciation.threshold_min", s.threshold_min);
         for (key, v) in [
             ("c_excess", s.c_excess),
             ("c_disjoint", s.c_disjoint),

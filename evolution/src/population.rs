@@ -145,6 +145,10 @@ pub struct Population {
     pub evaluations: u64,
     /// The best genome so far.
     pub champion: Option<Champion>,
+    /// The compatibility threshold of the next speciation when it adapts toward a target
+    /// species count (None: the configured one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threshold: Option<f64>,
 }
 
 impl Population {
@@ -170,6 +174,7 @@ impl Population {
             last_improved: 0,
             evaluations: 0,
             champion: None,
+            threshold: None,
         }
     }
 
@@ -209,15 +214,27 @@ impl Population {
         let genomes: Vec<&Genome> = self.members.iter().map(|m| &m.genome).collect();
         let parents: Vec<Option<u32>> = self.members.iter().map(|m| m.parent_species).collect();
         let mut rng = seeds::rng(self.seed, self.generation, 0, Purpose::Speciation);
+        let s = &config.speciation;
+        let threshold = self.threshold.unwrap_or(s.threshold);
         let joined = speciate(
             &genomes,
             &parents,
             &mut self.species,
             &mut self.next_species_id,
             self.generation,
+            threshold,
             config,
             &mut rng,
         );
+        if s.target_species > 0 {
+            let count = self.species.len();
+            let next = match count.cmp(&s.target_species) {
+                std::cmp::Ordering::Greater => threshold + s.threshold_step,
+                std::cmp::Ordering::Less => (threshold - s.threshold_step).max(s.threshold_min),
+                std::cmp::Ordering::Equal => threshold,
+            };
+            self.threshold = Some(next);
+        }
         for (m, id) in self.members.iter_mut().zip(joined) {
             m.species = Some(id);
         }

@@ -38,7 +38,7 @@ impl Species {
     }
 }
 
-/// Assigns every genome to the first species whose representative is within the threshold, or
+/// Assigns every genome to the first species whose representative is within `threshold`, or
 /// founds a new one. Species keep their representative for the generation (paper); with the
 /// `redraw_representatives` quirk a species' representative is re-drawn at random among its
 /// members after each assignment (the authors' code). Empty species are removed. `parents[i]` is
@@ -49,13 +49,13 @@ pub fn speciate(
     species: &mut Vec<Species>,
     next_id: &mut u32,
     generation: usize,
+    threshold: f64,
     config: &EvolutionConfig,
     rng: &mut impl Rng,
 ) -> Vec<u32> {
     for s in species.iter_mut() {
         s.members.clear();
     }
-    let threshold = config.speciation.threshold;
     let mut joined = Vec::with_capacity(genomes.len());
     for (i, genome) in genomes.iter().enumerate() {
         let found = species

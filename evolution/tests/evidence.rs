@@ -192,3 +192,39 @@ fn a_failed_confirmation_stays_in_the_record() {
     assert!(!failed.is_empty(), "no confirmation failed");
     assert!(copies > 0);
 }
+
+#[test]
+fn an_adaptive_threshold_moves_toward_the_target_species_count() {
+    let mut config = config();
+    config.population.generations = 15;
+    let mut fixed = Population::new(&config, 3);
+    evolve(&mut fixed, &config, &Pooling, None, |_, p| {
+        assert!(p.threshold.is_none())
+    })
+    .expect("run");
+    config.speciation.target_species = 4;
+    config.speciation.threshold = 0.5; // far too many species at first
+    config.speciation.threshold_min = 0.2;
+    let mut adaptive = Population::new(&config, 3);
+    let mut trace = Vec::new();
+    evolve(&mut adaptive, &config, &Pooling, None, |_, p| {
+        trace.push((p.species.len(), p.threshold.expect("adapted")));
+    })
+    .expect("run");
+    for pair in trace.windows(2) {
+        let ((_, before), (count, after)) = (pair[0], pair[1]);
+        let step = config.speciation.threshold_step;
+        let expected = match count.cmp(&4) {
+            std::cmp::Ordering::Greater => before + step,
+            std::cmp::Ordering::Less => (before - step).max(0.2),
+            std::cmp::Ordering::Equal => before,
+        };
+        assert!((after - expected).abs() < 1e-12, "{trace:?}");
+    }
+    assert!(
+        (trace[0].1 - 0.8).abs() < 1e-12,
+        "too many species raise it: {trace:?}"
+    );
+    let last = trace.last().expect("generations").0;
+    assert!((2..=8).contains(&last), "{trace:?}");
+}

@@ -125,6 +125,7 @@ fn identical_genomes_share_a_species_and_distant_ones_do_not() {
         &mut list,
         &mut next,
         0,
+        config.speciation.threshold,
         &config,
         &mut rng(1, 0, 0, Purpose::Speciation),
     );

@@ -131,6 +131,8 @@ pub fn timestamp() -> String {
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
+/// Its species threshold adapts toward `DEFAULT_TARGET_SPECIES` unless the file sets
+/// `speciation.target_species`.
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
@@ -150,8 +152,11 @@ pub fn load_config(
     }
     if let Some(n) = confirm {
         config.stop.confirmation_evaluations = n;
-    } else if embodied && !sets_confirmations(path)? {
+    } else if embodied && !sets(path, "stop", "confirmation_evaluations")? {
         config.stop.confirmation_evaluations = EmbodiedSettings::default().episodes.confirmations;
+    }
+    if embodied && !sets(path, "speciation", "target_species")? {
+        config.speciation.target_species = sim::evolution_fitness::DEFAULT_TARGET_SPECIES;
     }
     if let Err(problems) = config.validate() {
         bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
@@ -159,20 +164,17 @@ pub fn load_config(
     Ok(config)
 }
 
-/// Whether the configuration file sets `stop.confirmation_evaluations` itself.
-fn sets_confirmations(path: Option<&Path>) -> Result<bool> {
+/// Whether the configuration file sets `table.key` itself.
+fn sets(path: Option<&Path>, table: &str, key: &str) -> Result<bool> {
     let Some(path) = path else {
         return Ok(false);
     };
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let table: toml::Table = text
+    let parsed: toml::Table = text
         .parse()
         .with_context(|| format!("{} is not valid TOML", path.display()))?;
-    Ok(table
-        .get("stop")
-        .and_then(|s| s.get("confirmation_evaluations"))
-        .is_some())
+    Ok(parsed.get(table).and_then(|t| t.get(key)).is_some())
 }
 
 /// A run ready to start or continue in its folder.
