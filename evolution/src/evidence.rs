@@ -20,12 +20,12 @@ pub struct Evidence {
 impl Evidence {
     /// This record with one more evaluation's trials added.
     pub fn add(self, trials: u64, successes: u64, score_sum: f64) -> Evidence {
-        Evidence {
-            evaluations: self.evaluations + 1,
-            trials: self.trials + trials,
-            successes: self.successes + successes,
-            score_sum: self.score_sum + score_sum,
-        }
+        self.merged(Evidence {
+            evaluations: 1,
+            trials,
+            successes,
+            score_sum,
+        })
     }
 
     /// Both records together (for example a champion's and its confirmation evaluations').

@@ -274,12 +274,9 @@ impl EmbodiedEvaluator {
 
 impl Evaluator for EmbodiedEvaluator {
     fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
-        self.genomes.fetch_add(1, Ordering::Relaxed);
-        let spec = genome.architecture();
-        match self.abstract_stage(&spec, seed) {
-            Some(first) if self.passes(&first) => self.with_episodes(&spec, first, seed, None),
-            first => self.without_episodes(first),
-        }
+        // One genome alone is always within its share.
+        let mut one = self.evaluate_all_with_priors(&[(genome, seed)], &[None]);
+        one.remove(0)
     }
 
     fn evaluate_all(&self, jobs: &[(&Genome, u64)]) -> Vec<Fitness> {

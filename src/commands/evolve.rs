@@ -508,15 +508,15 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
         }
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read {}", path.display()))?;
-        let settings: EmbodiedSettings = toml::from_str(&text)
-            .with_context(|| format!("{}: not valid embodied settings", path.display()))?;
-        let table: toml::Table =
-            toml::from_str(&text).with_context(|| format!("{}: not valid TOML", path.display()))?;
-        if table
+        let invalid = || format!("{}: not valid embodied settings", path.display());
+        let table: toml::Table = toml::from_str(&text).with_context(invalid)?;
+        let has_pooling = table
             .get("episodes")
             .and_then(|e| e.get("pool_evidence"))
-            .is_none()
-        {
+            .is_some();
+        let settings: EmbodiedSettings =
+            toml::Value::Table(table).try_into().with_context(invalid)?;
+        if !has_pooling {
             return Err(earlier());
         }
         return Ok(settings);
