@@ -43,6 +43,7 @@ impl Species {
 /// `redraw_representatives` quirk a species' representative is re-drawn at random among its
 /// members after each assignment (the authors' code). Empty species are removed. `parents[i]` is
 /// the species genome i descends from, if known. Returns the species a genome joined, per genome.
+#[allow(clippy::too_many_arguments)]
 pub fn speciate(
     genomes: &[&Genome],
     parents: &[Option<u32>],
