@@ -399,3 +399,63 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+#[test]
+fn an_embodied_run_takes_its_episode_settings_from_a_file() {
+    let dir = scratch("embodied-file");
+    let file = scratch("embodied-file-settings").with_extension("toml");
+    std::fs::write(
+        &file,
+        "[episodes]\nrandom = 2\nconfirmations = 1\n[weights]\npromptness = 0.5\n",
+    )
+    .expect("write");
+    let file_arg = file.to_str().expect("path");
+    let out = small_run(
+        &dir,
+        &[
+            "--fitness",
+            "embodied",
+            "--population",
+            "20",
+            "--embodied",
+            file_arg,
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let kept = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
+    let kept: sim::fitness::EmbodiedSettings = toml::from_str(&kept).expect("settings");
+    assert_eq!(
+        (kept.episodes.random, kept.weights.promptness),
+        (2, 0.5),
+        "the file's keys are kept"
+    );
+    assert_eq!(
+        kept.oracle,
+        sim::fitness::EmbodiedSettings::default().oracle
+    );
+    let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
+    assert!(config.contains("confirmation_evaluations = 1"), "{config}");
+    assert!(config.contains("elite_with_record = true"), "{config}");
+    // A misspelt key and --embodied without embodied fitness are messages, and make no folder.
+    std::fs::write(&file, "[weights]\npromptnes = 1\n").expect("write");
+    for (options, says) in [
+        (
+            vec!["--fitness", "embodied", "--embodied", file_arg],
+            "promptnes",
+        ),
+        (vec!["--embodied", file_arg], "--fitness embodied"),
+    ] {
+        let other = scratch("embodied-file-bad");
+        let out = small_run(&other, &options);
+        assert!(!out.status.success());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(says), "{stderr}");
+        assert!(!other.exists(), "no run folder for a refused run");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&file);
+}

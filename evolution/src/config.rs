@@ -128,6 +128,10 @@ pub struct ReproductionConfig {
     pub survival_fraction: f64,
     /// A species' champion is copied unchanged when it has more members than this (paper: 5).
     pub elite_min_species_size: usize,
+    /// A species' champion that carries a record of evidence (pooled embodied episodes) is
+    /// copied unchanged whatever the species' size, so that its record goes on growing
+    /// (paper: false; embodied runs: true unless the configuration says otherwise).
+    pub elite_with_record: bool,
     /// A species not improved for this many generations gets no offspring (paper: 5).
     pub stagnation_generations: usize,
     /// When the best fitness has not improved for this many generations... (paper: 15)
@@ -141,6 +145,7 @@ impl Default for ReproductionConfig {
         Self {
             survival_fraction: 0.2,
             elite_min_species_size: 5,
+            elite_with_record: false,
             stagnation_generations: 5,
             plateau_generations: 15,
             plateau_species: 2,

@@ -412,8 +412,9 @@ impl Population {
         let mut next = Vec::with_capacity(config.population.size);
         for ((species, members), &count) in self.species.iter().zip(&ranked).zip(&counts) {
             let mut count = count;
-            if count > 0 && keeps_champion(members.len(), config) {
-                let elite = &self.members[members[0]];
+            let elite = &self.members[members[0]];
+            let has_record = elite.fitness.as_ref().is_some_and(|f| f.evidence.is_some());
+            if count > 0 && keeps_champion(members.len(), has_record, config) {
                 next.push(Individual {
                     genome: elite.genome.clone(),
                     fitness: None,

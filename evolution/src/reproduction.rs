@@ -89,7 +89,9 @@ pub fn survivors(size: usize, config: &EvolutionConfig) -> usize {
     ((size as f64 * keep).ceil() as usize).clamp(1, size.max(1))
 }
 
-/// Whether a species of `size` members has its champion copied unchanged.
-pub fn keeps_champion(size: usize, config: &EvolutionConfig) -> bool {
+/// Whether a species of `size` members has its champion (which `has_record` or not) copied
+/// unchanged.
+pub fn keeps_champion(size: usize, has_record: bool, config: &EvolutionConfig) -> bool {
     size > config.reproduction.elite_min_species_size
+        || (has_record && config.reproduction.elite_with_record)
 }

@@ -100,8 +100,14 @@ fn survivors_are_the_best_fifth_and_at_least_one() {
     assert_eq!(survivors(100, &config), 20);
     assert_eq!(survivors(7, &config), 2);
     assert_eq!(survivors(1, &config), 1);
-    assert!(!keeps_champion(5, &config));
-    assert!(keeps_champion(6, &config));
+    assert!(!keeps_champion(5, false, &config));
+    assert!(keeps_champion(6, false, &config));
+    // A record keeps a small species' champion only where the configuration asks for it.
+    assert!(!keeps_champion(1, true, &config));
+    let mut keep = config.clone();
+    keep.reproduction.elite_with_record = true;
+    assert!(keeps_champion(1, true, &keep));
+    assert!(!keeps_champion(1, false, &keep));
 }
 
 #[test]

@@ -553,6 +553,7 @@ fn with_counts(c: [usize; 4], wrong: usize) -> Judgement {
             robot_inhibitory: c[3],
         },
         wrong,
+        yield_delays: Vec::new(),
     }
 }
 
@@ -795,4 +796,32 @@ fn settings_have_defaults_and_refuse_unknown_keys() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("response_time"), "{e}");
+}
+
+#[test]
+fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
+    // The robot heads for small frame 0 from 0.5 s; the human reaches for it from 1.0 s.
+    let judged_at = |withdraw: f64| {
+        let mut rec = record("s:10,s:50");
+        reach(&mut rec, 0, 1.0, 4.0, 6.0);
+        event(&mut rec, 0.5, Approach { object: 0 });
+        event(&mut rec, withdraw, Withdraw { object: 0 });
+        judged(&rec)
+    };
+    let early = judged_at(1.25);
+    assert_eq!(early.yield_delays, [0.25]);
+    assert!((early.promptness() - 0.75).abs() < 1e-12);
+    assert_eq!(judged_at(1.75).yield_delays, [0.75]);
+    // Called off too late: the delay is the whole reaction time, and the response is wrong.
+    let late = judged_at(3.0);
+    assert_eq!(late.yield_delays, [1.0]);
+    assert_eq!((late.wrong, late.promptness()), (1, 0.0));
+    // An approach the human never reached for asks nothing of the robot's promptness.
+    let mut rec = record("s:10,s:50");
+    reach(&mut rec, 0, 1.0, 4.0, 6.0);
+    event(&mut rec, 0.5, Approach { object: 1 });
+    event(&mut rec, 3.0, Withdraw { object: 1 });
+    let calm = judged(&rec);
+    assert!(calm.yield_delays.is_empty());
+    assert_eq!(calm.promptness(), 1.0);
 }

@@ -24,6 +24,10 @@ pub struct FitnessWeights {
     pub safety: f64,
     /// Weight of finishing early.
     pub time: f64,
+    /// Weight of giving way promptly when the human reaches for the small frame the robot is
+    /// heading for: it grades how close to the oracle's reaction time the robot came, so that
+    /// selection favours controllers with a margin over ones that are right only just.
+    pub promptness: f64,
     /// Below this robot-hand distance safety falls linearly to 0 at contact, m.
     pub safe_distance_m: f64,
 }
@@ -35,6 +39,7 @@ impl Default for FitnessWeights {
             packed: 0.3,
             safety: 0.1,
             time: 0.1,
+            promptness: 0.2,
             safe_distance_m: 0.05,
         }
     }
@@ -172,6 +177,9 @@ pub struct FitnessComponents {
     pub safety: f64,
     /// 1 - the time to pack everything over the time limit (0 if not everything was packed).
     pub time: f64,
+    /// 1 - the mean delay in giving way to the human, as a share of the reaction time (1 when
+    /// the robot never had to give way).
+    pub promptness: f64,
 }
 
 /// The score of one episode.
@@ -199,12 +207,15 @@ pub fn score_episode(
     let time = outcome
         .finished_at
         .map_or(0.0, |t| (1.0 - t / max_time_s).clamp(0.0, 1.0));
-    let sum = weights.correctness + weights.packed + weights.safety + weights.time;
+    let promptness = judgement.promptness();
+    let sum =
+        weights.correctness + weights.packed + weights.safety + weights.time + weights.promptness;
     let total = if sum > 0.0 {
         (weights.correctness * correctness
             + weights.packed * packed
             + weights.safety * safety
-            + weights.time * time)
+            + weights.time * time
+            + weights.promptness * promptness)
             / sum
     } else {
         0.0
@@ -215,6 +226,7 @@ pub fn score_episode(
         packed,
         safety,
         time,
+        promptness,
     }
 }
 
@@ -290,6 +302,7 @@ pub fn embodied_fitness(
         mean.packed += r.fitness.packed / n;
         mean.safety += r.fitness.safety / n;
         mean.time += r.fitness.time / n;
+        mean.promptness += r.fitness.promptness / n;
     }
     Ok((mean, results))
 }

@@ -7,9 +7,9 @@ use anyhow::{bail, Context, Result};
 use scenarios::oracle::{Judgement, Response};
 use scenarios::{Layout, LayoutRules, Scenario};
 use serde_json::{json, Value};
-use sim::fitness::{run_scenario, EmbodiedSettings, ScenarioResult};
+use sim::fitness::{run_scenario, ScenarioResult};
 
-use super::options::SimulationOptions;
+use super::options::{EpisodeOptions, SimulationOptions};
 use super::scene::hand_script;
 use crate::genome_source::load_genome;
 
@@ -40,13 +40,15 @@ pub struct Args {
     pub record: Option<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    #[command(flatten)]
+    pub episodes: EpisodeOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let dnf = args.simulation.settings()?;
-    let settings = EmbodiedSettings::default();
+    let settings = args.episodes.settings()?;
     // A regression layout runs with the seed regress gave it unless --seed says otherwise.
     let seed = args
         .seed
@@ -192,12 +194,13 @@ fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
     );
     let f = &result.fitness;
     println!(
-        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}); {} of {} frames packed",
+        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}, promptness {:.3}); {} of {} frames packed",
         f.total,
         f.correctness,
         f.packed,
         f.safety,
         f.time,
+        f.promptness,
         result.outcome.packed,
         scenario.layout.objects.len()
     );

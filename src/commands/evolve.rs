@@ -21,7 +21,7 @@ use sim::evolution_fitness::{
 use sim::fitness::EmbodiedSettings;
 
 use super::champion_recording::ChampionRecorder;
-use super::options::SimulationOptions;
+use super::options::{EpisodeOptions, SimulationOptions};
 
 /// The embodied settings of an embodied run, kept in its folder (see `embodied_settings`).
 const EMBODIED_SETTINGS_FILE: &str = "embodied.toml";
@@ -66,6 +66,10 @@ pub struct Args {
     /// that pass the pre-filter with the best abstract totals).
     #[arg(long, value_name = "SHARE", default_value_t = DEFAULT_EMBODIED_SHARE)]
     pub embodied_share: f64,
+    /// Embodied fitness: a TOML file of embodied settings ([episodes], [weights], [oracle],
+    /// [control], [scene]); missing keys keep the defaults. Kept in the run folder as embodied.toml.
+    #[arg(long, value_name = "FILE")]
+    pub embodied: Option<PathBuf>,
     /// Worker threads for evaluations (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -74,7 +78,7 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied"])]
     pub resume: Option<PathBuf>,
     /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
     /// (open them in Foxglove; recording does not change the run).
@@ -132,13 +136,14 @@ pub fn timestamp() -> String {
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
 /// Its species threshold adapts toward `DEFAULT_TARGET_SPECIES` unless the file sets
-/// `speciation.target_species`.
+/// `speciation.target_species`, and a species' champion with a record of episodes is kept
+/// whatever the species' size unless the file sets `reproduction.elite_with_record`.
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
     generations: Option<usize>,
     confirm: Option<usize>,
-    embodied: bool,
+    embodied: Option<&EmbodiedSettings>,
 ) -> Result<EvolutionConfig> {
     let mut config = match path {
         Some(path) => EvolutionConfig::load(path)?,
@@ -152,11 +157,17 @@ pub fn load_config(
     }
     if let Some(n) = confirm {
         config.stop.confirmation_evaluations = n;
-    } else if embodied && !sets(path, "stop", "confirmation_evaluations")? {
-        config.stop.confirmation_evaluations = EmbodiedSettings::default().episodes.confirmations;
+    } else if let Some(settings) = embodied {
+        if !sets(path, "stop", "confirmation_evaluations")? {
+            config.stop.confirmation_evaluations = settings.episodes.confirmations;
+        }
     }
+    let embodied = embodied.is_some();
     if embodied && !sets(path, "speciation", "target_species")? {
         config.speciation.target_species = sim::evolution_fitness::DEFAULT_TARGET_SPECIES;
+    }
+    if embodied && !sets(path, "reproduction", "elite_with_record")? {
+        config.reproduction.elite_with_record = true;
     }
     if let Err(problems) = config.validate() {
         bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
@@ -341,12 +352,19 @@ pub fn run(args: Args) -> Result<()> {
         Some(dir) => RunSetup::resume(dir)?,
         None => {
             let embodied = args.fitness == FitnessKind::Embodied;
+            if !embodied && args.embodied.is_some() {
+                bail!("--embodied sets the settings of closed-loop episodes: it needs --fitness embodied");
+            }
+            let episodes = EpisodeOptions {
+                embodied: args.embodied.clone(),
+            }
+            .settings()?;
             let config = load_config(
                 args.config.as_deref(),
                 args.population,
                 args.generations,
                 args.confirm,
-                embodied,
+                embodied.then_some(&episodes),
             )?;
             if embodied && !(0.0..=1.0).contains(&args.prefilter) {
                 bail!("--prefilter must be in [0, 1], not {}", args.prefilter);
@@ -368,6 +386,9 @@ pub fn run(args: Args) -> Result<()> {
                 PathBuf::from(format!("runs/{}-seed{}", timestamp(), args.seed))
             });
             let folder = RunFolder::create(&dir, &config, &info)?;
+            if embodied {
+                write_embodied_settings(&folder, &episodes)?;
+            }
             let population = Population::new(&config, args.seed);
             RunSetup {
                 folder,
@@ -514,17 +535,38 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
             .get("episodes")
             .and_then(|e| e.get("pool_evidence"))
             .is_some();
-        let settings: EmbodiedSettings =
+        // Runs from before the promptness component scored without it.
+        let has_promptness = table
+            .get("weights")
+            .and_then(|w| w.get("promptness"))
+            .is_some();
+        let mut settings: EmbodiedSettings =
             toml::Value::Table(table).try_into().with_context(invalid)?;
         if !has_pooling {
             return Err(earlier());
         }
+        if !has_promptness {
+            settings.weights.promptness = 0.0;
+        }
         return Ok(settings);
     }
+    // A new run from `neatfield evolve` has its settings written already (from --embodied).
+    if path.exists() {
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        return toml::from_str(&text)
+            .with_context(|| format!("{}: not valid embodied settings", path.display()));
+    }
     let settings = EmbodiedSettings::default();
-    let text = toml::to_string(&settings).context("cannot write the embodied settings")?;
-    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    write_embodied_settings(folder, &settings)?;
     Ok(settings)
+}
+
+/// Keeps an embodied run's settings in its folder.
+fn write_embodied_settings(folder: &RunFolder, settings: &EmbodiedSettings) -> Result<()> {
+    let path = folder.path(EMBODIED_SETTINGS_FILE);
+    let text = toml::to_string(settings).context("cannot write the embodied settings")?;
+    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The counts of every generation in an embodied run's `embodied.jsonl`, summed.

@@ -55,3 +55,27 @@ impl SimulationOptions {
         Ok(settings)
     }
 }
+
+/// The settings of closed-loop episodes (scene, control loop, oracle, fitness weights, episode set).
+#[derive(Debug, Args)]
+pub struct EpisodeOptions {
+    /// TOML file with embodied settings ([scene], [control], [oracle], [weights], [episodes]),
+    /// for example a run folder's embodied.toml; missing keys keep the defaults.
+    #[arg(long = "embodied", value_name = "FILE")]
+    pub embodied: Option<PathBuf>,
+}
+
+impl EpisodeOptions {
+    /// The effective settings.
+    pub fn settings(&self) -> Result<sim::fitness::EmbodiedSettings> {
+        match &self.embodied {
+            None => Ok(sim::fitness::EmbodiedSettings::default()),
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read embodied settings {}", path.display()))?;
+                toml::from_str(&text)
+                    .with_context(|| format!("embodied settings {}", path.display()))
+            }
+        }
+    }
+}

@@ -9,11 +9,11 @@ use rayon::prelude::*;
 use scenarios::oracle::{render_table1, table1};
 use scenarios::{LayoutRules, Scenario};
 use serde_json::json;
-use sim::fitness::{run_scenario, EmbodiedSettings, ScenarioResult};
+use sim::fitness::{run_scenario, ScenarioResult};
 use sim::SceneError;
 
 use super::episode::episode_json;
-use super::options::SimulationOptions;
+use super::options::{EpisodeOptions, SimulationOptions};
 use crate::genome_source::load_genome;
 
 /// Options of `neatfield regress`.
@@ -39,6 +39,8 @@ pub struct Args {
     pub record_all: Option<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    #[command(flatten)]
+    pub episodes: EpisodeOptions,
 }
 
 /// Runs the command.
@@ -49,7 +51,7 @@ pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let spec = genome.architecture();
     let dnf = args.simulation.settings()?;
-    let settings = EmbodiedSettings::default();
+    let settings = args.episodes.settings()?;
     let scenarios: Vec<Scenario> = (0..args.layouts as u64)
         .map(|i| Scenario::random(args.seed + i, &LayoutRules::default(), &settings.scene.hand))
         .collect::<Result<_, _>>()?;

@@ -81,12 +81,27 @@ pub struct Judgement {
     pub counts: Counts,
     /// How many responses are wrong.
     pub wrong: usize,
+    /// For every approach to a small frame the human reached for while the robot was on its way
+    /// (and that the robot did not grasp), the longest the robot went on after the reach began,
+    /// as a share of the reaction time (1: it never called the approach off in time).
+    #[serde(default)]
+    pub yield_delays: Vec<f64>,
 }
 
 impl Judgement {
     /// No response is wrong.
     pub fn all_correct(&self) -> bool {
         self.wrong == 0
+    }
+
+    /// How promptly the robot gave way to the human: 1 minus the mean of `yield_delays`, 1 when
+    /// it never had to.
+    pub fn promptness(&self) -> f64 {
+        if self.yield_delays.is_empty() {
+            return 1.0;
+        }
+        let mean = self.yield_delays.iter().sum::<f64>() / self.yield_delays.len() as f64;
+        (1.0 - mean).clamp(0.0, 1.0)
     }
 
     /// The paper's Table 1 identity: every large frame grasped by the robot once, and every
@@ -161,7 +176,19 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         });
     }
     responses.extend(missing::responses(record, &timeline, settings));
-    responses.extend(missing::persistent_approaches(record, &timeline, settings));
+    let claims = missing::claims(&timeline, settings);
+    responses.extend(missing::persistent_approaches(record, &claims));
+    let reaction = settings.reaction_time();
+    let yield_delays = claims
+        .iter()
+        .map(|c| {
+            if c.overdue.is_some() || reaction <= 0.0 {
+                1.0
+            } else {
+                (c.longest_s / reaction).clamp(0.0, 1.0)
+            }
+        })
+        .collect();
     responses.sort_by(|a, b| a.t.total_cmp(&b.t));
     add_packings(record, &mut counts);
     let wrong = responses.iter().filter(|r| !r.correct).count();
@@ -169,6 +196,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         responses,
         counts,
         wrong,
+        yield_delays,
     }
 }
 

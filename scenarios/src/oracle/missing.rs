@@ -170,17 +170,24 @@ fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64)
     out
 }
 
-/// Approaches that went on too long toward the small frame the human is taking: the robot kept
-/// heading for frame k while the human had been reaching for k (visibly) for longer than the
-/// reaction time. One response per such approach, stamped when the reaction time ran out; an
-/// approach that ended in a grasp is left to the grasp's own judgement.
-pub(super) fn persistent_approaches(
-    record: &EpisodeRecord,
-    timeline: &Timeline,
-    settings: &OracleSettings,
-) -> Vec<Response> {
+/// An approach to a small frame that ended without grasping it, during which the human reached
+/// for that frame.
+pub(super) struct Claim {
+    /// The frame.
+    pub object: usize,
+    /// The longest the human reached for it without a break while the robot was still on its
+    /// way, s, at most the reaction time (reached only by an overdue approach).
+    pub longest_s: f64,
+    /// When the human had reached for it longer than the reaction time, and what the task asked
+    /// for then, if it came to that.
+    pub overdue: Option<(f64, Expected)>,
+}
+
+/// Every approach to a small frame, not followed by its grasp, during which the human reached
+/// for the frame: how long the robot went on after the human's reach began.
+pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Claim> {
     let reaction = settings.reaction_time();
-    let mut responses = Vec::new();
+    let mut claims = Vec::new();
     for (i, event) in timeline.events.iter().enumerate() {
         let RobotEventKind::Approach { object } = event.kind else {
             continue;
@@ -193,36 +200,67 @@ pub(super) fn persistent_approaches(
             continue;
         }
         let end = next.map_or(f64::INFINITY, |e| e.t);
-        // The first moment in the approach at which the human has targeted the frame for the
-        // whole reaction time.
+        let mut claim: Option<Claim> = None;
+        // When the human's current reach for the frame began.
         let mut claimed_since: Option<f64> = None;
+        // A reach lasts until the first sample without it, or until the approach ends.
+        let note = |claim: &mut Option<Claim>, since: Option<f64>, until: f64| {
+            if let (Some(c), Some(since)) = (claim.as_mut(), since) {
+                if until.is_finite() {
+                    c.longest_s = c.longest_s.max((until - since).min(reaction));
+                }
+            }
+        };
         for s in timeline.during(event.t, end) {
             // The sample at the approach's end already shows the robot turning away: an approach
             // called off in the very cycle its reaction time ran out was called off in time.
             if s.t >= end {
                 break;
             }
-            if timeline.target(s) == Some(object) {
-                let since = *claimed_since.get_or_insert(s.t.max(event.t));
-                if s.t - since > reaction {
-                    responses.push(Response {
-                        t: s.t,
-                        human_target: Some(object),
-                        expected: timeline.expectation(s).expected,
-                        robot: RobotResponse::Complementary,
-                        object: Some(object),
-                        correct: false,
-                        reason: Some(format!(
-                            "kept going for the small frame {} that the human is taking",
-                            record.place(object)
-                        )),
-                    });
-                    break;
-                }
-            } else {
+            if timeline.target(s) != Some(object) {
+                note(&mut claim, claimed_since.take(), s.t);
+                continue;
+            }
+            let since = *claimed_since.get_or_insert(s.t.max(event.t));
+            let c = claim.get_or_insert(Claim {
+                object,
+                longest_s: 0.0,
+                overdue: None,
+            });
+            if s.t - since > reaction {
+                c.longest_s = reaction;
+                c.overdue = Some((s.t, timeline.expectation(s).expected));
                 claimed_since = None;
+                break;
             }
         }
+        note(&mut claim, claimed_since, end);
+        claims.extend(claim);
     }
-    responses
+    claims
+}
+
+/// Approaches that went on too long toward the small frame the human is taking: the robot kept
+/// heading for frame k while the human had been reaching for k (visibly) for longer than the
+/// reaction time. One response per such approach, stamped when the reaction time ran out; an
+/// approach that ended in a grasp is left to the grasp's own judgement.
+pub(super) fn persistent_approaches(record: &EpisodeRecord, claims: &[Claim]) -> Vec<Response> {
+    claims
+        .iter()
+        .filter_map(|c| {
+            let (t, expected) = c.overdue?;
+            Some(Response {
+                t,
+                human_target: Some(c.object),
+                expected,
+                robot: RobotResponse::Complementary,
+                object: Some(c.object),
+                correct: false,
+                reason: Some(format!(
+                    "kept going for the small frame {} that the human is taking",
+                    record.place(c.object)
+                )),
+            })
+        })
+        .collect()
 }

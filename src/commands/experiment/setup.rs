@@ -130,12 +130,13 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
         .or(stored.as_ref().map(|s| s.fitness.as_str()))
         == Some("embodied");
     // A stored experiment's configuration already holds its confirmations.
+    let defaults = sim::fitness::EmbodiedSettings::default();
     let config = load_config(
         base,
         args.population,
         args.generations,
         args.confirm,
-        embodied && stored.is_none(),
+        (embodied && stored.is_none()).then_some(&defaults),
     )?;
     let simulation_given = args.simulation.settings.is_some()
         || args.simulation.no_noise
