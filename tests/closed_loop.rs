@@ -49,7 +49,42 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
             j.counts
         );
         assert!(result.fitness.total > 0.9, "{name}: {:?}", result.fitness);
+        // It gives way to the human well within the oracle's reaction time.
+        assert!(
+            result.fitness.promptness > 0.5,
+            "{name}: {:?}",
+            result.fitness
+        );
     }
+}
+
+#[test]
+fn a_robot_slow_to_give_way_scores_low_promptness() {
+    // The only small frame, which the human takes: the deployed genome withdraws at once; the
+    // genome without the hand's inhibition goes on until just before the reaction time runs
+    // out, which the oracle lets pass and promptness does not.
+    let scenario = Scenario::builtin("table1-s1l0").expect("built-in scenario");
+    let settings = EmbodiedSettings::default();
+    let run = |genome: &Genome| {
+        run_scenario(
+            &genome.architecture(),
+            &Default::default(),
+            &scenario,
+            &settings,
+            1,
+        )
+        .expect("episode")
+    };
+    let careless = Genome::load("tests/fixtures/no-hand-inhibition.json").expect("fixture");
+    let (good, bad) = (run(&deployed()), run(&careless));
+    assert!(!good.judgement.yield_delays.is_empty());
+    assert!(
+        good.fitness.promptness > bad.fitness.promptness + 0.5,
+        "{:?} {:?}",
+        good.fitness,
+        bad.fitness
+    );
+    assert!(good.fitness.total > bad.fitness.total);
 }
 
 #[test]
@@ -166,7 +201,14 @@ fn an_episode_reports_its_responses_counts_and_fitness() {
         );
     }
     assert_eq!(v["counts"]["robot_cooperative"], 1);
-    for key in ["total", "correctness", "packed", "safety", "time"] {
+    for key in [
+        "total",
+        "correctness",
+        "packed",
+        "safety",
+        "time",
+        "promptness",
+    ] {
         let x = v["fitness"][key].as_f64().unwrap_or(-1.0);
         assert!((0.0..=1.0).contains(&x), "fitness.{key} = {x}");
     }
