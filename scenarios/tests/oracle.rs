@@ -816,6 +816,21 @@ fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
     let late = judged_at(3.0);
     assert_eq!(late.yield_delays, [1.0]);
     assert_eq!((late.wrong, late.promptness()), (1, 0.0));
+    // A grasp ends the delay: a race the robot wins fairly still shows how slowly it gave way.
+    let grasped_at = |grasp: f64| {
+        let mut rec = record("s:10,s:50");
+        reach(&mut rec, 0, 1.0, 4.0, 6.0);
+        event(&mut rec, 0.5, Approach { object: 0 });
+        event(&mut rec, grasp, Grasp { object: 0 });
+        judged(&rec)
+    };
+    let race = grasped_at(1.5);
+    assert_eq!((race.wrong, race.yield_delays.as_slice()), (0, &[0.5][..]));
+    let taken = grasped_at(2.5);
+    assert_eq!(
+        (taken.wrong, taken.yield_delays.as_slice()),
+        (1, &[1.0][..])
+    );
     // An approach the human never reached for asks nothing of the robot's promptness.
     let mut rec = record("s:10,s:50");
     reach(&mut rec, 0, 1.0, 4.0, 6.0);

@@ -33,12 +33,6 @@ pub struct EmbodiedCounts {
 /// The default largest share of a generation's genomes that runs episodes.
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
-/// The species count an embodied run's compatibility threshold adapts toward (unless its
-/// configuration sets `speciation.target_species`): records of episodes build up only in
-/// species large enough to keep an elite, and with the paper's fixed threshold the population
-/// of `evolve --fitness embodied --seed 1` split into 200 species of about five genomes.
-pub const DEFAULT_TARGET_SPECIES: usize = 10;
-
 /// Checks a share of genomes that run episodes: in (0, 1].
 pub fn check_share(share: f64) -> Result<(), crate::SceneError> {
     if share > 0.0 && share <= 1.0 {

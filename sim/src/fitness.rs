@@ -39,7 +39,7 @@ impl Default for FitnessWeights {
             packed: 0.3,
             safety: 0.1,
             time: 0.1,
-            promptness: 0.2,
+            promptness: 0.3,
             safe_distance_m: 0.05,
         }
     }

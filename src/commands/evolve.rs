@@ -135,9 +135,8 @@ pub fn timestamp() -> String {
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
-/// Its species threshold adapts toward `DEFAULT_TARGET_SPECIES` unless the file sets
-/// `speciation.target_species`, and a species' champion with a record of episodes is kept
-/// whatever the species' size unless the file sets `reproduction.elite_with_record`.
+/// A species' champion with a record of episodes is kept whatever the species' size unless
+/// the file sets `reproduction.elite_with_record`.
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
@@ -163,9 +162,6 @@ pub fn load_config(
         }
     }
     let embodied = embodied.is_some();
-    if embodied && !sets(path, "speciation", "target_species")? {
-        config.speciation.target_species = sim::evolution_fitness::DEFAULT_TARGET_SPECIES;
-    }
     if embodied && !sets(path, "reproduction", "elite_with_record")? {
         config.reproduction.elite_with_record = true;
     }

@@ -81,9 +81,9 @@ pub struct Judgement {
     pub counts: Counts,
     /// How many responses are wrong.
     pub wrong: usize,
-    /// For every approach to a small frame the human reached for while the robot was on its way
-    /// (and that the robot did not grasp), the longest the robot went on after the reach began,
-    /// as a share of the reaction time (1: it never called the approach off in time).
+    /// For every approach to a small frame the human reached for while the robot was on its way,
+    /// the longest the robot went on (to a withdrawal, or to a grasp) after the reach began, as
+    /// a share of the reaction time (1: it did not give way within the reaction time).
     #[serde(default)]
     pub yield_delays: Vec<f64>,
 }

@@ -170,8 +170,7 @@ fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64)
     out
 }
 
-/// An approach to a small frame that ended without grasping it, during which the human reached
-/// for that frame.
+/// An approach to a small frame during which the human reached for that frame.
 pub(super) struct Claim {
     /// The frame.
     pub object: usize,
@@ -179,12 +178,13 @@ pub(super) struct Claim {
     /// way, s, at most the reaction time (reached only by an overdue approach).
     pub longest_s: f64,
     /// When the human had reached for it longer than the reaction time, and what the task asked
-    /// for then, if it came to that.
+    /// for then, if it came to that in an approach that did not end in a grasp.
     pub overdue: Option<(f64, Expected)>,
 }
 
-/// Every approach to a small frame, not followed by its grasp, during which the human reached
-/// for the frame: how long the robot went on after the human's reach began.
+/// Every approach to a small frame during which the human reached for the frame: how long the
+/// robot went on after the human's reach began (up to the grasp, for an approach that ended in
+/// one: a race the robot wins fairly still shows how slowly it gave way).
 pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Claim> {
     let reaction = settings.reaction_time();
     let mut claims = Vec::new();
@@ -196,9 +196,8 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
             continue;
         }
         let next = timeline.events.get(i + 1);
-        if next.is_some_and(|e| e.kind == RobotEventKind::Grasp { object }) {
-            continue;
-        }
+        // A grasp is judged by its own rule; only its delay is noted here.
+        let grasped = next.is_some_and(|e| e.kind == RobotEventKind::Grasp { object });
         let end = next.map_or(f64::INFINITY, |e| e.t);
         let mut claim: Option<Claim> = None;
         // When the human's current reach for the frame began.
@@ -229,7 +228,7 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
             });
             if s.t - since > reaction {
                 c.longest_s = reaction;
-                c.overdue = Some((s.t, timeline.expectation(s).expected));
+                c.overdue = (!grasped).then(|| (s.t, timeline.expectation(s).expected));
                 claimed_since = None;
                 break;
             }
