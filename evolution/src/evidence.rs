@@ -54,6 +54,32 @@ impl Evidence {
         }
     }
 
+    /// The probability that a trial's chance of failing is below `rate`, given this record and
+    /// a uniform prior on that chance (its posterior is Beta(failures + 1, successes + 1)):
+    /// the chance that a binomial draw of trials + 1 at `rate` has more than `failures`
+    /// successes. 0 for a rate of 0 or less, 1 for a rate of 1 or more.
+    pub fn failure_rate_below(&self, rate: f64) -> f64 {
+        if rate.is_nan() || rate <= 0.0 {
+            return 0.0;
+        }
+        if rate >= 1.0 {
+            return 1.0;
+        }
+        let failures = self.trials.saturating_sub(self.successes);
+        let n = self.trials + 1;
+        // P(X <= failures) for X ~ Binomial(n, rate), term by term in logarithms.
+        let (ln_p, ln_q) = (rate.ln(), (-rate).ln_1p());
+        let mut ln_choose = 0.0;
+        let mut at_most = 0.0;
+        for k in 0..=failures.min(n) {
+            if k > 0 {
+                ln_choose += ((n - k + 1) as f64).ln() - (k as f64).ln();
+            }
+            at_most += (ln_choose + k as f64 * ln_p + (n - k) as f64 * ln_q).exp();
+        }
+        (1.0 - at_most).clamp(0.0, 1.0)
+    }
+
     /// Whether every trial seen passed (and there was one).
     pub fn flawless(&self) -> bool {
         self.trials > 0 && self.successes == self.trials

@@ -83,6 +83,14 @@ pub trait Evaluator: Sync {
         let _ = priors;
         self.evaluate_all(jobs)
     }
+
+    /// Whether a stop candidate's fitness, confirmations pooled in, is evidence enough to end
+    /// the run (an evaluator that pools evidence can ask for a credible record; the default
+    /// asks nothing beyond the stop rule).
+    fn settles(&self, fitness: &Fitness) -> bool {
+        let _ = fitness;
+        true
+    }
 }
 
 impl<F: Fn(&Genome, u64) -> Fitness + Sync> Evaluator for F {
@@ -326,10 +334,15 @@ impl Population {
     }
 
     /// Re-evaluates a champion that meets the stop rule with `stop.confirmation_evaluations`
-    /// further noise seeds. If every one passes it is confirmed; otherwise its fitness becomes the
-    /// worst of its evaluations (objective by objective), so a lucky genome no longer ends the run.
-    /// With pooled evidence, the confirmations join the record of the champion and of its copies
-    /// in the generation, so an elite carried on keeps the failure in its evidence.
+    /// further noise seeds.
+    ///
+    /// Without evidence (abstract runs) every evaluation must pass; otherwise the champion's
+    /// fitness becomes the worst of its evaluations (objective by objective), so a lucky genome
+    /// no longer ends the run. With pooled evidence the evaluations run one after another, each
+    /// adding to the record, until one fails the stop rule; the champion is confirmed when the
+    /// final record meets the stop rule and the evaluator finds it evidence enough
+    /// ([`Evaluator::settles`]). Either way the record, failures included, becomes the
+    /// fitness of the champion and of its copies in the generation, for an elite to carry on.
     pub fn confirm_champion(&mut self, evaluator: &dyn Evaluator, config: &EvolutionConfig) {
         let extra = config.stop.confirmation_evaluations;
         let seed = self.seed;
@@ -339,28 +352,37 @@ impl Population {
         if extra == 0 || champion.confirmed || !champion.fitness.meets(config) {
             return;
         }
-        let genome = &champion.genome;
+        let genome = champion.genome.clone();
         let generation = champion.generation;
+        let before = champion.fitness.clone();
         // A champion whose record grew since a failed confirmation meets fresh seeds.
-        let pooled = champion
-            .fitness
-            .evidence
-            .map_or(1, |e| e.evaluations as usize);
+        let pooled = before.evidence.map_or(1, |e| e.evaluations as usize);
         let first = pooled.saturating_sub(1) * extra;
-        let results: Vec<Fitness> = (0..extra)
-            .into_par_iter()
-            .map(|i| {
-                evaluator.evaluate(
-                    genome,
-                    seeds::derive(seed, generation, first + i, Purpose::Confirmation),
-                )
-            })
-            .collect();
-        self.evaluations += extra as u64;
-        if results.iter().all(|f| f.meets(config)) {
-            champion.confirmed = true;
+        let seed_of = |i: usize| seeds::derive(seed, generation, first + i, Purpose::Confirmation);
+        let (after, confirmed) = if before.evidence.is_some() {
+            let mut current = before.clone();
+            for i in 0..extra {
+                let mut next = evaluator
+                    .evaluate_all_with_priors(&[(&genome, seed_of(i))], &[Some(&current)])
+                    .remove(0);
+                self.evaluations += 1;
+                // An evaluation that could not run keeps the record it was given.
+                if next.evidence.is_none() {
+                    next.evidence = current.evidence;
+                }
+                current = next;
+                if !current.meets(config) {
+                    break;
+                }
+            }
+            let confirmed = current.meets(config) && evaluator.settles(&current);
+            (current, confirmed)
         } else {
-            let before = champion.fitness.clone();
+            let results: Vec<Fitness> = (0..extra)
+                .into_par_iter()
+                .map(|i| evaluator.evaluate(&genome, seed_of(i)))
+                .collect();
+            self.evaluations += extra as u64;
             let mut worst = before.clone();
             for f in &results {
                 for (w, &o) in worst.objectives.iter_mut().zip(&f.objectives) {
@@ -368,17 +390,22 @@ impl Population {
                 }
                 worst.total = worst.total.min(f.total);
             }
-            if let Some(evidence) = before.evidence {
-                let more = results.iter().filter_map(|f| f.evidence);
-                worst.evidence = Some(more.fold(evidence, Evidence::merged));
+            (worst, results.iter().all(|f| f.meets(config)))
+        };
+        let Some(champion) = self.champion.as_mut() else {
+            return;
+        };
+        if confirmed {
+            champion.confirmed = true;
+            if before.evidence.is_none() {
+                return;
             }
-            let genome = champion.genome.clone();
-            champion.fitness = worst.clone();
-            if before.evidence.is_some() {
-                for m in &mut self.members {
-                    if m.fitness.as_ref() == Some(&before) && m.genome == genome {
-                        m.fitness = Some(worst.clone());
-                    }
+        }
+        champion.fitness = after.clone();
+        if before.evidence.is_some() {
+            for m in &mut self.members {
+                if m.fitness.as_ref() == Some(&before) && m.genome == genome {
+                    m.fitness = Some(after.clone());
                 }
             }
         }

@@ -118,8 +118,8 @@ fn a_resumed_pooling_run_ends_as_the_uninterrupted_one() {
     assert_eq!(resumed, whole);
 }
 
-/// Right in every generation's evaluation and wrong in every confirmation (a one-off
-/// evaluation): a champion that cannot be confirmed.
+/// Right in every generation's evaluation and wrong in every confirmation (in these runs the
+/// only evaluations of one genome alone): a champion that cannot be confirmed.
 struct Unconfirmable;
 
 impl Unconfirmable {
@@ -143,12 +143,13 @@ impl Evaluator for Unconfirmable {
         jobs: &[(&Genome, u64)],
         priors: &[Option<&Fitness>],
     ) -> Vec<Fitness> {
+        let passed = if jobs.len() == 1 { 0 } else { 4 };
         priors
             .iter()
             .take(jobs.len())
             .map(|p| {
                 let known = p.and_then(|p| p.evidence).unwrap_or_default();
-                Self::fitness(known.add(4, 4, 4.0))
+                Self::fitness(known.add(4, passed, passed as f64))
             })
             .collect()
     }
@@ -193,6 +194,56 @@ fn a_failed_confirmation_stays_in_the_record() {
     assert!(copies > 0);
 }
 
+/// Right in every evaluation, but never evidence enough.
+struct NeverSettled;
+
+impl Evaluator for NeverSettled {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        self.evaluate_all_with_priors(&[(genome, seed)], &[None])
+            .remove(0)
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        priors
+            .iter()
+            .take(jobs.len())
+            .map(|p| {
+                let known = p.and_then(|p| p.evidence).unwrap_or_default();
+                Unconfirmable::fitness(known.add(4, 4, 4.0))
+            })
+            .collect()
+    }
+
+    fn settles(&self, fitness: &Fitness) -> bool {
+        let _ = fitness;
+        false
+    }
+}
+
+#[test]
+fn pooled_confirmations_run_in_turn_and_the_evaluator_decides_when_they_suffice() {
+    let mut config = config();
+    config.population.generations = 3;
+    config.stop.objective_threshold = 0.9;
+    config.stop.confirmation_evaluations = 3;
+    let mut population = Population::new(&config, 5);
+    let mut records = Vec::new();
+    evolve(&mut population, &config, &NeverSettled, None, |_, p| {
+        let champion = p.champion.as_ref().expect("champion");
+        assert!(!champion.confirmed, "the evaluator never settles");
+        records.push(evaluations(&champion.fitness));
+    })
+    .expect("run");
+    assert!(!population.succeeded(&config));
+    // Each generation's champion met the stop rule and ran all three confirmations, each
+    // adding an evaluation to its record.
+    assert!(records.iter().all(|&e| e >= 4), "{records:?}");
+}
+
 #[test]
 fn an_adaptive_threshold_moves_toward_the_target_species_count() {
     let mut config = config();
@@ -227,4 +278,33 @@ fn an_adaptive_threshold_moves_toward_the_target_species_count() {
     );
     let last = trace.last().expect("generations").0;
     assert!((2..=8).contains(&last), "{trace:?}");
+}
+
+#[test]
+fn the_failure_rate_bound_follows_the_beta_posterior() {
+    let record = |trials: u64, successes: u64| Evidence {
+        evaluations: 1,
+        trials,
+        successes,
+        score_sum: 0.0,
+    };
+    // No failure in n trials: 1 - (1 - rate)^(n + 1).
+    for n in [0, 40, 298, 360] {
+        let p = record(n, n).failure_rate_below(0.01);
+        assert!(
+            (p - (1.0 - 0.99f64.powi(n as i32 + 1))).abs() < 1e-12,
+            "{n}: {p}"
+        );
+    }
+    assert!(record(298, 298).failure_rate_below(0.01) >= 0.95);
+    assert!(record(297, 297).failure_rate_below(0.01) < 0.95);
+    // One failure in n trials: 1 - (1 - rate)^(n + 1) - (n + 1) rate (1 - rate)^n.
+    let one = record(473, 472).failure_rate_below(0.01);
+    let exact = 1.0 - 0.99f64.powi(474) - 474.0 * 0.01 * 0.99f64.powi(473);
+    assert!((one - exact).abs() < 1e-12, "{one} {exact}");
+    // More failures at the same trials mean less confidence; the bounds of the rate.
+    assert!(record(400, 390).failure_rate_below(0.01) < record(400, 399).failure_rate_below(0.01));
+    assert_eq!(record(10, 10).failure_rate_below(0.0), 0.0);
+    assert_eq!(record(10, 0).failure_rate_below(1.0), 1.0);
+    assert_eq!(record(10, 10).failure_rate_below(f64::NAN), 0.0);
 }

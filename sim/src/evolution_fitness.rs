@@ -71,6 +71,18 @@ impl EmbodiedEvaluator {
         settings: EmbodiedSettings,
         prefilter: f64,
     ) -> Result<Self, crate::SceneError> {
+        let set = &settings.episodes;
+        for (key, value) in [
+            ("episodes.max_failure_rate", set.max_failure_rate),
+            ("episodes.confidence", set.confidence),
+        ] {
+            if !(value > 0.0 && value < 1.0) {
+                return Err(crate::SceneError::Settings {
+                    origin: "embodied evaluation".to_string(),
+                    message: format!("{key} must be in (0, 1), not {value}"),
+                });
+            }
+        }
         if !(0.0..=1.0).contains(&prefilter) {
             return Err(crate::SceneError::Settings {
                 origin: "embodied evaluation".to_string(),
@@ -202,6 +214,13 @@ impl EmbodiedEvaluator {
         Ok(prior.add(results.len() as u64, successes as u64, score_sum))
     }
 
+    /// Whether a record makes the genome `confidence` likely to fail fewer than
+    /// `max_failure_rate` of its episodes.
+    fn credible(&self, evidence: &Evidence) -> bool {
+        let set = &self.settings.episodes;
+        evidence.failure_rate_below(set.max_failure_rate) >= set.confidence
+    }
+
     /// The abstract evaluation: its objectives and total, or None if it cannot run.
     fn abstract_stage(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Option<Fitness> {
         let evaluation = scenarios::evaluate(spec, &self.protocol, &self.dnf, seed).ok()?;
@@ -240,9 +259,10 @@ impl EmbodiedEvaluator {
         match self.episodes(spec, seed, known) {
             Ok(evidence) => {
                 let score = evidence.mean_score();
-                // 1 only when every episode ever seen of the genome was right, so that the
-                // run's stop rule (every objective >= 0.90) asks for all of them.
-                let right = if evidence.flawless() {
+                // 1 only when every episode ever seen of the genome was right, or its record
+                // is credible, so that the run's stop rule (every objective >= 0.90) asks for
+                // a record a confirmation can settle.
+                let right = if evidence.flawless() || self.credible(&evidence) {
                     1.0
                 } else {
                     0.89 * evidence.successes as f64 / evidence.trials.max(1) as f64
@@ -275,6 +295,11 @@ impl Evaluator for EmbodiedEvaluator {
 
     fn evaluate_all(&self, jobs: &[(&Genome, u64)]) -> Vec<Fitness> {
         self.evaluate_all_with_priors(jobs, &vec![None; jobs.len()])
+    }
+
+    /// Without pooled evidence a candidate's confirmations only need to pass one by one.
+    fn settles(&self, fitness: &Fitness) -> bool {
+        !self.settings.episodes.pool_evidence || fitness.evidence.is_some_and(|e| self.credible(&e))
     }
 
     fn evaluate_all_with_priors(

@@ -80,6 +80,12 @@ pub struct EpisodeSet {
     /// its earlier generations, so selection rests on everything seen of it rather than on one
     /// noisy evaluation.
     pub pool_evidence: bool,
+    /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
+    /// confirmations included, makes it at least `confidence` likely that it fails fewer than
+    /// this share of episodes (uniform prior; 360 episodes all right give 0.97 for 0.01).
+    pub max_failure_rate: f64,
+    /// ... with this posterior probability.
+    pub confidence: f64,
 }
 
 impl Default for EpisodeSet {
@@ -95,6 +101,8 @@ impl Default for EpisodeSet {
             confirmations: 8,
             stage_size: 8,
             pool_evidence: true,
+            max_failure_rate: 0.01,
+            confidence: 0.95,
         }
     }
 }

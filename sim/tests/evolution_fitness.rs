@@ -235,3 +235,49 @@ fn an_elite_pools_its_episodes_and_runs_them_ahead_of_the_share() {
         "a set that does not pool keeps no record"
     );
 }
+
+#[test]
+fn a_candidate_settles_only_on_a_credible_record() {
+    let settings = small_set(RandomDraw::PerEvaluation);
+    let deployed = builtin("paper-fig5");
+    let judge = evaluator(settings.clone());
+    let once = judge.evaluate(&deployed, 21);
+    let e = once.evidence.expect("pooled evidence");
+    assert!(e.flawless(), "{once:?}");
+    // Three episodes right: a candidate (episodes_right 1) but far from evidence enough.
+    assert_eq!(once.objectives[8], 1.0);
+    assert!(!judge.settles(&once));
+    // A record of 500 episodes, one wrong: credible at 1%, and still a candidate.
+    let long = evolution::evidence::Evidence {
+        evaluations: 10,
+        trials: 500,
+        successes: 499,
+        score_sum: 480.0,
+    };
+    let mut credible = once.clone();
+    credible.evidence = Some(long);
+    assert!(judge.settles(&credible));
+    let pooled = judge.evaluate_all_with_priors(&[(&deployed, 22)], &[Some(&credible)]);
+    let after = pooled[0].evidence.expect("record");
+    if after.trials - after.successes <= 1 {
+        assert_eq!(pooled[0].objectives[8], 1.0, "{:?}", pooled[0]);
+    }
+    // Without pooling, confirmations only need to pass one by one.
+    let mut off = settings.clone();
+    off.episodes.pool_evidence = false;
+    assert!(evaluator(off).settles(&once));
+    // The bound and the confidence are checked.
+    for (rate, confidence) in [(0.0, 0.95), (0.01, 1.0), (f64::NAN, 0.5)] {
+        let mut bad = settings.clone();
+        bad.episodes.max_failure_rate = rate;
+        bad.episodes.confidence = confidence;
+        let protocol = Protocol::resolve("paper").expect("paper protocol");
+        let refused =
+            EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), bad, 0.75);
+        let message = refused.err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(
+            message.contains("episodes."),
+            "{rate} {confidence}: {message}"
+        );
+    }
+}

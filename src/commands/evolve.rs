@@ -515,7 +515,7 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
         let earlier = || {
             anyhow!(
                 "{} was made by an earlier neatfield whose embodied fitness differs (no \
-                 episodes.pool_evidence in {}): resume it with that version, or start a new run",
+                 episodes.max_failure_rate in {}): resume it with that version, or start a new run",
                 folder.path(".").display(),
                 EMBODIED_SETTINGS_FILE
             )
@@ -527,22 +527,16 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
             .with_context(|| format!("cannot read {}", path.display()))?;
         let invalid = || format!("{}: not valid embodied settings", path.display());
         let table: toml::Table = toml::from_str(&text).with_context(invalid)?;
-        let has_pooling = table
+        // The newest key of the episode settings: a folder without it was scored (or confirmed)
+        // differently.
+        let current = table
             .get("episodes")
-            .and_then(|e| e.get("pool_evidence"))
+            .and_then(|e| e.get("max_failure_rate"))
             .is_some();
-        // Runs from before the promptness component scored without it.
-        let has_promptness = table
-            .get("weights")
-            .and_then(|w| w.get("promptness"))
-            .is_some();
-        let mut settings: EmbodiedSettings =
+        let settings: EmbodiedSettings =
             toml::Value::Table(table).try_into().with_context(invalid)?;
-        if !has_pooling {
+        if !current {
             return Err(earlier());
-        }
-        if !has_promptness {
-            settings.weights.promptness = 0.0;
         }
         return Ok(settings);
     }
