@@ -831,6 +831,11 @@ fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
         (taken.wrong, taken.yield_delays.as_slice()),
         (1, &[1.0][..])
     );
+    // An approach still under way when the record ends counts to the last sample.
+    let mut open = record("s:10,s:50");
+    reach(&mut open, 0, 1.0, 4.0, 1.5);
+    event(&mut open, 0.5, Approach { object: 0 });
+    assert_eq!(judged(&open).yield_delays, [0.5]);
     // An approach the human never reached for asks nothing of the robot's promptness.
     let mut rec = record("s:10,s:50");
     reach(&mut rec, 0, 1.0, 4.0, 6.0);

@@ -210,12 +210,15 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
                 }
             }
         };
+        // An approach still under way when the record ends lasts to its last sample.
+        let mut last = event.t;
         for s in timeline.during(event.t, end) {
             // The sample at the approach's end already shows the robot turning away: an approach
             // called off in the very cycle its reaction time ran out was called off in time.
             if s.t >= end {
                 break;
             }
+            last = s.t;
             if timeline.target(s) != Some(object) {
                 note(&mut claim, claimed_since.take(), s.t);
                 continue;
@@ -233,7 +236,7 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
                 break;
             }
         }
-        note(&mut claim, claimed_since, end);
+        note(&mut claim, claimed_since, if end.is_finite() { end } else { last });
         claims.extend(claim);
     }
     claims
