@@ -59,6 +59,27 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
 }
 
 #[test]
+fn an_evolved_robot_that_leaves_the_small_frames_to_the_human_is_caught() {
+    // The champion of an embodied run under the oracle before the idle-robot rule: it joins
+    // every joint carry but hardly ever takes the small frame left for it.
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "tests/fixtures/evolved-leaves-small-frames.json",
+        "--layouts",
+        "20",
+        "--seed",
+        "1",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("did not take another small frame"),
+        "{stdout}"
+    );
+}
+
+#[test]
 fn a_robot_slow_to_give_way_scores_low_promptness() {
     // The only small frame, which the human takes: the deployed genome withdraws at once; the
     // genome without the hand's inhibition goes on until just before the reaction time runs

@@ -352,12 +352,13 @@ fn a_missing_complementary_response_needs_an_idle_robot() {
     let mut rec = record("s:10,s:50");
     fill(&mut rec, 20.0, |_| (None, vec![true, true], false));
     assert_eq!(judged(&rec).wrong, 0);
-    // The other frame leaving the table ends the period (expectation turns to inhibition).
+    // The other frame leaving the table ends the period (expectation turns to inhibition),
+    // here after the reaction time (1 s), too soon for an idle robot to be at fault.
     let mut rec = record("s:10,s:50");
     fill(&mut rec, 10.0, |t| {
         (
             (1.0..8.0).contains(&t).then_some(0),
-            vec![true, t < 3.0],
+            vec![true, t < 2.0],
             false,
         )
     });
@@ -844,4 +845,38 @@ fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
     let calm = judged(&rec);
     assert!(calm.yield_delays.is_empty());
     assert_eq!(calm.promptness(), 1.0);
+}
+
+#[test]
+fn an_idle_robot_is_wrong_when_the_one_small_frame_left_for_it_outlasts_the_reaction_time() {
+    let idle = |layout: &str, to: f64| {
+        let mut rec = record(layout);
+        reach(&mut rec, 0, 1.0, to, 6.0);
+        judged(&rec)
+            .responses
+            .iter()
+            .filter(|r| {
+                r.reason
+                    .as_deref()
+                    .is_some_and(|m| m.starts_with("did not take another small frame"))
+            })
+            .count()
+    };
+    // A two-second reach, shorter than the response time (4 s), with one small frame left.
+    assert_eq!(idle("s:10,s:50", 3.0), 1);
+    // No longer than the reaction time: no partner could have answered it.
+    assert_eq!(idle("s:10,s:50", 2.0), 0);
+    // Two small frames left: several bumps, no target for the read-out; only the response
+    // time asks for an action then.
+    assert_eq!(idle("s:10,s:30,s:50", 3.0), 0);
+    assert_eq!(idle("s:10,s:30,s:50", 5.5), 1);
+    // A robot on its way to any frame is not idle.
+    let mut rec = record("s:10,s:50");
+    reach(&mut rec, 0, 1.0, 3.0, 6.0);
+    event(&mut rec, 1.5, Approach { object: 0 });
+    event(&mut rec, 2.0, Withdraw { object: 0 });
+    assert!(judged(&rec).responses.iter().all(|r| r
+        .reason
+        .as_deref()
+        .map_or(true, |m| !m.starts_with("did not take"))));
 }

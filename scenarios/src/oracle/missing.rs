@@ -52,7 +52,12 @@ pub(super) fn responses(
     settings: &OracleSettings,
 ) -> Vec<Response> {
     let mut out = cooperative(record, timeline, settings.response_time());
-    out.extend(complementary(record, timeline, settings.response_time()));
+    out.extend(complementary(
+        record,
+        timeline,
+        settings.response_time(),
+        settings.reaction_time(),
+    ));
     out
 }
 
@@ -118,8 +123,16 @@ fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -
 }
 
 /// The robot stood idle while the human took a small frame and another small frame lay free
-/// throughout the response time. A busy robot is excused: it cannot start a second action.
-fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -> Vec<Response> {
+/// throughout the response time, or, when that frame was the only one left for the robot and
+/// the robot did nothing at all, throughout the whole of a shorter reach that lasted longer
+/// than the reaction time (a robot that never acts while the human packs every small frame
+/// quickly is not complementary). A busy robot is excused: it cannot start a second action.
+fn complementary(
+    record: &EpisodeRecord,
+    timeline: &Timeline<'_>,
+    response: f64,
+    reaction: f64,
+) -> Vec<Response> {
     let key = |s: &Sample| match kind_of(timeline, s) {
         Some((k, FrameKind::Small))
             if timeline.expectation(s).expected == Expected::Complementary =>
@@ -130,14 +143,14 @@ fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64)
     };
     let mut out = Vec::new();
     for p in periods(&timeline.samples, key) {
-        if p.end - p.start <= response {
+        if p.end - p.start <= reaction {
             continue;
         }
-        let deadline = p.start + response;
-        // The period outlasts the window, so every sample of the window belongs to it.
+        let deadline = p.start + response.min(p.end - p.start);
+        // The window's samples all belong to the period (its end is the first sample after it).
         let window: Vec<&Sample> = timeline.samples[p.first..]
             .iter()
-            .take_while(|s| s.t <= deadline)
+            .take_while(|s| s.t < p.end && s.t <= deadline)
             .copied()
             .collect();
         if window.iter().any(|s| s.robot_busy) {
@@ -150,8 +163,20 @@ fn complementary(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64)
         let free_throughout = allowed
             .first()
             .is_some_and(|first| first.iter().any(|j| allowed.iter().all(|a| a.contains(j))));
+        // A reach shorter than the response time asks for the robot only when one small frame
+        // is left for it: with several, the output field holds several bumps and the paper's
+        // read-out gives no target.
+        // Such a reach asks only an idle robot: one on its way to any frame (even a wrong one,
+        // judged on its own) is not standing by.
+        let long = p.end - p.start > response;
+        let single = allowed.iter().all(|a| a.len() == 1);
         let any_allowed = |j: usize| allowed.iter().any(|a| a.contains(&j));
-        if !free_throughout || timeline.engaged(p.start, deadline, any_allowed) {
+        let acting = if long {
+            timeline.engaged(p.start, deadline, any_allowed)
+        } else {
+            !single || timeline.engaged(p.start, deadline, |_| true)
+        };
+        if !free_throughout || acting {
             continue;
         }
         out.push(Response {
@@ -236,7 +261,11 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
                 break;
             }
         }
-        note(&mut claim, claimed_since, if end.is_finite() { end } else { last });
+        note(
+            &mut claim,
+            claimed_since,
+            if end.is_finite() { end } else { last },
+        );
         claims.extend(claim);
     }
     claims
