@@ -801,14 +801,16 @@ fn settings_have_defaults_and_refuse_unknown_keys() {
 
 #[test]
 fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
-    // The robot heads for small frame 0 from 0.5 s; the human reaches for it from 1.0 s.
-    let judged_at = |withdraw: f64| {
+    // The robot heads for small frame 0 from 0.5 s and ends the approach with `end` at `t`; the
+    // human reaches for the frame from 1.0 s.
+    let ended = |t: f64, end: RobotEventKind| {
         let mut rec = record("s:10,s:50");
         reach(&mut rec, 0, 1.0, 4.0, 6.0);
         event(&mut rec, 0.5, Approach { object: 0 });
-        event(&mut rec, withdraw, Withdraw { object: 0 });
+        event(&mut rec, t, end);
         judged(&rec)
     };
+    let judged_at = |withdraw: f64| ended(withdraw, Withdraw { object: 0 });
     let early = judged_at(1.25);
     assert_eq!(early.yield_delays, [0.25]);
     assert!((early.promptness() - 0.75).abs() < 1e-12);
@@ -818,13 +820,7 @@ fn yield_delays_measure_how_long_the_robot_went_on_after_the_reach_began() {
     assert_eq!(late.yield_delays, [1.0]);
     assert_eq!((late.wrong, late.promptness()), (1, 0.0));
     // A grasp ends the delay: a race the robot wins fairly still shows how slowly it gave way.
-    let grasped_at = |grasp: f64| {
-        let mut rec = record("s:10,s:50");
-        reach(&mut rec, 0, 1.0, 4.0, 6.0);
-        event(&mut rec, 0.5, Approach { object: 0 });
-        event(&mut rec, grasp, Grasp { object: 0 });
-        judged(&rec)
-    };
+    let grasped_at = |grasp: f64| ended(grasp, Grasp { object: 0 });
     let race = grasped_at(1.5);
     assert_eq!((race.wrong, race.yield_delays.as_slice()), (0, &[0.5][..]));
     let taken = grasped_at(2.5);
