@@ -874,5 +874,5 @@ fn an_idle_robot_is_wrong_when_the_one_small_frame_left_for_it_outlasts_the_reac
     assert!(judged(&rec).responses.iter().all(|r| r
         .reason
         .as_deref()
-        .map_or(true, |m| !m.starts_with("did not take"))));
+        .is_none_or(|m| !m.starts_with("did not take"))));
 }
