@@ -47,6 +47,15 @@ fn judged(rec: &EpisodeRecord) -> Judgement {
     judge(rec, &OracleSettings::default())
 }
 
+/// When the responses whose reason starts with `prefix` were given.
+fn flagged(j: &Judgement, prefix: &str) -> Vec<f64> {
+    j.responses
+        .iter()
+        .filter(|r| r.reason.as_deref().is_some_and(|m| m.starts_with(prefix)))
+        .map(|r| r.t)
+        .collect()
+}
+
 #[test]
 fn expectation_rules_cover_every_case() {
     let kinds = [Small, Large, Small];
@@ -442,16 +451,7 @@ fn an_approach_called_off_when_the_reaction_time_runs_out_is_in_time() {
         reach(&mut rec, 0, 1.0, 4.0, 6.0);
         event(&mut rec, 0.5, Approach { object: 0 });
         event(&mut rec, withdraw, Withdraw { object: 0 });
-        judged(&rec)
-            .responses
-            .iter()
-            .filter(|r| {
-                r.reason
-                    .as_deref()
-                    .is_some_and(|m| m.starts_with("kept going"))
-            })
-            .map(|r| r.t)
-            .collect()
+        flagged(&judged(&rec), "kept going")
     };
     for t in [1.5, 2.0, 2.25] {
         assert_eq!(kept_going(t), [] as [f64; 0], "withdrawn at {t}");
@@ -848,15 +848,7 @@ fn an_idle_robot_is_wrong_when_the_one_small_frame_left_for_it_outlasts_the_reac
     let idle = |layout: &str, to: f64| {
         let mut rec = record(layout);
         reach(&mut rec, 0, 1.0, to, 6.0);
-        judged(&rec)
-            .responses
-            .iter()
-            .filter(|r| {
-                r.reason
-                    .as_deref()
-                    .is_some_and(|m| m.starts_with("did not take another small frame"))
-            })
-            .count()
+        flagged(&judged(&rec), "did not take another small frame").len()
     };
     // A two-second reach, shorter than the response time (4 s), with one small frame left.
     assert_eq!(idle("s:10,s:50", 3.0), 1);
@@ -871,8 +863,5 @@ fn an_idle_robot_is_wrong_when_the_one_small_frame_left_for_it_outlasts_the_reac
     reach(&mut rec, 0, 1.0, 3.0, 6.0);
     event(&mut rec, 1.5, Approach { object: 0 });
     event(&mut rec, 2.0, Withdraw { object: 0 });
-    assert!(judged(&rec).responses.iter().all(|r| r
-        .reason
-        .as_deref()
-        .is_none_or(|m| !m.starts_with("did not take"))));
+    assert!(flagged(&judged(&rec), "did not take").is_empty());
 }

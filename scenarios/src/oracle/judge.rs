@@ -179,16 +179,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
     let claims = missing::claims(&timeline, settings);
     responses.extend(missing::persistent_approaches(record, &claims));
     let reaction = settings.reaction_time();
-    let yield_delays = claims
-        .iter()
-        .map(|c| {
-            if c.overdue.is_some() || reaction <= 0.0 {
-                1.0
-            } else {
-                (c.longest_s / reaction).clamp(0.0, 1.0)
-            }
-        })
-        .collect();
+    let yield_delays = claims.iter().map(|c| c.delay(reaction)).collect();
     responses.sort_by(|a, b| a.t.total_cmp(&b.t));
     add_packings(record, &mut counts);
     let wrong = responses.iter().filter(|r| !r.correct).count();

@@ -207,6 +207,17 @@ pub(super) struct Claim {
     pub overdue: Option<(f64, Expected)>,
 }
 
+impl Claim {
+    /// How long the robot went on, as a share of the `reaction` time: 1 when it did not give way
+    /// within it (an overdue approach, or a grasp after it, reaches the whole reaction time).
+    pub fn delay(&self, reaction: f64) -> f64 {
+        if reaction <= 0.0 {
+            return 1.0;
+        }
+        (self.longest_s / reaction).clamp(0.0, 1.0)
+    }
+}
+
 /// Every approach to a small frame during which the human reached for the frame: how long the
 /// robot went on after the human's reach began (up to the grasp, for an approach that ended in
 /// one: a race the robot wins fairly still shows how slowly it gave way).
