@@ -419,6 +419,9 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
             "20",
             "--embodied",
             file_arg,
+            // Every genome passes the pre-filter, so the share's genomes run episodes.
+            "--prefilter",
+            "0",
         ],
     );
     assert!(
@@ -426,6 +429,19 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // Each generation logs its champion's pooled record: at least the 8 Table 1 episodes (the
+    // 2 random ones run only after those are all right).
+    let text = std::fs::read_to_string(dir.join("embodied.jsonl")).expect("embodied.jsonl");
+    for line in text.lines() {
+        let line: serde_json::Value = serde_json::from_str(line).expect("JSON line");
+        let (episodes, right) = (
+            line["champion_episodes"].as_u64(),
+            line["champion_right"].as_u64(),
+        );
+        assert!(episodes.is_some_and(|n| n >= 8), "{line}");
+        assert!(right.zip(episodes).is_some_and(|(r, n)| r <= n), "{line}");
+        assert!(line["champion_confirmed"].is_boolean(), "{line}");
+    }
     let kept = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
     let kept: sim::fitness::EmbodiedSettings = toml::from_str(&kept).expect("settings");
     assert_eq!(

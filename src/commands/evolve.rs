@@ -313,7 +313,13 @@ pub fn run_in_folder(
                 );
                 if let Some(e) = &embodied {
                     let counts = e.take_counts();
-                    let entry = serde_json::json!({
+                    // The champion's pooled record shows how far the run is from its stop rule,
+                    // which asks for a credible record, not one lucky evaluation.
+                    let champion = population
+                        .champion
+                        .as_ref()
+                        .and_then(|c| c.fitness.evidence.map(|e| (e, c.confirmed)));
+                    let mut entry = serde_json::json!({
                         "generation": record.generation,
                         "genomes": counts.genomes,
                         "embodied": counts.embodied,
@@ -321,6 +327,11 @@ pub fn run_in_folder(
                         "beyond_share": counts.beyond_share,
                         "episodes": counts.episodes,
                     });
+                    if let Some((evidence, confirmed)) = champion {
+                        entry["champion_episodes"] = evidence.trials.into();
+                        entry["champion_right"] = evidence.successes.into();
+                        entry["champion_confirmed"] = confirmed.into();
+                    }
                     if let Err(error) = folder.append_line(EMBODIED_FILE, &entry) {
                         eprintln!("warning: {error}");
                     }
@@ -328,6 +339,12 @@ pub fn run_in_folder(
                         ", {} genomes ran {} episodes",
                         counts.embodied, counts.episodes
                     ));
+                    if let Some((evidence, _)) = champion {
+                        line.push_str(&format!(
+                            "; champion right in {} of {} episodes",
+                            evidence.successes, evidence.trials
+                        ));
+                    }
                 }
                 on_generation(record, &line, population);
             },
