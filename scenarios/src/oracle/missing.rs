@@ -164,10 +164,9 @@ fn complementary(
             .first()
             .is_some_and(|first| first.iter().any(|j| allowed.iter().all(|a| a.contains(j))));
         // A reach shorter than the response time asks for the robot only when one small frame
-        // is left for it: with several, the output field holds several bumps and the paper's
-        // read-out gives no target.
-        // Such a reach asks only an idle robot: one on its way to any frame (even a wrong one,
-        // judged on its own) is not standing by.
+        // is left for it (with several, the output field holds several bumps and the paper's
+        // read-out gives no target), and only when the robot is idle: one on its way to any
+        // frame, even a wrong one (judged on its own), is not standing by.
         let long = p.end - p.start > response;
         let single = allowed.iter().all(|a| a.len() == 1);
         let any_allowed = |j: usize| allowed.iter().any(|a| a.contains(&j));
