@@ -71,7 +71,9 @@ pub struct EpisodeSet {
     pub random_draw: RandomDraw,
     /// Evolution: further evaluations (each with its own random layouts) a genome that meets
     /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
-    /// embodied run unless the configuration or `--confirm` says otherwise).
+    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 75
+    /// evaluations of 40 episodes, lets a candidate that is right every time settle
+    /// `max_failure_rate` in the generation it appears, instead of waiting generations for it.
     pub confirmations: usize,
     /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
     /// wrong in one stage runs no further ones, as it already misses "every episode right".
@@ -82,7 +84,9 @@ pub struct EpisodeSet {
     pub pool_evidence: bool,
     /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
     /// confirmations included, makes it at least `confidence` likely that it fails fewer than
-    /// this share of episodes (uniform prior; 360 episodes all right give 0.97 for 0.01).
+    /// this share of episodes (uniform prior: 2,994 episodes in a row right are just enough for
+    /// 0.001 at 0.95). The default asks for a champion that is still right in 100 fresh random
+    /// layouts nine times in ten (0.999^100 = 0.905); 0.01 let one wrong in 300 through.
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,
@@ -98,10 +102,10 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 8,
+            confirmations: 75,
             stage_size: 8,
             pool_evidence: true,
-            max_failure_rate: 0.01,
+            max_failure_rate: 0.001,
             confidence: 0.95,
         }
     }

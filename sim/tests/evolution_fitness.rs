@@ -87,7 +87,7 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
     assert!(first.total > 1.5, "{first:?}");
     assert_eq!(first.objectives[8], 1.0, "{first:?}");
     assert_eq!(evaluator.evaluate(&genome, 11), first);
-    assert_eq!(evaluator.confirmations(), 8);
+    assert_eq!(evaluator.confirmations(), 75);
     assert_eq!(evaluator.episodes_per_genome(), 3);
 }
 
@@ -247,12 +247,22 @@ fn a_candidate_settles_only_on_a_credible_record() {
     // Three episodes right: a candidate (episodes_right 1) but far from evidence enough.
     assert_eq!(once.objectives[8], 1.0);
     assert!(!judge.settles(&once));
-    // A record of 500 episodes, one wrong: credible at 1%, and still a candidate.
-    let long = evolution::evidence::Evidence {
+    // 500 episodes with one wrong were credible at the old 1%; not at the default 0.1%.
+    let short = evolution::evidence::Evidence {
         evaluations: 10,
         trials: 500,
         successes: 499,
         score_sum: 480.0,
+    };
+    let mut doubtful = once.clone();
+    doubtful.evidence = Some(short);
+    assert!(!judge.settles(&doubtful));
+    // A record of 5,000 episodes, one wrong: credible at 0.1%, and still a candidate.
+    let long = evolution::evidence::Evidence {
+        evaluations: 100,
+        trials: 5_000,
+        successes: 4_999,
+        score_sum: 4_800.0,
     };
     let mut credible = once.clone();
     credible.evidence = Some(long);

@@ -43,7 +43,7 @@ pub struct Args {
     #[arg(long)]
     pub generations: Option<usize>,
     /// Before a run counts as a success, its candidate must also pass N further evaluations with
-    /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0; an embodied run: 8, each
+    /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0; an embodied run: 75, each
     /// with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
