@@ -72,8 +72,8 @@ pub struct EpisodeSet {
     /// Evolution: further evaluations (each with its own random layouts) a genome that meets
     /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
     /// embodied run unless the configuration or `--confirm` says otherwise). The default, 75
-    /// evaluations of 40 episodes, lets a candidate that is right every time settle
-    /// `max_failure_rate` in the generation it appears, instead of waiting generations for it.
+    /// evaluations of 40 episodes, gives a candidate that is right every time a
+    /// record credible at `max_failure_rate` in the generation it appears, not generations later.
     pub confirmations: usize,
     /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
     /// wrong in one stage runs no further ones, as it already misses "every episode right".

@@ -247,25 +247,20 @@ fn a_candidate_settles_only_on_a_credible_record() {
     // Three episodes right: a candidate (episodes_right 1) but far from evidence enough.
     assert_eq!(once.objectives[8], 1.0);
     assert!(!judge.settles(&once));
+    let with_record = |trials: u64, successes: u64| {
+        let mut fitness = once.clone();
+        fitness.evidence = Some(evolution::evidence::Evidence {
+            evaluations: (trials / 50) as u32,
+            trials,
+            successes,
+            score_sum: 0.96 * trials as f64,
+        });
+        fitness
+    };
     // 500 episodes with one wrong were credible at the old 1%; not at the default 0.1%.
-    let short = evolution::evidence::Evidence {
-        evaluations: 10,
-        trials: 500,
-        successes: 499,
-        score_sum: 480.0,
-    };
-    let mut doubtful = once.clone();
-    doubtful.evidence = Some(short);
-    assert!(!judge.settles(&doubtful));
+    assert!(!judge.settles(&with_record(500, 499)));
     // A record of 5,000 episodes, one wrong: credible at 0.1%, and still a candidate.
-    let long = evolution::evidence::Evidence {
-        evaluations: 100,
-        trials: 5_000,
-        successes: 4_999,
-        score_sum: 4_800.0,
-    };
-    let mut credible = once.clone();
-    credible.evidence = Some(long);
+    let credible = with_record(5_000, 4_999);
     assert!(judge.settles(&credible));
     let pooled = judge.evaluate_all_with_priors(&[(&deployed, 22)], &[Some(&credible)]);
     let after = pooled[0].evidence.expect("record");
