@@ -364,13 +364,13 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
         let kept = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
         let kept: sim::fitness::EmbodiedSettings = toml::from_str(&kept).expect("settings");
         assert_eq!(kept, sim::fitness::EmbodiedSettings::default());
-        // A damaged copy, or one from before the credible-record stop, stops a resume with the file
-        // named, the checkpoint untouched.
+        // A damaged copy, or one from before welded grasps, stops a resume with the file named,
+        // the checkpoint untouched.
         let checkpoint = std::fs::read(dir.join("checkpoint.json")).expect("checkpoint");
         let text = std::fs::read_to_string(dir.join("embodied.toml")).expect("embodied.toml");
         let earlier: String = text
             .lines()
-            .filter(|l| !l.starts_with("max_failure_rate"))
+            .filter(|l| !l.starts_with("weld_grasp"))
             .map(|l| format!("{l}\n"))
             .collect();
         assert_ne!(earlier, text);

@@ -86,6 +86,8 @@ pub struct Robot {
     held: Option<RigidBodyHandle>,
     /// Seconds the held body has been out of touch with a pad.
     untouched: f64,
+    /// The fixed joint holding the grasped body to the gripper (`weld_grasp`).
+    weld: Option<ImpulseJointHandle>,
     pads: [Vec<ColliderHandle>; 2],
     bodies: Vec<RigidBodyHandle>,
     dt: f64,
@@ -141,6 +143,7 @@ impl Robot {
             status: SkillStatus::Idle,
             held: None,
             untouched: 0.0,
+            weld: None,
             pads,
             bodies,
             sim,
@@ -243,7 +246,7 @@ impl Robot {
     /// Advances the current skill by one physics step and sets the motors; call before the
     /// world steps. `context` tells the skill where its object, the container and the partner are.
     pub fn step(&mut self, world: &mut PhysicsWorld, context: &SkillContext) -> &SkillStatus {
-        if let Some(held) = self.held {
+        if let Some(held) = self.held.filter(|_| self.weld.is_none()) {
             // Contacts flicker for a step now and then; a grip is lost only when it stays lost.
             if self.pads_touch(world, held) {
                 self.untouched = 0.0;
@@ -300,11 +303,48 @@ impl Robot {
         } else {
             self.settings.speed
         };
+        self.update_weld(world);
         self.motion.step(&self.goal, &self.limits, speed, self.dt);
         let most = self.opening_rate * self.dt;
         self.opening_command += (self.opening - self.opening_command).clamp(-most, most);
         self.apply(world);
         &self.status
+    }
+
+    /// Welds a held body to the gripper while the fingers are told to stay closed on it, and
+    /// lets it go the moment they are told to open (or the grip is gone).
+    fn update_weld(&mut self, world: &mut PhysicsWorld) {
+        let palm = self
+            .sim
+            .link(crate::description::GRIPPER_LINK)
+            .or_else(|| self.sim.link(crate::description::ARM_LINKS[7]));
+        // "Closed": the pads are not told to open wider than they are (holding where they
+        // closed counts), with a millimetre for the motors' give.
+        let closed = self.opening <= self.opening(world) + 0.001;
+        let wanted = match (self.held, palm) {
+            (Some(body), Some(palm)) if self.settings.weld_grasp && closed => Some((body, palm)),
+            _ => None,
+        };
+        match (wanted, self.weld) {
+            (Some((body, palm)), None) => {
+                let (Some(p), Some(b)) = (world.bodies.get(palm), world.bodies.get(body)) else {
+                    return;
+                };
+                // Joined at the current relative pose, so nothing jumps.
+                let relative = p.position().inv_mul(b.position());
+                let joint = FixedJointBuilder::new()
+                    .local_frame1(relative)
+                    .local_frame2(Pose3::IDENTITY)
+                    .contacts_enabled(false);
+                self.weld = Some(world.insert_impulse_joint(palm, body, joint));
+            }
+            (None, Some(joint)) => {
+                world.remove_impulse_joint(joint);
+                self.weld = None;
+                self.untouched = 0.0;
+            }
+            _ => {}
+        }
     }
 
     /// Sets the motors to the commanded motion and opening.

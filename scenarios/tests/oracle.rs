@@ -250,6 +250,36 @@ fn a_missing_cooperative_response_is_detected_after_the_response_time_only() {
 }
 
 #[test]
+fn a_robot_holding_another_frame_owes_the_joint_carry_only_once_it_is_free() {
+    // Human at the large frame 0 from 1.0 to 15.0; the robot is busy from 0.5 to 6.0.
+    let wrong = |events: &[(f64, RobotEventKind)]| {
+        let mut rec = record("l:30,s:50");
+        fill(&mut rec, 20.0, |t| {
+            (
+                (1.0..15.0).contains(&t).then_some(0),
+                vec![true, true],
+                (0.5..6.0).contains(&t),
+            )
+        });
+        for &(t, kind) in events {
+            event(&mut rec, t, kind);
+        }
+        flagged(&judged(&rec), "did not join the joint carry")
+    };
+    let picked = [(0.25, Approach { object: 1 }), (0.5, Grasp { object: 1 })];
+    assert_eq!(wrong(&picked), vec![10.0], "free at 6.0: owed four seconds later");
+    let mut joined = picked.to_vec();
+    joined.push((9.75, Approach { object: 0 }));
+    assert!(wrong(&joined).is_empty());
+    let mut late = picked.to_vec();
+    late.push((10.25, Approach { object: 0 }));
+    assert_eq!(wrong(&late), vec![10.0]);
+    // On its way to another frame, not holding it: it can call that off, so the time runs.
+    let approaching = [(0.5, Approach { object: 1 })];
+    assert_eq!(wrong(&approaching), vec![5.0]);
+}
+
+#[test]
 fn giving_up_on_a_large_frame_the_human_waits_at_is_wrong_unless_the_robot_comes_back() {
     // Human at the large frame from 1.0 to 15.0; the robot starts at 2.0 and withdraws at 6.0.
     let missing = |events: &[(f64, RobotEventKind)]| {

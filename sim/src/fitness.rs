@@ -71,7 +71,7 @@ pub struct EpisodeSet {
     pub random_draw: RandomDraw,
     /// Evolution: further evaluations (each with its own random layouts) a genome that meets
     /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
-    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 75
+    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 38
     /// evaluations of 40 episodes, gives a candidate that is right every time a
     /// record credible at `max_failure_rate` in the generation it appears, not generations later.
     pub confirmations: usize,
@@ -84,9 +84,10 @@ pub struct EpisodeSet {
     pub pool_evidence: bool,
     /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
     /// confirmations included, makes it at least `confidence` likely that it fails fewer than
-    /// this share of episodes (uniform prior: 2,994 episodes in a row right are just enough for
-    /// 0.001 at 0.95). The default asks for a champion that is still right in 100 fresh random
-    /// layouts nine times in ten (0.999^100 = 0.905); 0.01 let one wrong in 300 through.
+    /// this share of episodes (uniform prior: 1,496 episodes in a row right are just enough for
+    /// 0.002 at 0.95). A champion at the bound is still right in 100 fresh random layouts
+    /// 82% of the time (0.998^100), one with such a record 94% (1,497/1,597); 0.01 let one
+    /// wrong in 300 through, and 0.001 asked for ten times the paper's controller's reliability.
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,
@@ -102,10 +103,10 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 75,
+            confirmations: 38,
             stage_size: 8,
             pool_evidence: true,
-            max_failure_rate: 0.001,
+            max_failure_rate: 0.002,
             confidence: 0.95,
         }
     }

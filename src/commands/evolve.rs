@@ -44,7 +44,7 @@ pub struct Args {
     pub generations: Option<usize>,
     /// Before a run counts as a success, its candidate must also pass N further evaluations with
     /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0; an embodied
-    /// run: 75, each with new random layouts).
+    /// run: 38, each with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
     /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
@@ -524,7 +524,7 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The embodied settings of a run: the defaults, written to the folder's `embodied.toml` when
 /// the run starts and read from it when it resumes, so that a resumed run scores as it started.
-/// A folder whose settings predate pooled evidence (`episodes.pool_evidence`) was scored by
+/// A folder whose settings predate welded grasps (`scene.skills.weld_grasp`) was scored by
 /// another fitness and is refused rather than continued under this one.
 fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettings> {
     let path = folder.path(EMBODIED_SETTINGS_FILE);
@@ -532,7 +532,7 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
         let earlier = || {
             anyhow!(
                 "{} was made by an earlier neatfield whose embodied fitness differs (no \
-                 episodes.max_failure_rate in {}): resume it with that version, or start a new run",
+                 scene.skills.weld_grasp in {}): resume it with that version, or start a new run",
                 folder.path(".").display(),
                 EMBODIED_SETTINGS_FILE
             )
@@ -544,11 +544,12 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
             .with_context(|| format!("cannot read {}", path.display()))?;
         let invalid = || format!("{}: not valid embodied settings", path.display());
         let table: toml::Table = toml::from_str(&text).with_context(invalid)?;
-        // The newest key of the episode settings: a folder without it was scored (or confirmed)
-        // differently.
+        // The newest key of the settings: a folder without it was scored (or confirmed)
+        // differently (grasps held by friction alone, the oracle of the time).
         let current = table
-            .get("episodes")
-            .and_then(|e| e.get("max_failure_rate"))
+            .get("scene")
+            .and_then(|s| s.get("skills"))
+            .and_then(|s| s.get("weld_grasp"))
             .is_some();
         let settings: EmbodiedSettings =
             toml::Value::Table(table).try_into().with_context(invalid)?;

@@ -66,9 +66,10 @@ fn kind_of(timeline: &Timeline<'_>, s: &Sample) -> Option<(usize, FrameKind)> {
     timeline.target(s).map(|k| (k, timeline.kinds[k]))
 }
 
-/// The robot did not start toward the large frame the human waits at within the response time,
-/// or withdrew from it while the human kept waiting and did not come back within the response
-/// time (a robot that starts and gives up leaves the human as alone as one that never starts).
+/// The robot did not start toward the large frame the human waits at within the response time
+/// (counted from when it has put down any other frame it holds), or withdrew from it while the
+/// human kept waiting and did not come back within the response time (a robot that starts and
+/// gives up leaves the human as alone as one that never starts).
 fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -> Vec<Response> {
     let key = |s: &Sample| match kind_of(timeline, s) {
         Some((k, FrameKind::Large)) if timeline.available(s, k) => Some(k),
@@ -85,11 +86,22 @@ fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -
     };
     let mut out = Vec::new();
     for p in periods(&timeline.samples, key) {
-        if p.end - p.start > response
-            && !timeline.engaged(p.start, p.start + response, |j| j == p.object)
+        // A robot with another frame in its gripper finishes that skill first (the read-out
+        // withdraws only an action not yet at its grasp): its response time runs from when it
+        // is free, as a busy robot is excused from a complementary response.
+        let free = timeline.samples[p.first..]
+            .iter()
+            .take_while(|s| s.t < p.end)
+            .find(|s| !timeline.holding_other(s, p.object))
+            .map(|s| s.t);
+        let Some(start) = free else {
+            continue;
+        };
+        if p.end - start > response
+            && !timeline.engaged(start, start + response, |j| j == p.object)
         {
             out.push(missing(
-                p.start + response,
+                start + response,
                 p.object,
                 format!(
                     "did not join the joint carry of the large frame {}",

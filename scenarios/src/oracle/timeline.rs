@@ -68,6 +68,17 @@ impl<'a> Timeline<'a> {
         &self.samples[start..upto_b]
     }
 
+    /// Whether the robot in `s` is still busy with a frame other than `k` that it has grasped:
+    /// it cannot let that frame go to start toward `k` until the skill is done.
+    pub fn holding_other(&self, s: &Sample, k: usize) -> bool {
+        if !s.robot_busy {
+            return false;
+        }
+        let upto = self.events.partition_point(|e| e.t <= s.t);
+        upto > 0
+            && matches!(self.events[upto - 1].kind, RobotEventKind::Grasp { object } if object != k)
+    }
+
     /// Whether the robot went for a frame `wanted` accepts in [start, end]: it approached or
     /// grasped one in the window, or its last action before `start` was an approach or grasp of
     /// one (it was already on its way when the situation began).
