@@ -52,6 +52,47 @@ fn the_robot_packs_a_small_frame_from_either_end_and_the_middle_and_it_stays_pac
     }
 }
 
+/// Impulse joints between a robot link and frame `k`.
+fn welds(scene: &Scene, k: usize) -> usize {
+    let frame = scene.frames()[k].body;
+    let robot = scene.robot().bodies();
+    scene
+        .world()
+        .impulse_joints()
+        .filter(|(_, j)| {
+            (robot.contains(&j.body1()) && j.body2() == frame)
+                || (robot.contains(&j.body2()) && j.body1() == frame)
+        })
+        .count()
+}
+
+#[test]
+fn a_grasp_is_welded_while_the_fingers_hold_and_let_go_when_they_open() {
+    for weld in [true, false] {
+        let mut settings = SceneSettings::default();
+        settings.skills.weld_grasp = weld;
+        let mut scene = Scene::new(&layout("s:30"), Script::none(), settings).unwrap();
+        let (mut most, mut while_held) = (0, 0);
+        let script = run(&mut scene, "pick:30,place", 30.0, |s| {
+            let n = welds(s, 0);
+            most = most.max(n);
+            if s.robot().held().is_some() && n == 1 {
+                while_held += 1;
+            }
+        });
+        assert_eq!(script.failure(), None, "weld {weld}");
+        assert_eq!(scene.frame_states(), &[FrameState::InContainer], "weld {weld}");
+        assert_eq!(welds(&scene, 0), 0, "weld {weld}: the frame was let go");
+        if weld {
+            // One joint at most, there for (nearly) all of the transfer.
+            assert_eq!(most, 1);
+            assert!(while_held > 100, "{while_held} steps");
+        } else {
+            assert_eq!(most, 0);
+        }
+    }
+}
+
 #[test]
 fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
     let settings = SceneSettings::default();
