@@ -88,6 +88,8 @@ pub struct Robot {
     untouched: f64,
     /// The fixed joint holding the grasped body to the gripper (`weld_grasp`).
     weld: Option<ImpulseJointHandle>,
+    /// The body a grasp is welded to: the RG2's base (the last arm link if the URDF lacks one).
+    palm: Option<RigidBodyHandle>,
     pads: [Vec<ColliderHandle>; 2],
     bodies: Vec<RigidBodyHandle>,
     dt: f64,
@@ -129,6 +131,9 @@ impl Robot {
                 .unwrap_or_default()
         });
         let bodies = sim.links.iter().map(|(_, h)| *h).collect();
+        let palm = sim
+            .link(crate::description::GRIPPER_LINK)
+            .or_else(|| sim.link(crate::description::ARM_LINKS[7]));
         let robot = Self {
             chain,
             limits,
@@ -144,6 +149,7 @@ impl Robot {
             held: None,
             untouched: 0.0,
             weld: None,
+            palm,
             pads,
             bodies,
             sim,
@@ -314,14 +320,10 @@ impl Robot {
     /// Welds a held body to the gripper while the fingers are told to stay closed on it, and
     /// lets it go the moment they are told to open (or the grip is gone).
     fn update_weld(&mut self, world: &mut PhysicsWorld) {
-        let palm = self
-            .sim
-            .link(crate::description::GRIPPER_LINK)
-            .or_else(|| self.sim.link(crate::description::ARM_LINKS[7]));
         // "Closed": the pads are not told to open wider than they are (holding where they
         // closed counts), with a millimetre for the motors' give.
         let closed = self.opening <= self.opening(world) + 0.001;
-        let wanted = match (self.held, palm) {
+        let wanted = match (self.held, self.palm) {
             (Some(body), Some(palm)) if self.settings.weld_grasp && closed => Some((body, palm)),
             _ => None,
         };

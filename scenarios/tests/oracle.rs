@@ -267,7 +267,11 @@ fn a_robot_holding_another_frame_owes_the_joint_carry_only_once_it_is_free() {
         flagged(&judged(&rec), "did not join the joint carry")
     };
     let picked = [(0.25, Approach { object: 1 }), (0.5, Grasp { object: 1 })];
-    assert_eq!(wrong(&picked), vec![10.0], "free at 6.0: owed four seconds later");
+    assert_eq!(
+        wrong(&picked),
+        vec![10.0],
+        "free at 6.0: owed four seconds later"
+    );
     let mut joined = picked.to_vec();
     joined.push((9.75, Approach { object: 0 }));
     assert!(wrong(&joined).is_empty());

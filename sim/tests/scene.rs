@@ -81,7 +81,11 @@ fn a_grasp_is_welded_while_the_fingers_hold_and_let_go_when_they_open() {
             }
         });
         assert_eq!(script.failure(), None, "weld {weld}");
-        assert_eq!(scene.frame_states(), &[FrameState::InContainer], "weld {weld}");
+        assert_eq!(
+            scene.frame_states(),
+            &[FrameState::InContainer],
+            "weld {weld}"
+        );
         assert_eq!(welds(&scene, 0), 0, "weld {weld}: the frame was let go");
         if weld {
             // One joint at most, there for (nearly) all of the transfer.

@@ -97,8 +97,7 @@ fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -
         let Some(start) = free else {
             continue;
         };
-        if p.end - start > response
-            && !timeline.engaged(start, start + response, |j| j == p.object)
+        if p.end - start > response && !timeline.engaged(start, start + response, |j| j == p.object)
         {
             out.push(missing(
                 start + response,
