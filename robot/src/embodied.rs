@@ -13,6 +13,10 @@ use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus}
 use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
 use crate::{Chain, Pose};
 
+/// How much wider than the pads are the fingers may be told to be and still count as closed on
+/// a welded grasp, m (the finger motors give about this much under the grip force).
+const WELD_OPENING_GIVE_M: f64 = 0.001;
+
 /// The phases the skills move through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
@@ -321,10 +325,14 @@ impl Robot {
     /// lets it go the moment they are told to open (or the grip is gone).
     fn update_weld(&mut self, world: &mut PhysicsWorld) {
         // "Closed": the pads are not told to open wider than they are (holding where they
-        // closed counts), with a millimetre for the motors' give.
-        let closed = self.opening <= self.opening(world) + 0.001;
+        // closed counts), give or take the motors' give; only asked while something is held.
         let wanted = match (self.held, self.palm) {
-            (Some(body), Some(palm)) if self.settings.weld_grasp && closed => Some((body, palm)),
+            (Some(body), Some(palm))
+                if self.settings.weld_grasp
+                    && self.opening <= self.opening(world) + WELD_OPENING_GIVE_M =>
+            {
+                Some((body, palm))
+            }
             _ => None,
         };
         match (wanted, self.weld) {
