@@ -71,7 +71,7 @@ pub struct EpisodeSet {
     pub random_draw: RandomDraw,
     /// Evolution: further evaluations (each with its own random layouts) a genome that meets
     /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
-    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 38
+    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 14
     /// evaluations of 40 episodes, gives a candidate that is right every time a
     /// record credible at `max_failure_rate` in the generation it appears, not generations later.
     pub confirmations: usize,
@@ -84,10 +84,13 @@ pub struct EpisodeSet {
     pub pool_evidence: bool,
     /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
     /// confirmations included, makes it at least `confidence` likely that it fails fewer than
-    /// this share of episodes (uniform prior: 1,496 episodes in a row right are just enough for
-    /// 0.002 at 0.95). A champion at the bound is still right in 100 fresh random layouts
-    /// 82% of the time (0.998^100), one with such a record 94% (1,497/1,597); 0.01 let one
-    /// wrong in 300 through, and 0.001 asked for ten times the paper's controller's reliability.
+    /// this share of episodes (uniform prior: 597 episodes in a row right are just enough for
+    /// 0.005 at 0.95, about 950 with one wrong). A record credible at 0.2% (1,496 in a row)
+    /// asked more than the paper's controller gives (wrong in about 3 of 1,000 random
+    /// layouts, so it makes 1,496 in a row about 1% of the times it tries): no run got there.
+    /// With a flawless record at this bound a champion passes 100 fresh layouts about 86% of
+    /// the time (598/698); 0.01 let a genome wrong in one episode of 100 through 5% of the times
+    /// it was tried, this bound 0.25%.
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,
@@ -103,10 +106,10 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 38,
+            confirmations: 14,
             stage_size: 8,
             pool_evidence: true,
-            max_failure_rate: 0.002,
+            max_failure_rate: 0.005,
             confidence: 0.95,
         }
     }

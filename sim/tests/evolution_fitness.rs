@@ -87,7 +87,7 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
     assert!(first.total > 1.5, "{first:?}");
     assert_eq!(first.objectives[8], 1.0, "{first:?}");
     assert_eq!(evaluator.evaluate(&genome, 11), first);
-    assert_eq!(evaluator.confirmations(), 38);
+    assert_eq!(evaluator.confirmations(), 14);
     assert_eq!(evaluator.episodes_per_genome(), 3);
 }
 
@@ -257,12 +257,14 @@ fn a_candidate_settles_only_on_a_credible_record() {
         });
         fitness
     };
-    // 500 episodes with one wrong were credible at the old 1%; not at the default 0.2%, nor
-    // are 1,000 with one wrong.
+    // 500 episodes with one wrong were credible at the old 1%; not at the default 0.5%, nor
+    // are 940 with one wrong, nor 596 in a row; 597 in a row are just enough.
     assert!(!judge.settles(&with_record(500, 499)));
-    assert!(!judge.settles(&with_record(1_000, 999)));
-    // A record of 2,500 episodes, one wrong: credible at 0.2%, and still a candidate.
-    let credible = with_record(2_500, 2_499);
+    assert!(!judge.settles(&with_record(940, 939)));
+    assert!(!judge.settles(&with_record(596, 596)));
+    assert!(judge.settles(&with_record(597, 597)));
+    // A record of 1,000 episodes, one wrong: credible at 0.5%, and still a candidate.
+    let credible = with_record(1_000, 999);
     assert!(judge.settles(&credible));
     let pooled = judge.evaluate_all_with_priors(&[(&deployed, 22)], &[Some(&credible)]);
     let after = pooled[0].evidence.expect("record");

@@ -44,7 +44,7 @@ pub struct Args {
     pub generations: Option<usize>,
     /// Before a run counts as a success, its candidate must also pass N further evaluations with
     /// other noise seeds (overrides stop.confirmation_evaluations; the paper: 0; an embodied
-    /// run: 38, each with new random layouts).
+    /// run: 14, each with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
     /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
