@@ -13,8 +13,8 @@ use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus}
 use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
 use crate::{Chain, Pose};
 
-/// How much wider than the pads are the fingers may be told to be and still count as closed on
-/// a welded grasp, m (the finger motors give about this much under the grip force).
+/// How much wider than the pads' present opening the fingers may be told to open and still
+/// count as closed on a welded grasp, m (the finger motors give about this much under the grip).
 const WELD_OPENING_GIVE_M: f64 = 0.001;
 
 /// The phases the skills move through.
