@@ -456,6 +456,15 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
     let config = std::fs::read_to_string(dir.join("config.toml")).expect("config.toml");
     assert!(config.contains("confirmation_evaluations = 1"), "{config}");
     assert!(config.contains("elite_with_record = true"), "{config}");
+    let config: evolution::EvolutionConfig = toml::from_str(&config).expect("config");
+    // The threshold adapts to keep the species few, never below the paper's 4.0.
+    assert_eq!(
+        (
+            config.speciation.target_species,
+            config.speciation.threshold_min
+        ),
+        (10, 4.0)
+    );
     // A misspelt key and --embodied without embodied fitness are messages, and make no folder.
     std::fs::write(&file, "[weights]\npromptnes = 1\n").expect("write");
     for (options, says) in [

@@ -132,11 +132,21 @@ pub fn timestamp() -> String {
     )
 }
 
+/// The species count an embodied run's threshold adapts toward. With the paper's fixed threshold
+/// the population of `evolve --fitness embodied --seed 1` split from generation 57, once its
+/// champions grew a second hidden field (11 species, then 98 by generation 66): species of about
+/// ten genomes, most of them below the pre-filter, left fewer than half of the share running
+/// episodes and no lineage large enough to refine a record. The threshold never falls below the
+/// paper's, so a run with fewer species evolves exactly as with the fixed threshold.
+pub const EMBODIED_TARGET_SPECIES: usize = 10;
+
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
 /// A species' champion with a record of episodes is kept whatever the species' size unless
-/// the file sets `reproduction.elite_with_record`.
+/// the file sets `reproduction.elite_with_record`. Its compatibility threshold rises above the
+/// paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species unless the
+/// file sets `speciation.target_species`.
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
@@ -164,6 +174,12 @@ pub fn load_config(
     let embodied = embodied.is_some();
     if embodied && !sets(path, "reproduction", "elite_with_record")? {
         config.reproduction.elite_with_record = true;
+    }
+    if embodied && !sets(path, "speciation", "target_species")? {
+        config.speciation.target_species = EMBODIED_TARGET_SPECIES;
+        if !sets(path, "speciation", "threshold_min")? {
+            config.speciation.threshold_min = config.speciation.threshold;
+        }
     }
     if let Err(problems) = config.validate() {
         bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
