@@ -461,9 +461,10 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
     assert_eq!(
         (
             config.speciation.target_species,
-            config.speciation.threshold_min
+            config.speciation.threshold_min,
+            config.speciation.threshold_step
         ),
-        (10, 4.0)
+        (10, 4.0, 0.5)
     );
     // A misspelt key and --embodied without embodied fitness are messages, and make no folder.
     std::fs::write(&file, "[weights]\npromptnes = 1\n").expect("write");

@@ -140,13 +140,20 @@ pub fn timestamp() -> String {
 /// paper's, so a run with fewer species evolves exactly as with the fixed threshold.
 pub const EMBODIED_TARGET_SPECIES: usize = 10;
 
+/// How far an embodied run's threshold moves per generation. The split of run H went from 11
+/// species to 98 in nine generations, and its population of generation 66 needed a threshold
+/// of about 7 to form 10-12 species: the usual 0.3 a generation would take ten generations to
+/// get there, 0.5 six.
+pub const EMBODIED_THRESHOLD_STEP: f64 = 0.5;
+
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
 /// A species' champion with a record of episodes is kept whatever the species' size unless
 /// the file sets `reproduction.elite_with_record`. Its compatibility threshold rises above the
-/// paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species unless the
-/// file sets `speciation.target_species`.
+/// paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species, by
+/// [`EMBODIED_THRESHOLD_STEP`] a generation, unless the file sets `speciation.target_species`
+/// (or `threshold_min`, `threshold_step`).
 pub fn load_config(
     path: Option<&Path>,
     population: Option<usize>,
@@ -179,6 +186,9 @@ pub fn load_config(
         config.speciation.target_species = EMBODIED_TARGET_SPECIES;
         if !sets(path, "speciation", "threshold_min")? {
             config.speciation.threshold_min = config.speciation.threshold;
+        }
+        if !sets(path, "speciation", "threshold_step")? {
+            config.speciation.threshold_step = EMBODIED_THRESHOLD_STEP;
         }
     }
     if let Err(problems) = config.validate() {
