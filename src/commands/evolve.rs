@@ -150,8 +150,8 @@ pub const EMBODIED_THRESHOLD_STEP: f64 = 0.5;
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
 /// A species' champion with a record of episodes is kept whatever the species' size unless
-/// the file sets `reproduction.elite_with_record`. Its compatibility threshold rises above the
-/// paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species, by
+/// the file sets `reproduction.elite_with_record`. An embodied run's compatibility threshold
+/// rises above the paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species, by
 /// [`EMBODIED_THRESHOLD_STEP`] a generation, unless the file sets `speciation.target_species`
 /// (or `threshold_min`, `threshold_step`).
 pub fn load_config(
