@@ -165,6 +165,8 @@ pub fn load_config(
         Some(path) => EvolutionConfig::load(path)?,
         None => EvolutionConfig::default(),
     };
+    let own = own_keys(path)?;
+    let sets = |table: &str, key: &str| own.get(table).and_then(|t| t.get(key)).is_some();
     if let Some(n) = population {
         config.population.size = n;
     }
@@ -174,20 +176,20 @@ pub fn load_config(
     if let Some(n) = confirm {
         config.stop.confirmation_evaluations = n;
     } else if let Some(settings) = embodied {
-        if !sets(path, "stop", "confirmation_evaluations")? {
+        if !sets("stop", "confirmation_evaluations") {
             config.stop.confirmation_evaluations = settings.episodes.confirmations;
         }
     }
     let embodied = embodied.is_some();
-    if embodied && !sets(path, "reproduction", "elite_with_record")? {
+    if embodied && !sets("reproduction", "elite_with_record") {
         config.reproduction.elite_with_record = true;
     }
-    if embodied && !sets(path, "speciation", "target_species")? {
+    if embodied && !sets("speciation", "target_species") {
         config.speciation.target_species = EMBODIED_TARGET_SPECIES;
-        if !sets(path, "speciation", "threshold_min")? {
+        if !sets("speciation", "threshold_min") {
             config.speciation.threshold_min = config.speciation.threshold;
         }
-        if !sets(path, "speciation", "threshold_step")? {
+        if !sets("speciation", "threshold_step") {
             config.speciation.threshold_step = EMBODIED_THRESHOLD_STEP;
         }
     }
@@ -197,17 +199,16 @@ pub fn load_config(
     Ok(config)
 }
 
-/// Whether the configuration file sets `table.key` itself.
-fn sets(path: Option<&Path>, table: &str, key: &str) -> Result<bool> {
+/// The configuration file's own tables, read once, to tell what it sets itself from what
+/// the defaults fill in (an empty table without a file).
+fn own_keys(path: Option<&Path>) -> Result<toml::Table> {
     let Some(path) = path else {
-        return Ok(false);
+        return Ok(toml::Table::new());
     };
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let parsed: toml::Table = text
-        .parse()
-        .with_context(|| format!("{} is not valid TOML", path.display()))?;
-    Ok(parsed.get(table).and_then(|t| t.get(key)).is_some())
+    text.parse()
+        .with_context(|| format!("{} is not valid TOML", path.display()))
 }
 
 /// A run ready to start or continue in its folder.
