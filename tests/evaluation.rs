@@ -193,3 +193,55 @@ fn random_evolved_genomes_evaluate_to_scores_in_the_unit_interval() {
         assert!(e.total.is_finite());
     }
 }
+
+#[test]
+fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_positions() {
+    let paper = Protocol::builtin("paper").expect("paper");
+    let layouts = Protocol::builtin("paper-layouts").expect("paper-layouts");
+    let names = layouts.objective_names();
+    assert_eq!(names.len(), 4 * 7);
+    assert_eq!(names[0], "L1 f1");
+    assert_eq!(names[27], "L4 f7");
+    // A genome of an earlier embodied run, evolved against the paper's protocol: it meets all
+    // seven objectives there but answers only at the positions 10, 30 and 50.
+    let learnt = Genome::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/evolved-paper-positions.json"
+    ))
+    .expect("fixture");
+    let dnf = DnfSettings::default();
+    for (genome, what) in [
+        (deployed(), "deployed"),
+        (learnt, "evolved on the paper's layout"),
+    ] {
+        let spec = genome.architecture();
+        let on_paper = evaluate(&spec, &paper, &dnf, 3).expect("paper");
+        let on_layouts = evaluate(&spec, &layouts, &dnf, 3).expect("paper-layouts");
+        assert!(on_paper.success, "{what}: {:?}", on_paper.scores());
+        // Layout 1 is the paper's protocol step for step: the same noise, the same scores.
+        assert_eq!(
+            on_paper.scores(),
+            on_layouts.scores()[..7],
+            "{what}: layout 1 is the paper's protocol"
+        );
+        let below: Vec<&str> = on_layouts
+            .objectives
+            .iter()
+            .filter(|o| o.score < 0.75)
+            .map(|o| o.name.as_str())
+            .collect();
+        if what == "deployed" {
+            assert!(on_layouts.success, "the deployed genome fails {below:?}");
+        } else {
+            assert!(!on_layouts.success);
+            // What it misses are complementary responses on the other layouts.
+            assert!(
+                !below.is_empty()
+                    && below
+                        .iter()
+                        .all(|n| !n.starts_with("L1") && (n.ends_with("f5") || n.ends_with("f6"))),
+                "{below:?}"
+            );
+        }
+    }
+}

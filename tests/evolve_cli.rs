@@ -65,6 +65,11 @@ fn a_small_run_writes_its_folder_and_repeats_on_any_thread_count() {
     ] {
         assert!(one.join(file).exists(), "{file} missing");
     }
+    let protocol = std::fs::read_to_string(one.join("protocol.toml")).expect("protocol.toml");
+    assert!(
+        protocol.contains("name = \"paper\""),
+        "an abstract run uses the paper's protocol"
+    );
     assert!(evolve(&two, "2", "3").status.success());
     let a = records(&one);
     assert_eq!(a.len(), 3);
@@ -466,6 +471,10 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
         ),
         (10, 4.0, 0.5)
     );
+    // Its pre-filter is the paper's objectives on four layouts, unless the run names a protocol.
+    let protocol = std::fs::read_to_string(dir.join("protocol.toml")).expect("protocol.toml");
+    let protocol: scenarios::Protocol = toml::from_str(&protocol).expect("protocol");
+    assert_eq!(protocol.name, "paper-layouts");
     // A misspelt key and --embodied without embodied fitness are messages, and make no folder.
     std::fs::write(&file, "[weights]\npromptnes = 1\n").expect("write");
     for (options, says) in [

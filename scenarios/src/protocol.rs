@@ -207,8 +207,12 @@ pub struct Protocol {
     pub phases: Vec<Phase>,
 }
 
-const BUILTIN: [(&str, &str); 2] = [
+const BUILTIN: [(&str, &str); 3] = [
     ("paper", include_str!("../protocols/paper.toml")),
+    (
+        "paper-layouts",
+        include_str!("../protocols/paper-layouts.toml"),
+    ),
     (
         "reference-code",
         include_str!("../protocols/reference-code.toml"),

@@ -47,9 +47,10 @@ pub struct Args {
     /// run: 14, each with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
-    /// Evaluation protocol: built-in name (paper, reference-code) or a protocol TOML file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
-    pub protocol: String,
+    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code) or a protocol
+    /// TOML file [default: paper; with --fitness embodied: paper-layouts].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub protocol: Option<String>,
     /// Let the protocol's settles stop early (its named faster variant; changes scores slightly).
     #[arg(long)]
     pub settle_early: bool,
@@ -106,6 +107,21 @@ pub enum FitnessKind {
     Abstract,
     /// Closed-loop episodes, behind the abstract evaluation as a pre-filter.
     Embodied,
+}
+
+/// The abstract evaluation of an embodied run, its pre-filter: the paper's seven objectives on
+/// four layouts. On the paper's single layout alone, genomes learn its three positions and then
+/// miss complementary responses in episodes whose frames are 12 cm apart.
+pub const EMBODIED_PROTOCOL: &str = "paper-layouts";
+
+/// The protocol a run uses unless it names one: the paper's, or [`EMBODIED_PROTOCOL`] for an
+/// embodied run.
+pub fn default_protocol(embodied: bool) -> &'static str {
+    if embodied {
+        EMBODIED_PROTOCOL
+    } else {
+        "paper"
+    }
 }
 
 /// UTC date and time as YYYYmmdd-HHMMSS, for default run folder names.
@@ -417,7 +433,10 @@ pub fn run(args: Args) -> Result<()> {
                 fitness: if embodied { "embodied" } else { "abstract" }.to_string(),
                 prefilter: embodied.then_some(args.prefilter),
                 embodied_share: embodied.then_some(args.embodied_share),
-                protocol: args.protocol.clone(),
+                protocol: args
+                    .protocol
+                    .clone()
+                    .unwrap_or_else(|| default_protocol(embodied).to_string()),
                 settle_early: args.settle_early,
                 settings: args.simulation.settings()?,
                 version: env!("CARGO_PKG_VERSION").to_string(),

@@ -10,7 +10,7 @@ use evolution::run_folder::{RunInfo, CONFIG_FILE};
 use serde::{Deserialize, Serialize};
 use sim::evolution_fitness::{check_share, DEFAULT_EMBODIED_SHARE};
 
-use super::super::evolve::{load_config, FitnessKind};
+use super::super::evolve::{default_protocol, load_config, FitnessKind};
 use super::Args;
 
 /// What every run of an experiment shares, kept in the experiment folder.
@@ -144,7 +144,7 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
     let fitness = fitness
         .or_else(|| stored.as_ref().map(|s| s.fitness.clone()))
         .unwrap_or_else(|| "abstract".to_string());
-    let prefilter = (fitness == "embodied").then(|| {
+    let prefilter = embodied.then(|| {
         args.prefilter
             .or_else(|| stored.as_ref().and_then(|s| s.prefilter))
             .unwrap_or(0.75)
@@ -177,7 +177,7 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             .protocol
             .clone()
             .or_else(|| stored.as_ref().map(|s| s.protocol.clone()))
-            .unwrap_or_else(|| "paper".to_string()),
+            .unwrap_or_else(|| default_protocol(embodied).to_string()),
         settle_early: args.settle_early || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
         embodied_share,
