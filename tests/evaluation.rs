@@ -210,9 +210,9 @@ fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_po
     ))
     .expect("fixture");
     let dnf = DnfSettings::default();
-    for (genome, what) in [
-        (deployed(), "deployed"),
-        (learnt, "evolved on the paper's layout"),
+    for (genome, what, general) in [
+        (deployed(), "deployed", true),
+        (learnt, "evolved on the paper's layout", false),
     ] {
         let spec = genome.architecture();
         let on_paper = evaluate(&spec, &paper, &dnf, 3).expect("paper");
@@ -230,7 +230,7 @@ fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_po
             .filter(|o| o.score < 0.75)
             .map(|o| o.name.as_str())
             .collect();
-        if what == "deployed" {
+        if general {
             assert!(on_layouts.success, "the deployed genome fails {below:?}");
         } else {
             assert!(!on_layouts.success);

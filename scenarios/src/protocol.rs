@@ -207,8 +207,11 @@ pub struct Protocol {
     pub phases: Vec<Phase>,
 }
 
+/// The name of the paper's protocol, the default of every command that evaluates.
+pub const PAPER_PROTOCOL: &str = "paper";
+
 const BUILTIN: [(&str, &str); 3] = [
-    ("paper", include_str!("../protocols/paper.toml")),
+    (PAPER_PROTOCOL, include_str!("../protocols/paper.toml")),
     (
         "paper-layouts",
         include_str!("../protocols/paper-layouts.toml"),

@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, default_value_t = 200)]
     pub evaluations: usize,
     /// Protocol to evaluate.
-    #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
+    #[arg(long, value_name = "NAME|FILE", default_value = scenarios::protocol::PAPER_PROTOCOL)]
     pub protocol: String,
     /// Let settles stop early (the protocol's named faster variant).
     #[arg(long)]

@@ -14,7 +14,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE|NAME")]
     pub genome: String,
     /// Protocol: a built-in name (paper, paper-layouts, reference-code) or a protocol TOML file.
-    #[arg(long, value_name = "NAME|FILE", default_value = "paper")]
+    #[arg(long, value_name = "NAME|FILE", default_value = scenarios::protocol::PAPER_PROTOCOL)]
     pub protocol: String,
     /// Seed of the field noise; the same seed gives the same scores.
     #[arg(long, default_value_t = 0)]

@@ -120,7 +120,7 @@ pub fn default_protocol(embodied: bool) -> &'static str {
     if embodied {
         EMBODIED_PROTOCOL
     } else {
-        "paper"
+        scenarios::protocol::PAPER_PROTOCOL
     }
 }
 
