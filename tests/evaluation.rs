@@ -245,3 +245,53 @@ fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_po
         }
     }
 }
+
+#[test]
+fn oracle_layouts_hold_for_the_deployed_genome_and_catch_what_paper_layouts_miss() {
+    let protocol = Protocol::builtin("oracle-layouts").expect("oracle-layouts");
+    let base = Protocol::builtin("paper-layouts").expect("paper-layouts");
+    let dnf = DnfSettings::default();
+    let deployed = evaluate(&deployed().architecture(), &protocol, &dnf, 3).expect("deployed");
+    let below: Vec<&str> = deployed
+        .objectives
+        .iter()
+        .filter(|o| o.score < 0.9)
+        .map(|o| o.name.as_str())
+        .collect();
+    assert!(deployed.success, "the deployed genome fails {below:?}");
+    // The genome evolved on the paper's layout also misses responses on the random layouts:
+    // some objective past paper-layouts' 28 is below the pre-filter's 0.75.
+    let learnt = Genome::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/evolved-paper-positions.json"
+    ))
+    .expect("fixture");
+    let on = evaluate(&learnt.architecture(), &protocol, &dnf, 3).expect("learnt");
+    let n = base.objective_names().len();
+    assert!(
+        on.objectives[n..].iter().any(|o| o.score < 0.75),
+        "{:?}",
+        on.scores()
+    );
+    // Run P's champion of generation 117, evolved against paper-layouts and its episodes: it
+    // meets all 28 objectives there, but on some random layouts it leaves the other small frame
+    // alone while the human takes one (no bump at all), a miss its closed-loop episodes show too.
+    let layouts_champion = Genome::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/evolved-paper-layouts.json"
+    ))
+    .expect("fixture");
+    let spec = layouts_champion.architecture();
+    assert!(
+        evaluate(&spec, &base, &dnf, 3)
+            .expect("paper-layouts")
+            .success
+    );
+    let on = evaluate(&spec, &protocol, &dnf, 3).expect("oracle-layouts");
+    let missed: Vec<&str> = on.objectives[n..]
+        .iter()
+        .filter(|o| o.score < 0.75)
+        .map(|o| o.name.as_str())
+        .collect();
+    assert!(!missed.is_empty(), "{:?}", on.scores());
+}
