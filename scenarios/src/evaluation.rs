@@ -6,9 +6,7 @@ use controller::{Architecture, ArchitectureSpec, DnfSettings, Stimulus};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
-use crate::protocol::{
-    Action, Check, CheckKind, Phase, Protocol, SuccessRule, DEFAULT_CLEAR_RADIUS_CM,
-};
+use crate::protocol::{Action, Check, CheckKind, Phase, Protocol, SuccessRule};
 use crate::scoring::{self, ShapeTargets};
 
 /// One scored objective.
@@ -205,13 +203,6 @@ impl Run<'_> {
             }
             CheckKind::OneOf => scoring.one_of(&self.arch.bumps(index), &check.at, targets, period),
             CheckKind::NoBump => scoring::no_bump(self.arch.max_activation(index)),
-            CheckKind::NoBumpAt => scoring::no_bump_at(
-                &u(),
-                &check.at,
-                check.within.unwrap_or(DEFAULT_CLEAR_RADIUS_CM),
-                |i| settings.coordinate(i),
-                period,
-            ),
             CheckKind::Trough => scoring::trough_at(
                 &u(),
                 check.at[0],

@@ -5,7 +5,6 @@ pub mod error;
 pub mod evaluation;
 pub mod genomes;
 pub mod layout;
-pub mod layout_protocol;
 pub mod oracle;
 pub mod protocol;
 pub mod scenario;

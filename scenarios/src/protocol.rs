@@ -6,7 +6,6 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
-use crate::layout_protocol::{with_random_layouts, LayoutProtocolSettings};
 use crate::scoring::Scoring;
 
 /// Defaults applied where a phase or action does not say otherwise.
@@ -132,9 +131,6 @@ pub enum CheckKind {
     OneOf,
     /// No supra-threshold activation.
     NoBump,
-    /// No supra-threshold activation within `within` of any position of `at` (a bump elsewhere,
-    /// or none, passes): the robot has let go of a frame, whatever it does next.
-    NoBumpAt,
     /// A negative pre-shape with its lowest point at the single position of `at`.
     Trough,
     /// Activation back near the resting level.
@@ -160,18 +156,10 @@ pub struct Check {
     /// Expected bump width (scored with `scoring.width`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub width: Option<f64>,
-    /// Radius in cm around each position of `at` that a `no_bump_at` check reads (default
-    /// [`DEFAULT_CLEAR_RADIUS_CM`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub within: Option<f64>,
     /// Weight in the total (default 1; the total is the weighted mean).
     #[serde(default = "one")]
     pub weight: f64,
 }
-
-/// The radius a `no_bump_at` check reads by default: the read-out's 3 cm from a bump to the frame
-/// it selects (task.md), so a bump farther away could not select that frame.
-pub const DEFAULT_CLEAR_RADIUS_CM: f64 = 3.0;
 
 fn one() -> f64 {
     1.0
@@ -234,43 +222,14 @@ const BUILTIN: [(&str, &str); 3] = [
     ),
 ];
 
-/// The name of the protocol built from `paper-layouts` and the oracle's responses on random
-/// layouts ([`crate::layout_protocol`]).
-pub const ORACLE_LAYOUTS_PROTOCOL: &str = "oracle-layouts";
-
 impl Protocol {
     /// Names of the protocols shipped with neatfield.
     pub fn builtin_names() -> Vec<&'static str> {
-        let mut names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
-        names.push(ORACLE_LAYOUTS_PROTOCOL);
-        names
+        BUILTIN.iter().map(|(n, _)| *n).collect()
     }
 
     /// A shipped protocol by name.
     pub fn builtin(name: &str) -> Result<Protocol, ScenarioError> {
-        if name == ORACLE_LAYOUTS_PROTOCOL {
-            let base = Protocol::builtin("paper-layouts")?;
-            let settings = LayoutProtocolSettings::default();
-            let description = format!(
-                "paper-layouts, then the oracle's response to every reach on {} random layouts (seeds from {})",
-                settings.layouts, settings.seed
-            );
-            let protocol =
-                with_random_layouts(&base, name, &description, &settings).map_err(|e| {
-                    ScenarioError::Invalid {
-                        origin: format!("built-in protocol `{name}`"),
-                        problems: vec![e.to_string()],
-                    }
-                })?;
-            let problems = protocol.problems();
-            if !problems.is_empty() {
-                return Err(ScenarioError::Invalid {
-                    origin: format!("built-in protocol `{name}`"),
-                    problems,
-                });
-            }
-            return Ok(protocol);
-        }
         let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
             ScenarioError::UnknownProtocol {
                 name: name.to_string(),
@@ -493,7 +452,7 @@ impl Protocol {
                     ));
                 }
                 let wanted = match check.kind {
-                    CheckKind::Bumps | CheckKind::OneOf | CheckKind::NoBumpAt => {
+                    CheckKind::Bumps | CheckKind::OneOf => {
                         (1..=usize::MAX, "at least one position in `at`")
                     }
                     CheckKind::Trough => (1..=1, "exactly one position in `at`"),
@@ -508,13 +467,6 @@ impl Protocol {
                 for (key, v) in [("amplitude", check.amplitude), ("width", check.width)] {
                     if let Some(v) = v.filter(|v| !v.is_finite()) {
                         out.push(format!("{at}: `{key}` = {v} must be finite"));
-                    }
-                }
-                if let Some(w) = check.within {
-                    if check.kind != CheckKind::NoBumpAt {
-                        out.push(format!("{at}: `within` applies only to a no_bump_at check"));
-                    } else if !(w.is_finite() && w >= 0.0) {
-                        out.push(format!("{at}: `within` = {w} must be a finite number >= 0"));
                     }
                 }
                 if !(check.weight.is_finite() && check.weight >= 0.0) {

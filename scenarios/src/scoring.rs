@@ -132,29 +132,6 @@ pub fn no_bump(max_u: f64) -> f64 {
     }
 }
 
-/// No bump near any of `positions`: [`no_bump`] of the highest sample within `within` of one of
-/// them (periodic distance), so activation elsewhere does not count.
-pub fn no_bump_at(
-    u: &[f64],
-    positions: &[f64],
-    within: f64,
-    coordinate: impl Fn(usize) -> f64,
-    period: f64,
-) -> f64 {
-    let near = |x: f64| {
-        positions
-            .iter()
-            .any(|&p| circular_distance(x, p, period) <= within)
-    };
-    let max_u = u
-        .iter()
-        .enumerate()
-        .filter(|&(i, _)| near(coordinate(i)))
-        .map(|(_, &v)| v)
-        .fold(f64::NEG_INFINITY, f64::max);
-    no_bump(max_u)
-}
-
 /// A trough (negative pre-shape) at `position`: half for having no bump (as [`no_bump`]), half for
 /// the field's lowest sample lying at the position, 1 / (1 + e) with e the error of the minimum.
 pub fn trough_at(
@@ -206,24 +183,6 @@ mod tests {
         // Two bumps where one is wanted: 0.5 / 2 + 0.5.
         assert!((s.bumps_at(&[bump(30.0), bump(10.0)], &[30.0], none, P) - 0.75).abs() < 1e-12);
         assert_eq!(s.bumps_at(&[], &[30.0], none, P), 0.0);
-    }
-
-    #[test]
-    fn no_bump_at_reads_only_around_its_positions() {
-        // A bump of height 4 around 40 on a 60-sample field with coordinate = index.
-        let u: Vec<f64> = (0..60)
-            .map(|i| 4.0 - (i as f64 - 40.0).powi(2))
-            .map(|v| v.max(-5.0))
-            .collect();
-        let x = |i: usize| i as f64;
-        assert_eq!(no_bump_at(&u, &[10.0], 3.0, x, P), 1.0);
-        assert_eq!(no_bump_at(&u, &[10.0, 40.0], 3.0, x, P), 1.0 / 5.0);
-        // The bump is above 0 on 39..=41: 2 around 44 reach 42 (u = 0), 3 reach 41 (u = 3).
-        assert_eq!(no_bump_at(&u, &[44.0], 2.0, x, P), 1.0);
-        assert_eq!(no_bump_at(&u, &[44.0], 3.0, x, P), 1.0 / 4.0);
-        // Periodic: a bump at 1 is 2 samples from 59.
-        let edge: Vec<f64> = (0..60).map(|i| if i == 1 { 2.0 } else { -1.0 }).collect();
-        assert_eq!(no_bump_at(&edge, &[59.0], 3.0, x, P), 1.0 / 3.0);
     }
 
     #[test]

@@ -76,18 +76,3 @@ fn absurd_step_counts_are_rejected() {
     assert!(e.contains("defaults.settle_steps"), "{e}");
     assert!(e.contains("phase 1 ('p'): settle"), "{e}");
 }
-
-#[test]
-fn a_clear_radius_belongs_to_a_no_bump_at_check_and_must_be_a_distance() {
-    let check = |kind: &str, within: &str| {
-        format!("{HEAD}[[phases]]\nname = \"p\"\nchecks = [{{ name = \"f\", kind = \"{kind}\", field = 4, at = [5.0], within = {within} }}]\n")
-    };
-    assert!(
-        problems(&check("one_of", "3.0")).contains("`within` applies only to a no_bump_at check")
-    );
-    assert!(problems(&check("no_bump_at", "-1.0"))
-        .contains("`within` = -1 must be a finite number >= 0"));
-    assert!(problems(&check("no_bump_at", "nan")).contains("`within` = NaN"));
-    assert!(problems(&format!("{HEAD}[[phases]]\nname = \"p\"\nchecks = [{{ name = \"f\", kind = \"no_bump_at\", field = 4 }}]\n")).contains("a NoBumpAt check needs at least one position"));
-    assert!(Protocol::from_toml(&check("no_bump_at", "2.5"), "ok.toml").is_ok());
-}

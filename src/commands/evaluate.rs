@@ -13,7 +13,7 @@ pub struct Args {
     /// Genome file in the neatfield format, or a built-in genome name (paper-fig5, minimal).
     #[arg(long, value_name = "FILE|NAME")]
     pub genome: String,
-    /// Protocol: a built-in name (paper, paper-layouts, reference-code, oracle-layouts) or a protocol TOML file.
+    /// Protocol: a built-in name (paper, paper-layouts, reference-code) or a protocol TOML file.
     #[arg(long, value_name = "NAME|FILE", default_value = scenarios::protocol::PAPER_PROTOCOL)]
     pub protocol: String,
     /// Seed of the field noise; the same seed gives the same scores.

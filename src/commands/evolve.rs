@@ -47,7 +47,7 @@ pub struct Args {
     /// run: 14, each with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
-    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code, oracle-layouts) or a protocol
+    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code) or a protocol
     /// TOML file [default: paper; with --fitness embodied: paper-layouts].
     #[arg(long, value_name = "NAME|FILE")]
     pub protocol: Option<String>,

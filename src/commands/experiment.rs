@@ -42,7 +42,7 @@ pub struct Args {
     /// Confirmation evaluations of a successful candidate (overrides the configuration).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
-    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code, oracle-layouts) or a protocol
+    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code) or a protocol
     /// TOML file (default: the folder's, else paper; with --fitness embodied: paper-layouts).
     #[arg(long, value_name = "NAME|FILE")]
     pub protocol: Option<String>,
