@@ -462,6 +462,16 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
     assert!(config.contains("confirmation_evaluations = 1"), "{config}");
     assert!(config.contains("elite_with_record = true"), "{config}");
     let config: evolution::EvolutionConfig = toml::from_str(&config).expect("config");
+    // Clean records live on, species breed from genomes that ran episodes, and several
+    // candidates a generation go to confirmation.
+    assert_eq!(
+        (
+            config.reproduction.clean_elites,
+            config.reproduction.parent_floor,
+            config.stop.candidates
+        ),
+        (3, Some(1.0), 4)
+    );
     // The threshold adapts to keep the species few, never below the paper's 4.0.
     assert_eq!(
         (

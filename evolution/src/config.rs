@@ -132,6 +132,16 @@ pub struct ReproductionConfig {
     /// copied unchanged whatever the species' size, so that its record goes on growing
     /// (paper: false; embodied runs: true unless the configuration says otherwise).
     pub elite_with_record: bool,
+    /// Besides its champion, up to this many of a species' members whose record of evidence is
+    /// flawless are copied unchanged, best first, so that genomes right in every trial so far
+    /// go on gathering evidence instead of one good draw each (paper: 0; embodied runs: 3
+    /// unless the configuration says otherwise).
+    pub clean_elites: usize,
+    /// When at least two members of a species score above this fitness, only they parent its
+    /// offspring (paper: none; embodied runs: 1, above which lie exactly the genomes that ran
+    /// episodes, unless the configuration says otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parent_floor: Option<f64>,
     /// A species not improved for this many generations gets no offspring (paper: 5).
     pub stagnation_generations: usize,
     /// When the best fitness has not improved for this many generations... (paper: 15)
@@ -146,6 +156,8 @@ impl Default for ReproductionConfig {
             survival_fraction: 0.2,
             elite_min_species_size: 5,
             elite_with_record: false,
+            clean_elites: 0,
+            parent_floor: None,
             stagnation_generations: 5,
             plateau_generations: 15,
             plateau_species: 2,
@@ -175,6 +187,10 @@ pub struct StopConfig {
     /// Extra evaluations, with other noise seeds, a genome meeting the rule must also pass before
     /// the run counts it a success (paper: 0, one noisy evaluation decides).
     pub confirmation_evaluations: usize,
+    /// Genomes meeting the rule that a generation puts to confirmation, the champion first and
+    /// then the best others, until one is confirmed (paper: 1; embodied runs: 4 unless the
+    /// configuration says otherwise).
+    pub candidates: usize,
 }
 
 impl Default for StopConfig {
@@ -183,6 +199,7 @@ impl Default for StopConfig {
             objective_threshold: 0.9,
             rule: StopRule::EveryObjective,
             confirmation_evaluations: 0,
+            candidates: 1,
         }
     }
 }
@@ -682,8 +699,12 @@ impl EvolutionConfig {
         );
         c.positive_count("reproduction.plateau_generations", r.plateau_generations);
         c.positive_count("reproduction.plateau_species", r.plateau_species);
+        if let Some(floor) = r.parent_floor {
+            c.finite("reproduction.parent_floor", floor);
+        }
 
         c.finite("stop.objective_threshold", self.stop.objective_threshold);
+        c.positive_count("stop.candidates", self.stop.candidates);
         if self.stop.confirmation_evaluations > 100 {
             c.add(
                 "stop.confirmation_evaluations",

@@ -11,7 +11,7 @@ use crate::genome::Genome;
 use crate::init::minimal_genome;
 use crate::innovation::InnovationTracker;
 use crate::mutation::mutate;
-use crate::reproduction::{allocate_offspring, eligible_species, keeps_champion, survivors};
+use crate::reproduction::{allocate_offspring, eligible_species, keeps_champion, parent_count};
 use crate::seeds::{self, Purpose};
 use crate::species::{choose_representatives, speciate, Species};
 
@@ -114,6 +114,20 @@ pub struct Individual {
     /// for the evaluator to build on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prior: Option<Fitness>,
+}
+
+impl Individual {
+    /// This member copied unchanged into the next generation of species `species`, carrying
+    /// its fitness as a prior when that holds pooled evidence.
+    fn carried_over(&self, species: u32) -> Individual {
+        Individual {
+            genome: self.genome.clone(),
+            fitness: None,
+            species: None,
+            parent_species: Some(species),
+            prior: self.fitness.clone().filter(|f| f.evidence.is_some()),
+        }
+    }
 }
 
 /// The best genome found so far.
@@ -333,37 +347,123 @@ impl Population {
         })
     }
 
-    /// Re-evaluates a champion that meets the stop rule with `stop.confirmation_evaluations`
-    /// further noise seeds.
+    /// Re-evaluates genomes that meet the stop rule with `stop.confirmation_evaluations`
+    /// further noise seeds: the champion first, then, while none is confirmed, the best other
+    /// members of the generation that meet the rule, up to `stop.candidates` genomes in all.
     ///
     /// Without evidence (abstract runs) every evaluation must pass; otherwise the champion's
     /// fitness becomes the worst of its evaluations (objective by objective), so a lucky genome
     /// no longer ends the run. With pooled evidence the evaluations run one after another, each
-    /// adding to the record, until one fails the stop rule; the champion is confirmed when the
+    /// adding to the record, until one fails the stop rule; a candidate is confirmed when the
     /// final record meets the stop rule and the evaluator finds it evidence enough
     /// ([`Evaluator::settles`]). Either way the record, failures included, becomes the
-    /// fitness of the champion and of its copies in the generation, for an elite to carry on.
+    /// fitness of the candidate and of its copies in the generation, for an elite to carry on.
+    /// A confirmed candidate other than the champion becomes the champion.
     pub fn confirm_champion(&mut self, evaluator: &dyn Evaluator, config: &EvolutionConfig) {
-        let extra = config.stop.confirmation_evaluations;
-        let seed = self.seed;
-        let Some(champion) = self.champion.as_mut() else {
-            return;
-        };
-        if extra == 0 || champion.confirmed || !champion.fitness.meets(config) {
+        if config.stop.confirmation_evaluations == 0 {
             return;
         }
-        let genome = champion.genome.clone();
-        let generation = champion.generation;
-        let before = champion.fitness.clone();
-        // A champion whose record grew since a failed confirmation meets fresh seeds.
+        let mut tried: Vec<Genome> = Vec::new();
+        for _ in 0..config.stop.candidates.max(1) {
+            let champion = match &self.champion {
+                Some(c) if c.confirmed => return,
+                Some(c) if c.fitness.meets(config) && !tried.contains(&c.genome) => Some(c),
+                _ => None,
+            };
+            // Each candidate other than the champion draws its confirmations from a stream of
+            // its own, so that one hard layout does not fail every candidate of a generation.
+            let (genome, before, stream, generation) = match champion {
+                Some(c) => (c.genome.clone(), c.fitness.clone(), self.seed, c.generation),
+                None => match self.next_candidate(config, &tried) {
+                    Some(i) => {
+                        let m = &self.members[i];
+                        let fitness = m.fitness.clone().unwrap_or(Fitness::new(vec![], 0.0));
+                        let stream =
+                            seeds::derive(self.seed, self.generation, i, Purpose::Candidate);
+                        (m.genome.clone(), fitness, stream, self.generation)
+                    }
+                    None => return,
+                },
+            };
+            let is_champion = champion.is_some();
+            tried.push(genome.clone());
+            let (after, confirmed) =
+                self.confirm(evaluator, config, &genome, &before, (stream, generation));
+            if before.evidence.is_some() {
+                for m in &mut self.members {
+                    if m.fitness.as_ref() == Some(&before) && m.genome == genome {
+                        m.fitness = Some(after.clone());
+                    }
+                }
+            }
+            if is_champion {
+                if let Some(c) = self.champion.as_mut() {
+                    c.confirmed = confirmed;
+                    if !(confirmed && before.evidence.is_none()) {
+                        c.fitness = after;
+                    }
+                }
+            } else if confirmed {
+                self.champion = Some(Champion {
+                    genome,
+                    fitness: if before.evidence.is_some() {
+                        after
+                    } else {
+                        before
+                    },
+                    generation,
+                    confirmed: true,
+                });
+            }
+            if confirmed {
+                return;
+            }
+        }
+    }
+
+    /// The best member meeting the stop rule whose genome is neither the champion's nor among
+    /// those `tried`.
+    fn next_candidate(&self, config: &EvolutionConfig, tried: &[Genome]) -> Option<usize> {
+        let champion = self.champion.as_ref().map(|c| &c.genome);
+        (0..self.members.len())
+            .filter(|&i| {
+                let m = &self.members[i];
+                m.fitness.as_ref().is_some_and(|f| f.meets(config))
+                    && Some(&m.genome) != champion
+                    && !tried.contains(&m.genome)
+            })
+            .reduce(|a, b| {
+                let key = |i: usize| self.members[i].fitness.as_ref().map(|f| f.rank_key(config));
+                if key(b) > key(a) {
+                    b
+                } else {
+                    a
+                }
+            })
+    }
+
+    /// Runs the confirmation evaluations of `genome`, whose fitness so far is `before`, their
+    /// seeds drawn from `(stream, generation)` (the run's seed and the generation the champion
+    /// was first evaluated in, or a candidate's own): the fitness they leave it with and
+    /// whether it is confirmed.
+    fn confirm(
+        &mut self,
+        evaluator: &dyn Evaluator,
+        config: &EvolutionConfig,
+        genome: &Genome,
+        before: &Fitness,
+        (seed, generation): (u64, usize),
+    ) -> (Fitness, bool) {
+        let extra = config.stop.confirmation_evaluations;
+        // A genome whose record grew since a failed confirmation meets fresh seeds.
         let pooled = before.evidence.map_or(1, |e| e.evaluations as usize);
         let first = pooled.saturating_sub(1) * extra;
         let seed_of = |i: usize| seeds::derive(seed, generation, first + i, Purpose::Confirmation);
-        let (after, confirmed) = if before.evidence.is_some() {
+        if before.evidence.is_some() {
             let mut current = before.clone();
             for i in 0..extra {
                 let mut next = evaluator
-                    .evaluate_all_with_priors(&[(&genome, seed_of(i))], &[Some(&current)])
+                    .evaluate_all_with_priors(&[(genome, seed_of(i))], &[Some(&current)])
                     .remove(0);
                 self.evaluations += 1;
                 // An evaluation that could not run keeps the record it was given.
@@ -380,7 +480,7 @@ impl Population {
         } else {
             let results: Vec<Fitness> = (0..extra)
                 .into_par_iter()
-                .map(|i| evaluator.evaluate(&genome, seed_of(i)))
+                .map(|i| evaluator.evaluate(genome, seed_of(i)))
                 .collect();
             self.evaluations += extra as u64;
             let mut worst = before.clone();
@@ -391,23 +491,6 @@ impl Population {
                 worst.total = worst.total.min(f.total);
             }
             (worst, results.iter().all(|f| f.meets(config)))
-        };
-        let Some(champion) = self.champion.as_mut() else {
-            return;
-        };
-        if confirmed {
-            champion.confirmed = true;
-            if before.evidence.is_none() {
-                return;
-            }
-        }
-        champion.fitness = after.clone();
-        if before.evidence.is_some() {
-            for m in &mut self.members {
-                if m.fitness.as_ref() == Some(&before) && m.genome == genome {
-                    m.fitness = Some(after.clone());
-                }
-            }
         }
     }
 
@@ -441,17 +524,36 @@ impl Population {
             let mut count = count;
             let elite = &self.members[members[0]];
             let has_record = elite.fitness.as_ref().is_some_and(|f| f.evidence.is_some());
+            let mut kept: Vec<&Genome> = Vec::new();
             if count > 0 && keeps_champion(members.len(), has_record, config) {
-                next.push(Individual {
-                    genome: elite.genome.clone(),
-                    fitness: None,
-                    species: None,
-                    parent_species: Some(species.id),
-                    prior: elite.fitness.clone().filter(|f| f.evidence.is_some()),
-                });
+                next.push(elite.carried_over(species.id));
+                kept.push(&elite.genome);
                 count -= 1;
             }
-            let parents = &members[..survivors(members.len(), config)];
+            // Members right in every trial so far keep gathering evidence too: with the species
+            // champion alone, run P's clean genomes of generation 117 (one of them right on 400
+            // regression layouts) were gone four generations later.
+            let clean = members[1..].iter().map(|&i| &self.members[i]).filter(|m| {
+                m.fitness
+                    .as_ref()
+                    .and_then(|f| f.evidence)
+                    .is_some_and(|e| e.flawless())
+            });
+            let mut clean_kept = 0;
+            for m in clean {
+                if count == 0 || clean_kept == config.reproduction.clean_elites {
+                    break;
+                }
+                if kept.contains(&&m.genome) {
+                    continue;
+                }
+                next.push(m.carried_over(species.id));
+                kept.push(&m.genome);
+                clean_kept += 1;
+                count -= 1;
+            }
+            let totals: Vec<f64> = members.iter().map(|&i| self.total(i)).collect();
+            let parents = &members[..parent_count(&totals, config)];
             for _ in 0..count {
                 let mut rng = seeds::rng(self.seed, generation, next.len(), Purpose::Offspring);
                 let mut child = if parents.len() == 1 {

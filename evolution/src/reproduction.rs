@@ -89,6 +89,24 @@ pub fn survivors(size: usize, config: &EvolutionConfig) -> usize {
     ((size as f64 * keep).ceil() as usize).clamp(1, size.max(1))
 }
 
+/// The parents of a species' offspring: of its members ranked best first (`totals`, their
+/// fitness, in the same order), the best `survival_fraction`, narrowed to those scoring above
+/// `parent_floor` when at least two do. Returns how many of the ranked members breed.
+pub fn parent_count(totals: &[f64], config: &EvolutionConfig) -> usize {
+    let keep = survivors(totals.len(), config);
+    match config.reproduction.parent_floor {
+        Some(floor) => {
+            let above = totals.iter().take_while(|&&t| t > floor).count();
+            if above >= 2 {
+                keep.min(above)
+            } else {
+                keep
+            }
+        }
+        None => keep,
+    }
+}
+
 /// Whether a species of `size` members has its champion (which `has_record` or not) copied
 /// unchanged.
 pub fn keeps_champion(size: usize, has_record: bool, config: &EvolutionConfig) -> bool {

@@ -18,6 +18,9 @@ pub enum Purpose {
     Speciation = 4,
     /// The extra evaluations that confirm a champion.
     Confirmation = 5,
+    /// The seed stream of a stop candidate other than the champion, from which its
+    /// confirmations' seeds derive as the champion's do from the run's seed.
+    Candidate = 6,
 }
 
 /// SplitMix64's finaliser: a bijective mix, so distinct inputs give distinct, well-spread outputs.

@@ -166,6 +166,12 @@ fn out_of_range_values_are_rejected_by_key_path() {
     let p = problems("[speciation]\nthreshold = nan\n");
     assert!(p[0].starts_with("speciation.threshold:"), "{p:?}");
 
+    let p = problems("[stop]\ncandidates = 0\n");
+    assert!(p[0].starts_with("stop.candidates:"), "{p:?}");
+
+    let p = problems("[reproduction]\nparent_floor = nan\n");
+    assert!(p[0].starts_with("reproduction.parent_floor:"), "{p:?}");
+
     let p = problems("[steps]\ntau = inf\n");
     assert!(p[0].starts_with("steps.tau:"), "{p:?}");
 

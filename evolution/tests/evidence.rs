@@ -308,3 +308,143 @@ fn the_failure_rate_bound_follows_the_beta_posterior() {
     assert_eq!(record(10, 0).failure_rate_below(1.0), 1.0);
     assert_eq!(record(10, 10).failure_rate_below(f64::NAN), 0.0);
 }
+
+/// Right in every generation's evaluation; in confirmations (one genome alone) right only for
+/// genomes whose JSON hashes to an even number. Ties at the top are broken by the hash too, so
+/// which genome ranks first has nothing to do with whether it can be confirmed.
+struct Split;
+
+impl Split {
+    fn hash(genome: &Genome) -> u64 {
+        let text = serde_json::to_string(genome).expect("genome JSON");
+        text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        })
+    }
+
+    fn confirmable(genome: &Genome) -> bool {
+        Self::hash(genome) % 2 == 0
+    }
+}
+
+impl Evaluator for Split {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        self.evaluate_all_with_priors(&[(genome, seed)], &[None])
+            .remove(0)
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        jobs.iter()
+            .zip(priors)
+            .map(|(&(genome, _), &prior)| {
+                let passed = if jobs.len() > 1 || Self::confirmable(genome) {
+                    4
+                } else {
+                    0
+                };
+                let known = prior.and_then(|p| p.evidence).unwrap_or_default();
+                let mut f = Unconfirmable::fitness(known.add(4, passed, passed as f64));
+                f.total += (Self::hash(genome) % 100) as f64 * 1e-4;
+                f
+            })
+            .collect()
+    }
+}
+
+#[test]
+fn later_candidates_are_confirmed_when_the_champion_fails() {
+    let mut config = config();
+    config.population.size = 60;
+    config.stop.objective_threshold = 0.9;
+    config.stop.confirmation_evaluations = 2;
+    // A generation whose champion cannot be confirmed and whose runner-up (the only member
+    // with its total) can.
+    let runner_up = |p: &Population| {
+        let total =
+            |m: &evolution::population::Individual| m.fitness.as_ref().map_or(0.0, |f| f.total);
+        let champion = p.champion.as_ref().expect("champion");
+        let below: Vec<_> = p
+            .members
+            .iter()
+            .filter(|m| total(m) < champion.fitness.total)
+            .collect();
+        let best = below.iter().map(|m| total(m)).fold(f64::MIN, f64::max);
+        let at: Vec<_> = below.into_iter().filter(|m| total(m) == best).collect();
+        (at.len() == 1).then(|| at[0].genome.clone())
+    };
+    let (population, second) = (0..200)
+        .map(|seed| {
+            let mut p = Population::new(&config, seed);
+            p.evaluate(&Split);
+            p.speciate(&config);
+            p
+        })
+        .filter(|p| !Split::confirmable(&p.champion.as_ref().expect("champion").genome))
+        .filter(|p| {
+            p.members
+                .iter()
+                .filter(|m| m.genome == p.champion.as_ref().unwrap().genome)
+                .count()
+                == 1
+        })
+        .find_map(|p| runner_up(&p).filter(Split::confirmable).map(|g| (p, g)))
+        .expect("a champion that fails its confirmation and a runner-up that passes");
+    let failing = population.champion.clone().expect("champion").genome;
+
+    let mut one = population.clone();
+    one.confirm_champion(&Split, &config);
+    assert!(!one.succeeded(&config), "one candidate: the champion alone");
+    assert_eq!(one.evaluations, population.evaluations + 1);
+
+    let mut several = population.clone();
+    let mut wide = config.clone();
+    wide.stop.candidates = 4;
+    several.confirm_champion(&Split, &wide);
+    assert!(several.succeeded(&wide), "a later candidate is confirmed");
+    let champion = several.champion.as_ref().expect("champion");
+    assert!(champion.genome == second && champion.genome != failing);
+    let e = champion.fitness.evidence.expect("evidence");
+    assert_eq!((e.evaluations, e.trials, e.successes), (3, 12, 12));
+    // The failed champion's copy in the generation keeps its failure.
+    for m in several.members.iter().filter(|m| m.genome == failing) {
+        let f = m.fitness.as_ref().expect("evaluated");
+        assert!(!f.meets(&wide), "a failed confirmation was forgotten");
+    }
+    // The champion failed its first confirmation; the runner-up passed both.
+    assert_eq!(several.evaluations - population.evaluations, 1 + 2);
+}
+
+#[test]
+fn species_keep_their_clean_records_besides_their_champion() {
+    let mut config = config();
+    config.reproduction.elite_with_record = true;
+    for clean in [0, 2] {
+        config.reproduction.clean_elites = clean;
+        let mut population = Population::new(&config, 3);
+        let mut widest = 0;
+        evolve(&mut population, &config, &Pooling, None, |_, p| {
+            let mut carried: std::collections::BTreeMap<u32, Vec<&Fitness>> = Default::default();
+            for m in p.members.iter() {
+                if let (Some(prior), Some(species)) = (&m.prior, m.parent_species) {
+                    carried.entry(species).or_default().push(prior);
+                }
+            }
+            for priors in carried.values() {
+                assert!(priors.len() <= 1 + clean, "{} carried", priors.len());
+                // Beyond the species champion, only flawless records.
+                let flawed = priors
+                    .iter()
+                    .filter(|f| !f.evidence.is_some_and(|e| e.flawless()))
+                    .count();
+                assert!(flawed <= 1, "{flawed} flawed records carried");
+                widest = widest.max(priors.len());
+            }
+        })
+        .expect("run");
+        assert_eq!(widest, 1 + clean, "clean elites {clean}");
+    }
+}

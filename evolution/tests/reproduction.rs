@@ -2,7 +2,9 @@
 
 use evolution::config::EvolutionConfig;
 use evolution::init::minimal_genome;
-use evolution::reproduction::{allocate_offspring, eligible_species, keeps_champion, survivors};
+use evolution::reproduction::{
+    allocate_offspring, eligible_species, keeps_champion, parent_count, survivors,
+};
 use evolution::seeds::{rng, Purpose};
 use evolution::species::{speciate, Species};
 use evolution::Genome;
@@ -108,6 +110,37 @@ fn survivors_are_the_best_fifth_and_at_least_one() {
     keep.reproduction.elite_with_record = true;
     assert!(keeps_champion(1, true, &keep));
     assert!(!keeps_champion(1, false, &keep));
+}
+
+#[test]
+fn a_parent_floor_narrows_the_parents_to_the_members_above_it_when_two_are() {
+    let mut config = EvolutionConfig::default();
+    // Ten members, best first: three ran episodes (above 1), seven did not.
+    let totals = [1.9, 1.8, 1.7, 0.95, 0.9, 0.9, 0.8, 0.7, 0.6, 0.5];
+    assert_eq!(
+        parent_count(&totals, &config),
+        2,
+        "the paper: the best fifth"
+    );
+    config.reproduction.parent_floor = Some(1.0);
+    assert_eq!(
+        parent_count(&totals, &config),
+        2,
+        "the fifth is above the floor"
+    );
+    config.reproduction.survival_fraction = 0.5;
+    assert_eq!(
+        parent_count(&totals, &config),
+        3,
+        "only the three above the floor"
+    );
+    // One member above the floor is no lineage: the species breeds as without a floor.
+    let one = [1.9, 0.95, 0.9, 0.9, 0.8, 0.7];
+    assert_eq!(parent_count(&one, &config), 3);
+    // Nobody above it (an abstract run, totals at most 1): the floor changes nothing.
+    let none = [1.0, 0.9, 0.8, 0.7];
+    assert_eq!(parent_count(&none, &config), 2);
+    assert_eq!(parent_count(&[1.5], &config), 1);
 }
 
 #[test]

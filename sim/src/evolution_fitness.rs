@@ -30,6 +30,11 @@ pub struct EmbodiedCounts {
     pub episodes: usize,
 }
 
+/// The fitness between the genomes that ran no episode (their abstract total, at most 1) and
+/// those that did (1 + half the embodied score and success estimate, above 1): an embodied
+/// run breeds a species from the genomes above it when it has two.
+pub const EPISODE_FITNESS_FLOOR: f64 = 1.0;
+
 /// The default largest share of a generation's genomes that runs episodes.
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 

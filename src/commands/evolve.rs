@@ -16,7 +16,7 @@ use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
 use sim::evolution_fitness::{
-    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE,
+    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE, EPISODE_FITNESS_FLOOR,
 };
 use sim::fitness::EmbodiedSettings;
 
@@ -162,11 +162,31 @@ pub const EMBODIED_TARGET_SPECIES: usize = 10;
 /// get there, 0.5 six.
 pub const EMBODIED_THRESHOLD_STEP: f64 = 0.5;
 
+/// How many members with a flawless record of episodes, besides its champion, a species of an
+/// embodied run copies unchanged. In run P (one elite a species) the genomes right in all 40
+/// episodes of generation 117 each had one draw: one of them was right on 400 regression
+/// layouts, ranked third, and was gone four generations later.
+pub const EMBODIED_CLEAN_ELITES: usize = 3;
+
+/// How many genomes meeting the stop rule a generation of an embodied run puts to
+/// confirmation. Run P confirmed one a generation, the best by total, which near the top ranks
+/// promptness more than reliability; each failed, often after a few evaluations, while others
+/// right in every episode so far were never tried.
+pub const EMBODIED_STOP_CANDIDATES: usize = 4;
+
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
 /// `--confirm` or the file sets `stop.confirmation_evaluations`.
 /// A species' champion with a record of episodes is kept whatever the species' size unless
-/// the file sets `reproduction.elite_with_record`. An embodied run's compatibility threshold
+/// the file sets `reproduction.elite_with_record`; so are up to [`EMBODIED_CLEAN_ELITES`] more
+/// members right in every episode so far (`reproduction.clean_elites`). A species with two
+/// members that ran episodes breeds from those alone (`reproduction.parent_floor`, default
+/// [`EPISODE_FITNESS_FLOOR`]): in run P, a species bred from its best fifth also when fewer
+/// than a fifth passed the pre-filter (generation 133: 46 genomes ran episodes, 709 were in
+/// the species of the best), its parents were then mostly genomes below the pre-filter, and
+/// the genomes running episodes fell from about 100 a generation to 1-14 in four generations.
+/// Up to [`EMBODIED_STOP_CANDIDATES`] genomes a generation go to confirmation
+/// (`stop.candidates`). An embodied run's compatibility threshold
 /// rises above the paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species, by
 /// [`EMBODIED_THRESHOLD_STEP`] a generation, unless the file sets `speciation.target_species`
 /// (or `threshold_min`, `threshold_step`).
@@ -199,6 +219,15 @@ pub fn load_config(
     let embodied = embodied.is_some();
     if embodied && !sets("reproduction", "elite_with_record") {
         config.reproduction.elite_with_record = true;
+    }
+    if embodied && !sets("reproduction", "clean_elites") {
+        config.reproduction.clean_elites = EMBODIED_CLEAN_ELITES;
+    }
+    if embodied && !sets("reproduction", "parent_floor") {
+        config.reproduction.parent_floor = Some(EPISODE_FITNESS_FLOOR);
+    }
+    if embodied && !sets("stop", "candidates") {
+        config.stop.candidates = EMBODIED_STOP_CANDIDATES;
     }
     if embodied && !sets("speciation", "target_species") {
         config.speciation.target_species = EMBODIED_TARGET_SPECIES;
