@@ -325,6 +325,16 @@ impl Population {
 
     /// Index of this generation's best member: one meeting the stop rule first, then by total.
     pub fn best_index(&self, config: &EvolutionConfig) -> Option<usize> {
+        self.best_among(config, |_| true)
+    }
+
+    /// Index of the best member (by [`Fitness::rank_key`], the first of equals) that `admit`
+    /// lets in.
+    fn best_among(
+        &self,
+        config: &EvolutionConfig,
+        admit: impl Fn(&Individual) -> bool,
+    ) -> Option<usize> {
         let key = |i: usize| {
             self.members[i]
                 .fitness
@@ -332,7 +342,9 @@ impl Population {
                 .map(|f| f.rank_key(config))
                 .unwrap_or((false, -1.0))
         };
-        (0..self.members.len()).reduce(|a, b| if key(b) > key(a) { b } else { a })
+        (0..self.members.len())
+            .filter(|&i| admit(&self.members[i]))
+            .reduce(|a, b| if key(b) > key(a) { b } else { a })
     }
 
     /// Whether the run is over: it succeeded, or the last generation is done.
@@ -425,21 +437,11 @@ impl Population {
     /// those `tried`.
     fn next_candidate(&self, config: &EvolutionConfig, tried: &[Genome]) -> Option<usize> {
         let champion = self.champion.as_ref().map(|c| &c.genome);
-        (0..self.members.len())
-            .filter(|&i| {
-                let m = &self.members[i];
-                m.fitness.as_ref().is_some_and(|f| f.meets(config))
-                    && Some(&m.genome) != champion
-                    && !tried.contains(&m.genome)
-            })
-            .reduce(|a, b| {
-                let key = |i: usize| self.members[i].fitness.as_ref().map(|f| f.rank_key(config));
-                if key(b) > key(a) {
-                    b
-                } else {
-                    a
-                }
-            })
+        self.best_among(config, |m| {
+            m.fitness.as_ref().is_some_and(|f| f.meets(config))
+                && Some(&m.genome) != champion
+                && !tried.contains(&m.genome)
+        })
     }
 
     /// Runs the confirmation evaluations of `genome`, whose fitness so far is `before`, their
