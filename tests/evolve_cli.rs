@@ -470,7 +470,7 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
             config.reproduction.parent_floor,
             config.stop.candidates
         ),
-        (3, Some(1.0), 4)
+        (3, Some(1.0), 8)
     );
     // The threshold adapts to keep the species few, never below the paper's 4.0.
     assert_eq!(

@@ -188,7 +188,7 @@ pub struct StopConfig {
     /// the run counts it a success (paper: 0, one noisy evaluation decides).
     pub confirmation_evaluations: usize,
     /// Genomes meeting the rule that a generation puts to confirmation, the champion first and
-    /// then the best others, until one is confirmed (paper: 1; embodied runs: 4 unless the
+    /// then the best others, until one is confirmed (paper: 1; embodied runs: 8 unless the
     /// configuration says otherwise).
     pub candidates: usize,
 }

@@ -171,8 +171,11 @@ pub const EMBODIED_CLEAN_ELITES: usize = 3;
 /// How many genomes meeting the stop rule a generation of an embodied run puts to
 /// confirmation. Run P confirmed one a generation, the best by total, which near the top ranks
 /// promptness more than reliability; each failed, often after a few evaluations, while others
-/// right in every episode so far were never tried.
-pub const EMBODIED_STOP_CANDIDATES: usize = 4;
+/// right in every episode so far were never tried. Resumed from P's generation 141 under the
+/// rules above, generations 142-144 had 25 such genomes each, and four candidates a
+/// generation took 6-15 confirmation evaluations of at most 40 episodes in all (a wrong genome
+/// is usually caught in its first or second), against 3,000-3,460 episodes in the generation.
+pub const EMBODIED_STOP_CANDIDATES: usize = 8;
 
 /// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
 /// An embodied run confirms a stop candidate on the episode set's further evaluations unless
