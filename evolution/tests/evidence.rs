@@ -123,6 +123,12 @@ fn a_resumed_pooling_run_ends_as_the_uninterrupted_one() {
 struct Unconfirmable;
 
 impl Unconfirmable {
+    /// The record of `prior` with one more evaluation of four trials, `passed` of them right.
+    fn four_more(prior: Option<&Fitness>, passed: u64) -> Fitness {
+        let known = prior.and_then(|p| p.evidence).unwrap_or_default();
+        Self::fitness(known.add(4, passed, passed as f64))
+    }
+
     fn fitness(evidence: Evidence) -> Fitness {
         let flawless = f64::from(u8::from(evidence.flawless()));
         Fitness {
@@ -147,10 +153,7 @@ impl Evaluator for Unconfirmable {
         priors
             .iter()
             .take(jobs.len())
-            .map(|p| {
-                let known = p.and_then(|p| p.evidence).unwrap_or_default();
-                Self::fitness(known.add(4, passed, passed as f64))
-            })
+            .map(|&p| Self::four_more(p, passed))
             .collect()
     }
 }
@@ -211,10 +214,7 @@ impl Evaluator for NeverSettled {
         priors
             .iter()
             .take(jobs.len())
-            .map(|p| {
-                let known = p.and_then(|p| p.evidence).unwrap_or_default();
-                Unconfirmable::fitness(known.add(4, 4, 4.0))
-            })
+            .map(|&p| Unconfirmable::four_more(p, 4))
             .collect()
     }
 
@@ -346,8 +346,7 @@ impl Evaluator for Split {
                 } else {
                     0
                 };
-                let known = prior.and_then(|p| p.evidence).unwrap_or_default();
-                let mut f = Unconfirmable::fitness(known.add(4, passed, passed as f64));
+                let mut f = Unconfirmable::four_more(prior, passed);
                 f.total += (Self::hash(genome) % 100) as f64 * 1e-4;
                 f
             })
