@@ -408,21 +408,21 @@ impl Population {
                     }
                 }
             }
+            // Without evidence a confirmed genome keeps the fitness it was picked on.
+            let fitness = if confirmed && before.evidence.is_none() {
+                before
+            } else {
+                after
+            };
             if is_champion {
                 if let Some(c) = self.champion.as_mut() {
                     c.confirmed = confirmed;
-                    if !(confirmed && before.evidence.is_none()) {
-                        c.fitness = after;
-                    }
+                    c.fitness = fitness;
                 }
             } else if confirmed {
                 self.champion = Some(Champion {
                     genome,
-                    fitness: if before.evidence.is_some() {
-                        after
-                    } else {
-                        before
-                    },
+                    fitness,
                     generation,
                     confirmed: true,
                 });

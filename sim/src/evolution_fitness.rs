@@ -281,7 +281,7 @@ impl EmbodiedEvaluator {
                 // genome right in every episode of many generations outranks a lucky newcomer.
                 Fitness {
                     objectives,
-                    total: 1.0 + 0.5 * (score + evidence.success_estimate()),
+                    total: EPISODE_FITNESS_FLOOR + 0.5 * (score + evidence.success_estimate()),
                     evidence: self.settings.episodes.pool_evidence.then_some(evidence),
                 }
             }

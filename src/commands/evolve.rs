@@ -220,17 +220,20 @@ pub fn load_config(
         }
     }
     let embodied = embodied.is_some();
-    if embodied && !sets("reproduction", "elite_with_record") {
-        config.reproduction.elite_with_record = true;
-    }
-    if embodied && !sets("reproduction", "clean_elites") {
-        config.reproduction.clean_elites = EMBODIED_CLEAN_ELITES;
-    }
-    if embodied && !sets("reproduction", "parent_floor") {
-        config.reproduction.parent_floor = Some(EPISODE_FITNESS_FLOOR);
-    }
-    if embodied && !sets("stop", "candidates") {
-        config.stop.candidates = EMBODIED_STOP_CANDIDATES;
+    if embodied {
+        let r = &mut config.reproduction;
+        if !sets("reproduction", "elite_with_record") {
+            r.elite_with_record = true;
+        }
+        if !sets("reproduction", "clean_elites") {
+            r.clean_elites = EMBODIED_CLEAN_ELITES;
+        }
+        if !sets("reproduction", "parent_floor") {
+            r.parent_floor = Some(EPISODE_FITNESS_FLOOR);
+        }
+        if !sets("stop", "candidates") {
+            config.stop.candidates = EMBODIED_STOP_CANDIDATES;
+        }
     }
     if embodied && !sets("speciation", "target_species") {
         config.speciation.target_species = EMBODIED_TARGET_SPECIES;
