@@ -442,8 +442,7 @@ impl Episode {
     /// cycle, so an observed episode is the episode `run` gives.
     pub fn cycle_observed(&mut self, observer: &mut dyn EpisodeObserver) -> Result<(), SceneError> {
         let percept = self.perception.sense(&self.scene);
-        let section = self.scene.settings().section.width_cm;
-        let stimuli = percept.stimuli(self.perception.settings(), section);
+        let stimuli = percept.stimuli(self.perception.settings(), &self.scene.settings().section);
         for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
             self.arch
                 .set_stimuli(*field, stimuli)

@@ -12,6 +12,7 @@ use scenarios::FrameKind;
 use serde::{Deserialize, Serialize};
 
 use crate::scene::{FrameState, Scene};
+use crate::settings::SectionSettings;
 
 /// Perception settings; the defaults are a perfect camera and the paper's stimuli.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -94,10 +95,14 @@ pub struct Percept {
 impl Percept {
     /// The stimuli for the three input fields (small, large, hand); positions outside the
     /// section give no stimulus (task.md: amplitude 0 outside [0, 60]).
-    pub fn stimuli(&self, settings: &PerceptionSettings, section_cm: f64) -> [Vec<Stimulus>; 3] {
+    pub fn stimuli(
+        &self,
+        settings: &PerceptionSettings,
+        section: &SectionSettings,
+    ) -> [Vec<Stimulus>; 3] {
         let make = |ps: &[f64]| -> Vec<Stimulus> {
             ps.iter()
-                .filter(|p| (0.0..=section_cm).contains(*p))
+                .filter(|&&p| section.contains(p))
                 .map(|&p| Stimulus {
                     position: p,
                     amplitude: settings.amplitude,
@@ -149,10 +154,11 @@ impl Perception {
         let rest = scene.settings().table.top_z + 0.5 * frame.spec.height;
         let c = frame.centre(scene.world());
         let s = scene.settings();
-        // A frame pushed off the section (toward the container, say) is no longer a task object.
-        let p = s.section.p_cm(c.y);
-        let over_section = p >= -0.5 * s.section.width_cm
-            && p <= 1.5 * s.section.width_cm
+        // A frame off the section (one that bounced out of the container onto the table
+        // beside it, say) gives no stimulus, so it is no task object either: neither the
+        // read-out nor the oracle may count it (random-20045: a large frame at 64 cm, which
+        // the human then packed, was judged a joint carry the robot never joined).
+        let over_section = s.section.contains(s.section.p_cm(c.y))
             && c.x > s.table.x_range[0]
             && c.x < s.table.x_range[1];
         c.z - rest <= lifted_m && over_section

@@ -155,6 +155,12 @@ impl SectionSettings {
     pub fn p_cm(&self, y: f64) -> f64 {
         (y - self.y_at_zero) * 100.0
     }
+
+    /// Whether task position `p_cm` lies on the section, [0, width_cm]: what the camera maps
+    /// onto the fields, hence what the robot can be asked to act on.
+    pub fn contains(&self, p_cm: f64) -> bool {
+        (0.0..=self.width_cm).contains(&p_cm)
+    }
 }
 
 /// A window frame: a rectangular ring of four bars lying flat, long along x (away from the robot).

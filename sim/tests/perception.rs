@@ -33,7 +33,7 @@ fn frames_become_stimuli_on_their_fields_and_the_hand_only_over_the_workspace() 
     assert!((first.large[0] - 30.0).abs() < 0.1);
     // At rest the hand is away from the table: no hand stimulus.
     assert_eq!(first.hand, None);
-    let stimuli = first.stimuli(camera.settings(), 60.0);
+    let stimuli = first.stimuli(camera.settings(), &s.settings().section);
     assert_eq!(
         (stimuli[0].len(), stimuli[1].len(), stimuli[2].len()),
         (2, 1, 0)
@@ -45,7 +45,46 @@ fn frames_become_stimuli_on_their_fields_and_the_hand_only_over_the_workspace() 
     let hovering = camera.observe(&s);
     let p = hovering.hand.expect("the hovering hand is seen");
     assert!((p - 40.0).abs() < 0.5, "{p}");
-    assert_eq!(hovering.stimuli(camera.settings(), 60.0)[2].len(), 1);
+    assert_eq!(
+        hovering.stimuli(camera.settings(), &s.settings().section)[2].len(),
+        1
+    );
+}
+
+/// Moves frame `k` to rest flat on the table at world (x, y).
+fn put_frame(s: &mut Scene, k: usize, x: f64, y: f64) {
+    let z = s.settings().table.top_z + 0.5 * s.frames()[k].spec.height;
+    let body = s.frames()[k].body;
+    let rb = &mut s.world_mut().bodies[body];
+    rb.set_translation(
+        rapier3d::prelude::Vector::new(x as f32, y as f32, z as f32),
+        true,
+    );
+}
+
+#[test]
+fn a_frame_off_the_section_is_no_task_object() {
+    let mut s = scene(Script::none());
+    let camera = Perception::new(PerceptionSettings::default(), 1);
+    let lifted = camera.settings().lifted_m;
+    let x = 0.85;
+    // Beside the container, where a frame that bounced out of it lands (random-20045: 64 cm).
+    let y = |p_cm: f64| sim::settings::SectionSettings::default().y(p_cm);
+    put_frame(&mut s, 1, x, y(64.0));
+    s.step();
+    let off = camera.observe(&s);
+    assert!(off.large.is_empty(), "{off:?}");
+    assert!(!Perception::on_table(&s, 1, lifted));
+    // Just inside the section it is a task object again, and a stimulus.
+    put_frame(&mut s, 1, x, y(58.0));
+    s.step();
+    let on = camera.observe(&s);
+    assert_eq!(on.large.len(), 1, "{on:?}");
+    assert!(Perception::on_table(&s, 1, lifted));
+    assert_eq!(
+        on.stimuli(camera.settings(), &s.settings().section)[1].len(),
+        1
+    );
 }
 
 #[test]
