@@ -383,9 +383,10 @@ impl Episode {
         let available = (0..self.scene.frames().len())
             .map(|k| Perception::on_table(&self.scene, k, lifted))
             .collect();
-        // The human's target counts from when the hand is over the workspace: before that no
-        // partner could tell what the human is reaching for (a hand still crossing from the
-        // container has not yet claimed the frame it is heading to).
+        // The human's target counts while the hand is over the workspace and on the section,
+        // where the camera sees it: before that no partner could tell what the human is
+        // reaching for (a hand still crossing from the container has not yet claimed the frame
+        // it is heading to).
         let visible = self.perception.observe(&self.scene).hand.is_some();
         self.record.samples.push(Sample {
             t: self.scene.time(),

@@ -88,7 +88,7 @@ pub struct Percept {
     pub small: Vec<f64>,
     /// Large frames on the table.
     pub large: Vec<f64>,
-    /// The hand, when over the workspace.
+    /// The hand, when over the workspace and on the section.
     pub hand: Option<f64>,
 }
 
@@ -187,8 +187,12 @@ impl Perception {
             && hand.y >= s.table.y_range[0]
             && hand.y <= s.table.y_range[1]
             && hand.z <= s.table.top_z + self.settings.hand_height_m;
-        if over {
-            percept.hand = Some(s.section.p_cm(hand.y));
+        // Off the section the hand gives no stimulus, so the human's reach there is nothing the
+        // robot could answer (random-20045: the human took a frame that had bounced out of the
+        // container to 59 cm, the hand beyond 60 cm, and the robot was judged for not joining).
+        let p = s.section.p_cm(hand.y);
+        if over && s.section.contains(p) {
+            percept.hand = Some(p);
         }
         percept
     }

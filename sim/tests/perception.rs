@@ -88,6 +88,21 @@ fn a_frame_off_the_section_is_no_task_object() {
 }
 
 #[test]
+fn a_hand_off_the_section_is_not_seen() {
+    let camera = Perception::new(PerceptionSettings::default(), 1);
+    for (p_cm, seen) in [(63.0, false), (57.0, true)] {
+        let mut s = scene(hover_at(p_cm));
+        s.run_for(1.5);
+        let percept = camera.observe(&s);
+        assert_eq!(
+            percept.hand.is_some(),
+            seen,
+            "hand at {p_cm} cm: {percept:?}"
+        );
+    }
+}
+
+#[test]
 fn latency_delays_drops_repeat_and_jitter_moves_reproducibly() {
     let run = |settings: PerceptionSettings, seed: u64| {
         let mut s = scene(hover_at(20.0));
