@@ -153,6 +153,30 @@ fn the_deployed_genome_passes_regress_on_100_layouts_and_every_frame_is_handled(
 }
 
 #[test]
+fn a_frame_packed_jointly_stays_in_the_container() {
+    // random-20045 (l:5,l:21,s:38,l:51): the human let go of a large frame above the walls, its
+    // far end fell, the end still in the gripper caught on a pad and was lifted back out.
+    let scenario = Scenario::resolve("random-20045").expect("regression scenario");
+    let spec = deployed().architecture();
+    let settings = EmbodiedSettings::default();
+    let result =
+        run_scenario(&spec, &Default::default(), &scenario, &settings, 20045).expect("episode");
+    let report = &result.outcome.report;
+    assert!(report.failure.is_none(), "{:?}", report.failure);
+    for k in 0..4 {
+        let entries = report
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, sim::SceneEventKind::FrameInContainer { object } if object == k))
+            .count();
+        assert_eq!(
+            entries, 1,
+            "frame {k} entered the container {entries} times"
+        );
+    }
+}
+
+#[test]
 fn a_genome_wrong_on_purpose_is_caught() {
     // The deployed genome with its inhibitory 3 -> 4 coupling disabled.
     let out = neatfield(&[

@@ -113,6 +113,8 @@ pub enum HandPhase {
         /// The task position, in cm.
         p_cm: f64,
     },
+    /// Rising out of the container after letting go of a frame set down in it.
+    Rising,
     /// Playing a `wait` action.
     Waiting,
     /// Moving to the rest point.

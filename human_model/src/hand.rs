@@ -42,6 +42,8 @@ enum Activity {
     },
     /// Carrying `object` along `path`.
     Carry { object: usize, path: Path },
+    /// Rising along `path` after a release low in the container.
+    Rise { path: Path },
     /// Moving to the hover point above `p_cm`.
     Hover { p_cm: f64, path: Path },
     /// A `wait` action, until `until`.
@@ -75,6 +77,9 @@ pub struct Hand {
     held: Option<usize>,
     /// A gone object whose remaining grasp, carry and release are skipped.
     skipping: Option<usize>,
+    /// Where the hand rises to after the release that ends the current carry, if that carry
+    /// set its frame down below the height it crossed at.
+    rise_to: Option<Point3<f64>>,
     events: Vec<HandEvent>,
 }
 
@@ -93,6 +98,7 @@ impl Hand {
             focus: None,
             held: None,
             skipping: None,
+            rise_to: None,
             events: Vec::new(),
         }
     }
@@ -136,6 +142,7 @@ impl Hand {
                 HandPhase::WaitingForPartner { object: *object }
             }
             Activity::Carry { object, .. } => HandPhase::Carrying { object: *object },
+            Activity::Rise { .. } => HandPhase::Rising,
             Activity::Hover { p_cm, .. } => HandPhase::Hovering { p_cm: *p_cm },
             Activity::Wait { .. } => HandPhase::Waiting,
             Activity::Leave { .. } => HandPhase::Leaving,
@@ -198,43 +205,47 @@ impl Hand {
         if self.held == Some(object) {
             self.held = None;
         }
+        self.rise_to = None;
         self.focus = None;
         self.record(t, HandEventKind::Skipped { object, reason });
         self.activity = Activity::Start;
         Flow::Next
     }
 
-    /// Lifts the held object, moves it over the drop point and lowers it there, stopping at each via point.
+    /// Lifts the held object straight up to a height clear of the container, moves it over the
+    /// drop point and lowers it there, stopping at each via point; a frame carried with the
+    /// partner is set down slowly, so that the partner's gripper can follow it down.
     fn begin_carry(&mut self, t: f64, object: usize, duration: f64, view: &impl HandView) {
         self.record(t, HandEventKind::CarryStarted { object });
-        let drop = view.container_drop_point();
-        let lifted = self.position + Vector3::z() * self.settings.lift_height_m;
-        // Never lower before the transfer: a drop point above the lift height is approached level.
-        let level = lifted.z.max(drop.z);
+        let drop = view.container_drop_point(object);
+        // Up first, then across level: rising on the way would drag the frame (and the
+        // partner's fingers under it) over the container's wall.
+        let level = (self.position.z + self.settings.lift_height_m)
+            .max(view.container_clear_height(object))
+            .max(drop.z);
+        let lifted = Point3::new(self.position.x, self.position.y, level);
         let over = Point3::new(drop.x, drop.y, level);
+        // Out of the container the way it came, before anything else: a reach from low inside
+        // it would sweep through its wall and the frames already packed.
+        self.rise_to = (over.z > drop.z).then_some(over);
         // Alone, a person draws the frame toward themselves before crossing to the container,
         // rather than sweeping it through the other partner's workspace; carried jointly, the
         // frame goes straight, as both must keep hold of it.
         let retreat = Vector3::from(self.settings.carry_retreat_m);
-        let via: Vec<Point3<f64>> = if view.needs_partner(object) || retreat.norm() == 0.0 {
-            vec![lifted, over, drop]
+        let max_speed = self.settings.max_speed_m_s;
+        let path = if view.needs_partner(object) {
+            Path::through(t, self.position, &[lifted, over], duration, max_speed).then(
+                drop,
+                self.settings.set_down_duration_s,
+                max_speed,
+            )
+        } else if retreat.norm() == 0.0 {
+            Path::through(t, self.position, &[lifted, over, drop], duration, max_speed)
         } else {
             let back = lifted + retreat;
-            vec![
-                lifted,
-                Point3::new(back.x, back.y, level),
-                over + retreat,
-                over,
-                drop,
-            ]
+            let via = [lifted, back, over + retreat, over, drop];
+            Path::through(t, self.position, &via, duration, max_speed)
         };
-        let path = Path::through(
-            t,
-            self.position,
-            &via,
-            duration,
-            self.settings.max_speed_m_s,
-        );
         self.activity = Activity::Carry { object, path };
     }
 
@@ -243,7 +254,14 @@ impl Hand {
         self.held = None;
         self.focus = None;
         self.record(t, HandEventKind::Released { object });
-        self.dwell(t)
+        match self.rise_to.take() {
+            Some(up) => {
+                let path = self.path_to(t, up, self.settings.rise_duration_s);
+                self.activity = Activity::Rise { path };
+                Flow::Next
+            }
+            None => self.dwell(t),
+        }
     }
 
     /// Follows `path` to time `t`; on its last step puts the hand exactly at its end.
@@ -334,6 +352,12 @@ impl Hand {
                 if self.follow(&path, t, dt) {
                     self.activity = Activity::Start;
                     return Flow::Next;
+                }
+                Flow::Stay
+            }
+            Activity::Rise { path } => {
+                if self.follow(&path, t, dt) {
+                    return self.dwell(t);
                 }
                 Flow::Stay
             }

@@ -55,6 +55,21 @@ impl Path {
         }
     }
 
+    /// The path with one more segment after its end, to `to`, taking `duration` (or longer, to
+    /// keep within `max_speed`).
+    pub(crate) fn then(mut self, to: Point3<f64>, duration: f64, max_speed: f64) -> Self {
+        let at = self.end();
+        if to != at {
+            let length = (to - at).norm();
+            self.segments.push(MinimumJerk::new(
+                at,
+                to,
+                duration.max(MinimumJerk::min_duration(length, max_speed)),
+            ));
+        }
+        self
+    }
+
     /// Where the path is at simulation time `t`.
     pub(crate) fn position(&self, t: f64) -> Point3<f64> {
         let mut local = t - self.start;

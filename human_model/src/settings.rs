@@ -38,6 +38,12 @@ pub struct HandSettings {
     pub reach_duration_s: f64,
     /// Duration of a carry to the container that gives none, lift to drop, in seconds (default 1.5).
     pub carry_duration_s: f64,
+    /// Duration of lowering a frame carried with the partner into the container, after the
+    /// carry, in seconds (default 1): slow enough for the partner's gripper to follow it down.
+    pub set_down_duration_s: f64,
+    /// Duration of the rise back to the carry's height after letting go of a frame set down
+    /// below it (a joint carry ends low in the container), in seconds (default 0.5).
+    pub rise_duration_s: f64,
     /// How high a carry first lifts the object, in metres (default 0.15).
     pub lift_height_m: f64,
     /// Where a frame carried alone is drawn to after the lift, relative to the lift point, in
@@ -91,6 +97,8 @@ impl Default for HandSettings {
             length_m: 0.18,
             reach_duration_s: 0.8,
             carry_duration_s: 1.5,
+            set_down_duration_s: 1.0,
+            rise_duration_s: 0.5,
             lift_height_m: 0.15,
             carry_retreat_m: [0.35, 0.0, 0.0],
             reach_approach_m: [0.25, 0.0, 0.12],
@@ -133,6 +141,8 @@ impl HandSettings {
             ("radius_m", self.radius_m),
             ("reach_duration_s", self.reach_duration_s),
             ("carry_duration_s", self.carry_duration_s),
+            ("set_down_duration_s", self.set_down_duration_s),
+            ("rise_duration_s", self.rise_duration_s),
             ("grasp_distance_m", self.grasp_distance_m),
             ("partner_timeout_s", self.partner_timeout_s),
             ("max_speed_m_s", self.max_speed_m_s),

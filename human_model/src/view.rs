@@ -14,8 +14,11 @@ pub trait HandView {
     fn partner_holds(&self, object: usize) -> bool;
     /// The object the scene has attached to the hand, if any.
     fn holding(&self) -> Option<usize>;
-    /// Where the hand's centre is when it lets go of an object over the container.
-    fn container_drop_point(&self) -> Point3<f64>;
+    /// Where the hand's centre is when it lets go of `object` in the container: a frame carried
+    /// with the partner is set down low inside it, one carried alone is dropped from above.
+    fn container_drop_point(&self, object: usize) -> Point3<f64>;
+    /// The least height of the hand's centre (m) at which `object` crosses the container's walls.
+    fn container_clear_height(&self, object: usize) -> f64;
     /// The hover point above task position `p_cm` (cm along the task axis).
     fn hover_point(&self, p_cm: f64) -> Point3<f64>;
     /// The hand's rest point outside the workspace.

@@ -127,6 +127,59 @@ fn large_frame_waits_for_the_partner() {
 }
 
 #[test]
+fn a_joint_carry_crosses_high_sets_down_slowly_and_rises_out() {
+    let mut scene = FakeScene::new(&[LARGE]);
+    scene.drop = Point3::new(0.0, -0.6, 0.12);
+    let clear = 0.4;
+    scene.clear_height = Some(clear);
+    let settings = HandSettings::default();
+    let mut hand = Hand::new(hand_script(&[0]), settings, scene.rest);
+    // (time, phase, position) at every step.
+    let mut steps = Vec::new();
+    let mut step = 0u64;
+    while !hand.is_finished() && step < 10_000 {
+        step += 1;
+        let t = step as f64 * DT;
+        scene.t = t;
+        let command = hand.step(t, DT, &scene);
+        scene.apply(&command);
+        steps.push((t, hand.phase(), command.position));
+    }
+    assert!(scene.objects[0].in_container);
+    let carry: Vec<_> = steps
+        .iter()
+        .filter(|(_, phase, _)| *phase == HandPhase::Carrying { object: 0 })
+        .collect();
+    let start_xy = carry[0].2.xy();
+    // Up first, clear of the walls, before any move across.
+    let across = carry
+        .iter()
+        .find(|(_, _, p)| (p.xy() - start_xy).norm() > 1e-3)
+        .expect("a move across");
+    assert!(across.2.z >= clear - 1e-3, "moved across at {}", across.2.z);
+    // Then straight down over the drop point, taking the set-down time.
+    let lowering: Vec<_> = carry
+        .iter()
+        .filter(|(_, _, p)| (p.xy() - scene.drop.xy()).norm() < 1e-6 && p.z < clear - 1e-9)
+        .collect();
+    let took = lowering.last().expect("a set-down").0 - lowering[0].0;
+    assert!(
+        took >= settings.set_down_duration_s - 3.0 * DT,
+        "set down in {took} s"
+    );
+    // After the release the hand rises straight back out before anything else.
+    let rising: Vec<_> = steps
+        .iter()
+        .filter(|(_, phase, _)| *phase == HandPhase::Rising)
+        .collect();
+    let top = rising.last().expect("a rise").2;
+    assert!((top.xy() - scene.drop.xy()).norm() < 1e-6);
+    assert!(top.z >= clear - 1e-3, "rose only to {}", top.z);
+    let released = event_time(&hand, HandEventKind::Released { object: 0 });
+    assert!(rising[0].0 >= released);
+}
+
+#[test]
 fn large_frame_times_out_without_the_partner() {
     let mut scene = FakeScene::new(&[LARGE]);
     scene.partner_from = None;

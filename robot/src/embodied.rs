@@ -427,7 +427,12 @@ impl Robot {
                 self.opening = s.open_width_m;
                 if self.opening(world) >= s.open_width_m - 0.01 {
                     self.held = None;
-                    let up = raised(&self.tcp(world), s.retreat_height_m);
+                    // Out over the walls whatever the height it let go at (a frame carried with
+                    // the partner is set down low in the container): the next move goes across.
+                    let tcp = self.tcp(world);
+                    let lift = s.retreat_height_m
+                        + (context.drop.translation.z - tcp.translation.z).max(0.0);
+                    let up = raised(&tcp, lift);
                     self.goal = self.solve_near(&up, 100);
                     next(active, Phase::Retreat);
                 }

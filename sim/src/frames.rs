@@ -87,6 +87,15 @@ impl Frame {
         pose_from_rapier(world.bodies[self.body].position())
     }
 
+    /// The height of the frame's highest point, world frame, m.
+    pub fn top(&self, world: &PhysicsWorld) -> f64 {
+        self.colliders
+            .iter()
+            .filter_map(|&c| world.colliders.get(c))
+            .map(|c| c.compute_aabb().maxs.z as f64)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// Centre of the near bar's top middle, world frame.
     pub fn centre(&self, world: &PhysicsWorld) -> Point3<f64> {
         self.pose(world) * Point3::origin()

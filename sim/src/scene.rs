@@ -627,13 +627,42 @@ impl HandView for View<'_> {
         self.attached
     }
 
-    fn container_drop_point(&self) -> Point3<f64> {
+    fn container_drop_point(&self, object: usize) -> Point3<f64> {
         let s = self.settings;
+        let frame_height = self
+            .frames
+            .get(object)
+            .map_or(s.large_frame.height, |f| f.spec.height);
+        let bottom = if self.needs_partner(object) {
+            // Set down just above whatever is already in the container.
+            let floor = s.table.top_z + s.container.wall;
+            let packed = self
+                .frames
+                .iter()
+                .zip(self.states)
+                .enumerate()
+                .filter(|&(k, (_, state))| k != object && *state == FrameState::InContainer)
+                .map(|(_, (frame, _))| frame.top(self.world))
+                .fold(floor, f64::max);
+            packed + s.container.joint_drop_clearance
+        } else {
+            s.table.top_z + s.container.drop_height
+        };
         Point3::new(
             s.container.centre_xy[0] + s.container.human_drop_offset[0],
             s.container.centre_xy[1] + s.container.human_drop_offset[1],
-            s.table.top_z + s.container.drop_height + s.large_frame.height + s.hand.radius_m,
+            bottom + frame_height + s.hand.radius_m,
         )
+    }
+
+    fn container_clear_height(&self, object: usize) -> f64 {
+        // Frames cross into the container at the height those carried alone are let go from.
+        let s = self.settings;
+        let frame_height = self
+            .frames
+            .get(object)
+            .map_or(s.large_frame.height, |f| f.spec.height);
+        s.table.top_z + s.container.drop_height + frame_height + s.hand.radius_m
     }
 
     fn hover_point(&self, p_cm: f64) -> Point3<f64> {

@@ -222,8 +222,14 @@ pub struct ContainerSettings {
     pub wall_height: f64,
     /// Wall thickness, m.
     pub wall: f64,
-    /// Height above the table top at which frames are let go, m.
+    /// Height above the table top at which frames carried alone are let go, m.
     pub drop_height: f64,
+    /// How far above the container's floor, or above the frames already packed, a frame carried
+    /// jointly is let go, m: two partners lower a large frame into the container and set it
+    /// down. Let go of by the human above the walls, its far end would fall first and swing the
+    /// end still in the gripper, which can catch on a pad and be lifted back out; pressed onto
+    /// the frames below, the gripper's pads would be pushed down onto their bars and jam.
+    pub joint_drop_clearance: f64,
     /// Where the robot lets frames go, relative to the container's centre (x, y), m: toward
     /// the robot and to the near side, within its reach.
     pub robot_drop_offset: [f64; 2],
@@ -240,6 +246,7 @@ impl Default for ContainerSettings {
             wall_height: 0.15,
             wall: 0.01,
             drop_height: 0.20,
+            joint_drop_clearance: 0.02,
             robot_drop_offset: [-0.28, -0.05],
             human_drop_offset: [0.22, -0.05],
         }
@@ -362,8 +369,15 @@ impl SceneSettings {
             positive(&format!("{name}.height"), f.height);
             positive(&format!("{name}.mass"), f.mass);
         }
+        positive("container.drop_height", self.container.drop_height);
         positive("safety.max_speed", self.safety.max_speed);
         positive("safety.max_distance", self.safety.max_distance);
+        let joint = self.container.joint_drop_clearance;
+        if !(joint.is_finite() && joint >= 0.0) {
+            problems.push(format!(
+                "container.joint_drop_clearance must be finite and not negative, not {joint}"
+            ));
+        }
         if self.physics.solver_iterations == 0 {
             problems.push("physics.solver_iterations must be at least 1".to_string());
         }

@@ -399,3 +399,82 @@ fn a_hand_that_runs_into_the_robot_is_counted() {
         .iter()
         .any(|e| e.kind == sim::SceneEventKind::RobotHandContact));
 }
+
+#[test]
+fn jointly_carried_frames_are_set_down_on_one_another_and_stay_packed() {
+    let settings = SceneSettings::default();
+    let c = settings.container.clone();
+    let wall_top = settings.table.top_z + c.wall_height;
+    let mut scene = Scene::new(
+        &layout("l:5,l:30,l:55"),
+        Script::packing(&[0, 1, 2]),
+        settings.clone(),
+    )
+    .unwrap();
+    let mut seen = 0;
+    let mut gaps = Vec::new();
+    let mut released_at = None;
+    let mut rose = Vec::new();
+    let script = run(
+        &mut scene,
+        "pick:5,hold:5,pick:30,hold:30,pick:55,hold:55",
+        60.0,
+        |s| {
+            for e in &s.events()[seen..] {
+                if let sim::SceneEventKind::HandReleased { object } = e.kind {
+                    // How far the frame's bottom is above the floor or the frames under it.
+                    let frame = &s.frames()[object];
+                    let below = s
+                        .frames()
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, _)| {
+                            k != object && s.frame_states()[k] == FrameState::InContainer
+                        })
+                        .map(|(_, f)| f.top(s.world()))
+                        .fold(settings.table.top_z + c.wall, f64::max);
+                    gaps.push(frame.top(s.world()) - frame.spec.height - below);
+                    released_at = Some(s.time());
+                }
+            }
+            seen = s.events().len();
+            if let Some(t) = released_at {
+                if s.time() > t + settings.hand.rise_duration_s + 0.05 {
+                    rose.push(s.hand_position().z);
+                    released_at = None;
+                }
+            }
+        },
+    );
+    assert_eq!(script.failure(), None);
+    scene.run_for(3.0);
+    assert_eq!(scene.frame_states(), &[FrameState::InContainer; 3]);
+    // Set down, not dropped from above the walls: just above what is already there.
+    assert_eq!(gaps.len(), 3, "{gaps:?}");
+    for gap in &gaps {
+        assert!(
+            *gap > -0.005 && *gap < c.joint_drop_clearance + 0.01,
+            "let go {gap} m above the pile"
+        );
+    }
+    // And the hand left the container upward, clear of its walls.
+    assert_eq!(rose.len(), 3);
+    assert!(rose.iter().all(|z| *z > wall_top), "{rose:?}");
+    // Each went in once: none was swung or lifted back out after it was let go.
+    for k in 0..3 {
+        let entries = scene
+            .events()
+            .iter()
+            .filter(|e| matches!(e.kind, sim::SceneEventKind::FrameInContainer { object } if object == k))
+            .count();
+        assert_eq!(
+            entries, 1,
+            "frame {k} entered the container {entries} times"
+        );
+    }
+    // Every release let go at once: the pads did not jam against the frames below.
+    assert!(scene
+        .events()
+        .iter()
+        .all(|e| !matches!(e.kind, sim::SceneEventKind::SkillFailed { .. })));
+}

@@ -24,6 +24,8 @@ pub struct FakeScene {
     pub partner_from: Option<f64>,
     pub t: f64,
     pub drop: Point3<f64>,
+    /// The least height at which objects cross into the container (None: the drop point's).
+    pub clear_height: Option<f64>,
     pub rest: Point3<f64>,
     pub grasp_distance: f64,
 }
@@ -44,6 +46,7 @@ impl FakeScene {
             partner_from: Some(0.0),
             t: 0.0,
             drop: Point3::new(0.0, -0.6, 0.35),
+            clear_height: None,
             rest: Point3::new(-0.6, 0.0, 0.4),
             grasp_distance: HandSettings::default().grasp_distance_m,
         }
@@ -88,8 +91,11 @@ impl HandView for FakeScene {
     fn holding(&self) -> Option<usize> {
         self.holding
     }
-    fn container_drop_point(&self) -> Point3<f64> {
+    fn container_drop_point(&self, _object: usize) -> Point3<f64> {
         self.drop
+    }
+    fn container_clear_height(&self, _object: usize) -> f64 {
+        self.clear_height.unwrap_or(self.drop.z)
     }
     fn hover_point(&self, p_cm: f64) -> Point3<f64> {
         Point3::new(0.4, -0.3 + p_cm / 100.0, 0.25)
