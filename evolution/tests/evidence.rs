@@ -323,7 +323,7 @@ impl Split {
     }
 
     fn confirmable(genome: &Genome) -> bool {
-        Self::hash(genome) % 2 == 0
+        Self::hash(genome).is_multiple_of(2)
     }
 }
 
