@@ -595,6 +595,19 @@ struct View<'a> {
     attached: Option<usize>,
 }
 
+impl View<'_> {
+    /// The height of the hand's centre, holding `object` on top, when the object's bottom is at
+    /// `bottom` (m).
+    fn hand_height_over(&self, object: usize, bottom: f64) -> f64 {
+        let s = self.settings;
+        let height = self
+            .frames
+            .get(object)
+            .map_or(s.large_frame.height, |f| f.spec.height);
+        bottom + height + s.hand.radius_m
+    }
+}
+
 impl HandView for View<'_> {
     fn grasp_point(&self, object: usize) -> Option<Point3<f64>> {
         let frame = self.frames.get(object)?;
@@ -629,11 +642,7 @@ impl HandView for View<'_> {
 
     fn container_drop_point(&self, object: usize) -> Point3<f64> {
         let s = self.settings;
-        let frame_height = self
-            .frames
-            .get(object)
-            .map_or(s.large_frame.height, |f| f.spec.height);
-        let bottom = if self.needs_partner(object) {
+        let z = if self.needs_partner(object) {
             // Set down just above whatever is already in the container.
             let floor = s.table.top_z + s.container.wall;
             let packed = self
@@ -644,25 +653,21 @@ impl HandView for View<'_> {
                 .filter(|&(k, (_, state))| k != object && *state == FrameState::InContainer)
                 .map(|(_, (frame, _))| frame.top(self.world))
                 .fold(floor, f64::max);
-            packed + s.container.joint_drop_clearance
+            self.hand_height_over(object, packed + s.container.joint_drop_clearance)
         } else {
-            s.table.top_z + s.container.drop_height
+            self.container_clear_height(object)
         };
         Point3::new(
             s.container.centre_xy[0] + s.container.human_drop_offset[0],
             s.container.centre_xy[1] + s.container.human_drop_offset[1],
-            bottom + frame_height + s.hand.radius_m,
+            z,
         )
     }
 
     fn container_clear_height(&self, object: usize) -> f64 {
         // Frames cross into the container at the height those carried alone are let go from.
         let s = self.settings;
-        let frame_height = self
-            .frames
-            .get(object)
-            .map_or(s.large_frame.height, |f| f.spec.height);
-        s.table.top_z + s.container.drop_height + frame_height + s.hand.radius_m
+        self.hand_height_over(object, s.table.top_z + s.container.drop_height)
     }
 
     fn hover_point(&self, p_cm: f64) -> Point3<f64> {

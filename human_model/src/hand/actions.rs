@@ -21,6 +21,10 @@ impl Hand {
             return Flow::Stay;
         };
         self.next += 1;
+        // Only the release that ends a carry rises out of the container after it.
+        if !matches!(action, Action::Release {}) {
+            self.rise_to = None;
+        }
         let s = self.settings;
         let object = self.last_reached;
         let skipped = object.is_some() && object == self.skipping;
