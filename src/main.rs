@@ -41,7 +41,21 @@ enum Command {
     Replay(commands::replay::Args),
 }
 
+/// A reader that stops early (`neatfield inspect g.json | head`) ends the program quietly, as it
+/// ends any Unix tool, instead of making the next `println!` panic on a closed pipe. Rust
+/// ignores SIGPIPE by default; this puts the default action back.
+#[cfg(unix)]
+fn end_quietly_on_a_closed_pipe() {
+    // SAFETY: called first thing in main, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() {
+    #[cfg(unix)]
+    end_quietly_on_a_closed_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Evolve(args) => commands::evolve::run(args),

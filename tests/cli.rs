@@ -256,3 +256,29 @@ fn bad_input_gets_a_message_not_a_panic() {
         "not-composer.json",
     );
 }
+
+#[test]
+#[cfg(unix)]
+fn a_reader_that_stops_early_ends_the_program_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    // The reader is gone before the first line is printed (the simulation takes a while).
+    let mut child = Command::new(env!("CARGO_BIN_EXE_neatfield"))
+        .args(["simulate", "--genome", "paper-fig5", "--steps", "5000"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run neatfield");
+    drop(child.stdout.take());
+    let mut stderr = String::new();
+    child
+        .stderr
+        .take()
+        .expect("stderr")
+        .read_to_string(&mut stderr)
+        .expect("stderr");
+    let status = child.wait().expect("wait");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_ne!(status.code(), Some(101), "{stderr}");
+}
