@@ -177,6 +177,34 @@ fn a_frame_packed_jointly_stays_in_the_container() {
 }
 
 #[test]
+fn frames_let_go_at_once_by_both_partners_both_end_in_the_container() {
+    // random-30384 (s:12,l:29,s:43): the human let go of one small frame as the robot carried
+    // in the other, both at the same spot; the robot's frame struck the human's off the table.
+    let scenario = Scenario::resolve("random-30384").expect("regression scenario");
+    let spec = deployed().architecture();
+    let result = run_scenario(
+        &spec,
+        &Default::default(),
+        &scenario,
+        &EmbodiedSettings::default(),
+        30384,
+    )
+    .expect("episode");
+    let report = &result.outcome.report;
+    assert!(report.failure.is_none(), "{:?}", report.failure);
+    assert!(
+        !report
+            .events
+            .iter()
+            .any(|e| matches!(e.kind, sim::SceneEventKind::FrameDropped { .. })),
+        "a frame fell: {:?}",
+        report.events
+    );
+    assert_eq!(result.judgement.wrong, 0);
+    assert!(result.judgement.task_complete(&result.outcome.record.kinds));
+}
+
+#[test]
 fn a_genome_wrong_on_purpose_is_caught() {
     // The deployed genome with its inhibitory 3 -> 4 coupling disabled.
     let out = neatfield(&[

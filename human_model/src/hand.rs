@@ -80,6 +80,10 @@ pub struct Hand {
     /// Where the hand rises to after the release that ends the current carry, if that carry
     /// set its frame down below the height it crossed at.
     rise_to: Option<Point3<f64>>,
+    /// Where the hand backs out to, the way it came in, before it moves anywhere else after a
+    /// reach that came down onto an object it did not carry off (random-30269: a hand leaving
+    /// a frame it only reached for swept two frames 5-9 cm along the table).
+    back_out: Option<Point3<f64>>,
     events: Vec<HandEvent>,
 }
 
@@ -99,6 +103,7 @@ impl Hand {
             held: None,
             skipping: None,
             rise_to: None,
+            back_out: None,
             events: Vec::new(),
         }
     }
@@ -167,15 +172,18 @@ impl Hand {
     /// A reach from afar comes in from the human's side, over the object and down onto it, as a
     /// person reaches across a table: a straight line from the container would cut through the
     /// partner's workspace and sweep whatever the robot is carrying.
-    fn reach_path(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
+    fn reach_path(&mut self, t: f64, to: Point3<f64>, duration: f64) -> Path {
         let approach = Vector3::from(self.settings.reach_approach_m);
-        if approach.norm() == 0.0 || (self.position - to).norm() <= approach.norm() {
-            return self.path_to(t, to, duration);
+        let from = self.back_out.unwrap_or(self.position);
+        let mut via: Vec<Point3<f64>> = self.back_out.take().into_iter().collect();
+        if approach.norm() > 0.0 && (from - to).norm() > approach.norm() {
+            via.push(to + approach);
         }
+        via.push(to);
         Path::through(
             t,
             self.position,
-            &[to + approach, to],
+            &via,
             duration,
             self.settings.max_speed_m_s,
         )
@@ -186,6 +194,19 @@ impl Hand {
             t,
             self.position,
             &[to],
+            duration,
+            self.settings.max_speed_m_s,
+        )
+    }
+
+    /// A move of an empty hand to `to`, backing out first if it is down at an object.
+    fn move_path(&mut self, t: f64, to: Point3<f64>, duration: f64) -> Path {
+        let mut via: Vec<Point3<f64>> = self.back_out.take().into_iter().collect();
+        via.push(to);
+        Path::through(
+            t,
+            self.position,
+            &via,
             duration,
             self.settings.max_speed_m_s,
         )
@@ -217,6 +238,8 @@ impl Hand {
     /// partner is set down slowly, so that the partner's gripper can follow it down.
     fn begin_carry(&mut self, t: f64, object: usize, duration: f64, view: &impl HandView) {
         self.record(t, HandEventKind::CarryStarted { object });
+        // The carry lifts the frame straight up itself.
+        self.back_out = None;
         let drop = view.container_drop_point(object);
         // Up first, then across level: rising on the way would drag the frame (and the
         // partner's fingers under it) over the container's wall.
@@ -316,6 +339,8 @@ impl Hand {
                     };
                     return Flow::Stay;
                 }
+                let approach = Vector3::from(self.settings.reach_approach_m);
+                self.back_out = (approach.norm() > 0.0).then(|| self.position + approach);
                 self.dwell(t)
             }
             Activity::Grasp { object } => {

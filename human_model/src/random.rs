@@ -20,7 +20,9 @@ pub struct ScriptObject {
 impl Script {
     /// A random script over `objects` (indices into that slice), using the `random_*` and
     /// `jitter_m` settings, which are assumed valid. Objects are visited in a random order,
-    /// each episode perhaps preceded by a hover over a random task position: a large frame is
+    /// each episode perhaps preceded by a hover over a random task position clear of the frames
+    /// (`random_hover_clearance_cm`; none where no such position lies between the outermost
+    /// frames): a large frame is
     /// reached, grasped, carried and released (the robot co-carries); a small one is either
     /// packed the same way or only reached toward, followed by leaving or hovering elsewhere.
     /// Episodes are separated by waits. Then, unless `random_cleanup_wait_s` is 0, the human
@@ -28,11 +30,7 @@ impl Script {
     /// leaving.
     pub fn random(seed: u64, objects: &[ScriptObject], settings: &HandSettings) -> Script {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let (low, high) = objects
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), o| {
-                (lo.min(o.p_cm), hi.max(o.p_cm))
-            });
+        let clear = ClearSpans::new(objects, settings.random_hover_clearance_cm);
         let mut order: Vec<usize> = (0..objects.len()).collect();
         order.shuffle(&mut rng);
         let mut actions = Vec::new();
@@ -42,9 +40,10 @@ impl Script {
                 settings,
             };
             if draw.chance(settings.random_hover_probability) {
-                let p_cm = draw.between(low, high);
-                actions.push(draw.hover(p_cm));
-                actions.push(draw.wait());
+                if let Some(p_cm) = clear.pick(draw.unit()) {
+                    actions.push(draw.hover(p_cm));
+                    actions.push(draw.wait());
+                }
             }
             actions.push(Action::Reach {
                 object,
@@ -65,9 +64,10 @@ impl Script {
                 actions.push(Action::Release {});
             } else if draw.chance(settings.random_leave_probability) {
                 actions.push(draw.leave());
-            } else {
-                let p_cm = draw.between(low, high);
+            } else if let Some(p_cm) = clear.pick(draw.unit()) {
                 actions.push(draw.hover(p_cm));
+            } else {
+                actions.push(draw.leave());
             }
             actions.push(draw.wait());
         }
@@ -102,6 +102,37 @@ impl Script {
     }
 }
 
+/// The stretches between the outermost frames at least the clearance away from every frame.
+struct ClearSpans {
+    spans: Vec<(f64, f64)>,
+}
+
+impl ClearSpans {
+    fn new(objects: &[ScriptObject], clearance_cm: f64) -> Self {
+        let mut at: Vec<f64> = objects.iter().map(|o| o.p_cm).collect();
+        at.sort_by(f64::total_cmp);
+        let spans = at
+            .windows(2)
+            .map(|w| (w[0] + clearance_cm, w[1] - clearance_cm))
+            .filter(|(a, b)| b > a)
+            .collect();
+        Self { spans }
+    }
+
+    /// The point a share `u` in [0, 1) of the way along the spans laid end to end, if any.
+    fn pick(&self, u: f64) -> Option<f64> {
+        let total: f64 = self.spans.iter().map(|(a, b)| b - a).sum();
+        let mut left = u * total;
+        for &(a, b) in &self.spans {
+            if left < b - a {
+                return Some(a + left);
+            }
+            left -= b - a;
+        }
+        self.spans.last().map(|&(_, b)| b)
+    }
+}
+
 /// The random draws of one script, all from one generator in a fixed order.
 struct Draw<'a> {
     rng: &'a mut ChaCha8Rng,
@@ -115,10 +146,6 @@ impl Draw<'_> {
 
     fn chance(&mut self, p: f64) -> bool {
         self.unit() < p
-    }
-
-    fn between(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * self.unit()
     }
 
     fn linger(&mut self) -> f64 {

@@ -82,6 +82,11 @@ pub struct HandSettings {
     pub jitter_m: f64,
     /// Random scripts: probability of hovering over a random task position before an object (default 0.3).
     pub random_hover_probability: f64,
+    /// Random scripts: a hover stops at least this far from every frame, in cm along the task
+    /// axis (default 8: a frame's bars are 10 cm wide, so the hand stays 3 cm clear of them; a
+    /// hand still over a frame is a reach for it to anyone watching). With no such point
+    /// between the outermost frames the human does not hover.
+    pub random_hover_clearance_cm: f64,
     /// Random scripts: probability that the human packs a small frame itself rather than only
     /// reaching toward it (default 0.5).
     pub random_take_small_probability: f64,
@@ -115,6 +120,7 @@ impl Default for HandSettings {
             random_dwell_s: Interval::new(0.2, 0.6),
             jitter_m: 0.01,
             random_hover_probability: 0.3,
+            random_hover_clearance_cm: 8.0,
             random_take_small_probability: 0.5,
             random_leave_probability: 0.5,
         }
@@ -214,6 +220,13 @@ impl HandSettings {
             if !(range.max.is_finite() && range.max >= range.min) {
                 return bad(field, range.max, "(max) must be finite and at least min");
             }
+        }
+        if !(self.random_hover_clearance_cm.is_finite() && self.random_hover_clearance_cm >= 0.0) {
+            return bad(
+                "random_hover_clearance_cm",
+                self.random_hover_clearance_cm,
+                "must be a finite number, not negative",
+            );
         }
         let probabilities = [
             ("random_hover_probability", self.random_hover_probability),

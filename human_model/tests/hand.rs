@@ -362,6 +362,48 @@ fn the_empty_script_stays_at_rest() {
 }
 
 #[test]
+fn a_hand_that_only_reached_backs_out_before_moving_on() {
+    // Reach for the small frame, do not take it, then hover elsewhere and leave: the hand
+    // must not sweep across the table at the frame's height.
+    let mut scene = FakeScene::new(&[SMALL, LARGE]);
+    let actions = vec![
+        reach(0),
+        Action::Wait { seconds: 0.5 },
+        Action::Hover {
+            p_cm: 55.0,
+            duration_s: None,
+            offset_m: [0.0; 3],
+        },
+        reach(1),
+        Action::Wait { seconds: 0.5 },
+        leave(),
+    ];
+    let settings = HandSettings::default();
+    let mut hand = Hand::new(Script::new(actions), settings, start(&scene));
+    let positions = run(&mut hand, &mut scene, 30.0, |_, _| {});
+    let rise = settings.reach_approach_m[2];
+    for p in [SMALL.0, LARGE.0] {
+        // Once at the frame, the hand stays within the frame's footprint until it has
+        // risen most of the way back up.
+        let arrived = positions
+            .iter()
+            .position(|q| (q - p).norm() < 1e-6)
+            .expect("the hand reached the frame");
+        for q in &positions[arrived..] {
+            if q.z > p.z + 0.8 * rise {
+                break;
+            }
+            assert!(
+                (q.y - p.y).abs() < 0.02,
+                "moved sideways {} m low over the table",
+                (q.y - p.y).abs()
+            );
+        }
+    }
+    assert!(max_step_speed(&positions) < 3.0);
+}
+
+#[test]
 fn random_scripts_are_continuous_slow_and_deterministic() {
     let layout = [SMALL, LARGE, (Point3::new(0.55, 0.3, 0.05), false)];
     let objects: Vec<ScriptObject> = layout

@@ -151,3 +151,49 @@ fn a_random_script_ends_by_packing_whatever_is_left() {
         assert!(matches!(tail.last(), Some(Action::Leave { .. })));
     }
 }
+
+#[test]
+fn hovers_stay_clear_of_every_frame() {
+    let settings = HandSettings::default();
+    let objects = layout();
+    let mut hovers = 0;
+    for seed in 0..300 {
+        for action in Script::random(seed, &objects, &settings).actions {
+            if let Action::Hover { p_cm, .. } = action {
+                hovers += 1;
+                for o in &objects {
+                    assert!(
+                        (p_cm - o.p_cm).abs() >= settings.random_hover_clearance_cm - 1e-9,
+                        "seed {seed}: hover at {p_cm} cm, a frame at {} cm",
+                        o.p_cm
+                    );
+                }
+            }
+        }
+    }
+    assert!(hovers > 50, "only {hovers} hovers");
+    // With no gap wide enough (one frame alone, or frames closer than twice the clearance)
+    // the human never hovers.
+    let crowded = [
+        ScriptObject {
+            large: false,
+            p_cm: 20.0,
+        },
+        ScriptObject {
+            large: true,
+            p_cm: 34.0,
+        },
+    ];
+    for objects in [&crowded[..1], &crowded[..]] {
+        for seed in 0..100 {
+            let script = Script::random(seed, objects, &settings);
+            assert!(
+                !script
+                    .actions
+                    .iter()
+                    .any(|a| matches!(a, Action::Hover { .. })),
+                "seed {seed}"
+            );
+        }
+    }
+}

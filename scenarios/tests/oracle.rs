@@ -27,6 +27,7 @@ fn fill(rec: &mut EpisodeRecord, end: f64, at: impl Fn(f64) -> (Option<usize>, V
             human_target,
             available,
             robot_busy,
+            ..Sample::default()
         });
     }
 }
@@ -469,6 +470,7 @@ fn tolerance_windows_hold_at_their_edges() {
             target_tolerance_s: bad,
             response_time_s: bad,
             reaction_time_s: 1.0,
+            claim_distance_cm: 5.0,
         };
         assert_eq!(grasps(&s), grasps(&strict));
         // A zero response time flags the idle robot as soon as the human's reach lasts at all.
@@ -491,6 +493,33 @@ fn an_approach_called_off_when_the_reaction_time_runs_out_is_in_time() {
         assert_eq!(kept_going(t), [] as [f64; 0], "withdrawn at {t}");
     }
     assert_eq!(kept_going(2.5), [2.25]);
+}
+
+#[test]
+fn a_reach_counts_once_the_hand_is_over_the_frame() {
+    // The robot heads for small frame 1 (50 cm) from 0.5 s; the human's reach for it starts at
+    // 1.0 s from 20 cm, and the hand covers 10 cm a second (at 45 cm, within 5 cm of the
+    // frame, from 3.5 s). The reaction time runs from 3.5 s, not from the reach's start.
+    let kept_going = |withdraw: f64| -> Vec<f64> {
+        let mut rec = record("s:10,s:50");
+        reach(&mut rec, 1, 1.0, 8.0, 10.0);
+        for s in &mut rec.samples {
+            s.hand_cm = Some((20.0 + 10.0 * (s.t - 1.0).max(0.0)).min(50.0));
+            s.frame_cm = vec![10.0, 50.0];
+        }
+        event(&mut rec, 0.5, Approach { object: 1 });
+        event(&mut rec, withdraw, Withdraw { object: 1 });
+        flagged(&judged(&rec), "kept going")
+    };
+    assert_eq!(kept_going(3.25), [] as [f64; 0]);
+    assert_eq!(kept_going(4.5), [] as [f64; 0]);
+    assert_eq!(kept_going(5.0), [4.75]);
+    // Without positions (a record made before they were kept) the reach counts at once.
+    let mut rec = record("s:10,s:50");
+    reach(&mut rec, 1, 1.0, 8.0, 10.0);
+    event(&mut rec, 0.5, Approach { object: 1 });
+    event(&mut rec, 3.25, Withdraw { object: 1 });
+    assert_eq!(flagged(&judged(&rec), "kept going"), [2.25]);
 }
 
 /// s:10, l:30, s:50: the human takes small 0 while the robot takes small 2, then they carry the
@@ -707,18 +736,23 @@ fn malformed_records_do_not_panic() {
             human_target: Some(4),
             available: vec![true],
             robot_busy: false,
+            hand_cm: Some(f64::NAN),
+            frame_cm: vec![],
         },
         Sample {
             t: f64::NAN,
             human_target: Some(1),
             available: vec![true, true],
             robot_busy: false,
+            hand_cm: Some(10.0),
+            frame_cm: vec![f64::NAN],
         },
         Sample {
             t: 1.0,
             human_target: None,
             available: vec![true, true, true, true],
             robot_busy: false,
+            ..Sample::default()
         },
     ];
     for (t, kind) in [
@@ -821,6 +855,7 @@ fn settings_have_defaults_and_refuse_unknown_keys() {
             response_time_s: 2.5,
             target_tolerance_s: 0.75,
             reaction_time_s: 1.0,
+            claim_distance_cm: 5.0,
         }
     );
     assert_eq!(

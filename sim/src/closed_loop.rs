@@ -387,12 +387,21 @@ impl Episode {
         // where the camera sees it: before that no partner could tell what the human is
         // reaching for (a hand still crossing from the container has not yet claimed the frame
         // it is heading to).
-        let visible = self.perception.observe(&self.scene).hand.is_some();
+        let hand_cm = self.perception.observe(&self.scene).hand;
+        let section = &self.scene.settings().section;
+        let frame_cm = self
+            .scene
+            .frames()
+            .iter()
+            .map(|frame| section.p_cm(frame.centre(self.scene.world()).y))
+            .collect();
         self.record.samples.push(Sample {
             t: self.scene.time(),
-            human_target: self.scene.hand().target().filter(|_| visible),
+            human_target: self.scene.hand().target().filter(|_| hand_cm.is_some()),
             available,
             robot_busy: matches!(self.intent, Intent::Approaching(_) | Intent::Committed(_)),
+            hand_cm,
+            frame_cm,
         });
     }
 

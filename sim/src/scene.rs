@@ -642,7 +642,8 @@ impl HandView for View<'_> {
 
     fn container_drop_point(&self, object: usize) -> Point3<f64> {
         let s = self.settings;
-        let z = if self.needs_partner(object) {
+        let joint = self.needs_partner(object);
+        let z = if joint {
             // Set down just above whatever is already in the container.
             let floor = s.table.top_z + s.container.wall;
             let packed = self
@@ -657,9 +658,14 @@ impl HandView for View<'_> {
         } else {
             self.container_clear_height(object)
         };
+        let offset = if joint {
+            s.container.human_drop_offset
+        } else {
+            s.container.human_solo_drop_offset
+        };
         Point3::new(
-            s.container.centre_xy[0] + s.container.human_drop_offset[0],
-            s.container.centre_xy[1] + s.container.human_drop_offset[1],
+            s.container.centre_xy[0] + offset[0],
+            s.container.centre_xy[1] + offset[1],
             z,
         )
     }

@@ -233,9 +233,14 @@ pub struct ContainerSettings {
     /// Where the robot lets frames go, relative to the container's centre (x, y), m: toward
     /// the robot and to the near side, within its reach.
     pub robot_drop_offset: [f64; 2],
-    /// Where the human lets frames go, relative to the container's centre (x, y), m (on the
-    /// near side too: carrying a large frame, the robot holds its other end).
+    /// Where the human sets down frames carried jointly, relative to the container's centre
+    /// (x, y), m (on the near side too: the robot holds the frame's other end).
     pub human_drop_offset: [f64; 2],
+    /// Where the human lets go frames it carries alone, relative to the container's centre
+    /// (x, y), m: on the far side, clear of where the robot lets its frames go (random-30384:
+    /// both dropped small frames at y 0.50, and the robot's, carried in, struck the one the
+    /// human had just let go of off the table).
+    pub human_solo_drop_offset: [f64; 2],
 }
 
 impl Default for ContainerSettings {
@@ -247,8 +252,9 @@ impl Default for ContainerSettings {
             wall: 0.01,
             drop_height: 0.20,
             joint_drop_clearance: 0.02,
-            robot_drop_offset: [-0.28, -0.05],
+            robot_drop_offset: [-0.28, -0.07],
             human_drop_offset: [0.22, -0.05],
+            human_solo_drop_offset: [0.22, 0.07],
         }
     }
 }

@@ -102,7 +102,7 @@ impl Hand {
             ) => {
                 self.focus = None;
                 let to = view.hover_point(p_cm) + Vector3::from(offset_m);
-                let path = self.path_to(t, to, duration_s.unwrap_or(s.reach_duration_s));
+                let path = self.move_path(t, to, duration_s.unwrap_or(s.reach_duration_s));
                 self.activity = Activity::Hover { p_cm, path };
                 Flow::Stay
             }
@@ -119,7 +119,7 @@ impl Hand {
             ) => {
                 self.focus = None;
                 let to = view.rest_point() + Vector3::from(offset_m);
-                let path = self.path_to(t, to, duration_s.unwrap_or(s.reach_duration_s));
+                let path = self.move_path(t, to, duration_s.unwrap_or(s.reach_duration_s));
                 self.activity = Activity::Leave { path };
                 Flow::Stay
             }

@@ -115,7 +115,7 @@ impl Judgement {
 
 /// Judges `record` by the task logic (see the module rules for malformed records).
 pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
-    let timeline = Timeline::new(record);
+    let timeline = Timeline::new(record, settings.claim_distance());
     let tolerance = settings.target_tolerance();
     let mut responses = Vec::new();
     let mut counts = Counts::default();

@@ -35,6 +35,12 @@ pub struct Sample {
     pub available: Vec<bool>,
     /// The robot is carrying out an action on some frame.
     pub robot_busy: bool,
+    /// Where the hand is seen along the task axis, cm (None: not seen, or not recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hand_cm: Option<f64>,
+    /// Per frame: where it lies along the task axis, cm (empty: not recorded).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frame_cm: Vec<f64>,
 }
 
 /// Something the robot did at a moment.

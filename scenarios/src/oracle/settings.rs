@@ -18,6 +18,10 @@ pub struct OracleSettings {
     /// already closing on the frame when the hand appears wins the race fairly). Negative or
     /// NaN counts as 0.
     pub reaction_time_s: f64,
+    /// How near (cm along the task axis) the hand must be to the frame it reaches for before
+    /// the reach counts as the human's target: a frame's bars are 10 cm wide, so within 5 cm
+    /// the hand is over it. Negative or NaN counts as 0.
+    pub claim_distance_cm: f64,
 }
 
 impl Default for OracleSettings {
@@ -26,6 +30,7 @@ impl Default for OracleSettings {
             response_time_s: 4.0,
             target_tolerance_s: 0.75,
             reaction_time_s: 1.0,
+            claim_distance_cm: 5.0,
         }
     }
 }
@@ -39,6 +44,11 @@ impl OracleSettings {
     /// The reaction time, never negative or NaN.
     pub(super) fn reaction_time(&self) -> f64 {
         self.reaction_time_s.max(0.0)
+    }
+
+    /// The claim distance, never negative or NaN.
+    pub(super) fn claim_distance(&self) -> f64 {
+        self.claim_distance_cm.max(0.0)
     }
 
     /// The target tolerance, never negative or NaN.

@@ -15,11 +15,14 @@ pub(super) struct Timeline<'a> {
     pub samples: Vec<&'a Sample>,
     /// The robot events.
     pub events: Vec<&'a RobotEvent>,
+    /// How near the hand must be to the frame it heads for before the reach counts, cm.
+    claim_distance_cm: f64,
 }
 
 impl<'a> Timeline<'a> {
-    /// Cleans `record` by the module rules.
-    pub fn new(record: &'a EpisodeRecord) -> Self {
+    /// Cleans `record` by the module rules; a reach counts once the hand is within
+    /// `claim_distance_cm` of its frame.
+    pub fn new(record: &'a EpisodeRecord, claim_distance_cm: f64) -> Self {
         let n = record.kinds.len();
         let mut samples: Vec<&Sample> = record.samples.iter().filter(|s| s.t.is_finite()).collect();
         samples.sort_by(|a, b| a.t.total_cmp(&b.t));
@@ -33,12 +36,22 @@ impl<'a> Timeline<'a> {
             kinds: &record.kinds,
             samples,
             events,
+            claim_distance_cm,
         }
     }
 
-    /// The human's target in `s`, dropped if it is not a frame.
+    /// The human's target in `s`, dropped if it is not a frame, or if the hand is not yet near
+    /// it: a partner can tell which frame the human reaches for only once the hand is over it
+    /// (random-30221: the hand set off from 23 cm for the frame at 49 cm, and the robot, on
+    /// its way there, was judged slow to give way while the hand was still 20 cm short). A
+    /// sample without positions keeps its target.
     pub fn target(&self, s: &Sample) -> Option<usize> {
-        s.human_target.filter(|&k| k < self.kinds.len())
+        s.human_target
+            .filter(|&k| k < self.kinds.len())
+            .filter(|&k| match (s.hand_cm, s.frame_cm.get(k)) {
+                (Some(hand), Some(&frame)) => (hand - frame).abs() <= self.claim_distance_cm,
+                _ => true,
+            })
     }
 
     /// Whether frame `k` is on the table in `s`.
