@@ -180,36 +180,22 @@ impl Hand {
             via.push(to + approach);
         }
         via.push(to);
-        Path::through(
-            t,
-            self.position,
-            &via,
-            duration,
-            self.settings.max_speed_m_s,
-        )
+        self.through(t, &via, duration)
     }
 
     fn path_to(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
-        Path::through(
-            t,
-            self.position,
-            &[to],
-            duration,
-            self.settings.max_speed_m_s,
-        )
+        self.through(t, &[to], duration)
     }
 
     /// A move of an empty hand to `to`, backing out first if it is down at an object.
     fn move_path(&mut self, t: f64, to: Point3<f64>, duration: f64) -> Path {
-        let mut via: Vec<Point3<f64>> = self.back_out.take().into_iter().collect();
-        via.push(to);
-        Path::through(
-            t,
-            self.position,
-            &via,
-            duration,
-            self.settings.max_speed_m_s,
-        )
+        let via: Vec<Point3<f64>> = self.back_out.take().into_iter().chain([to]).collect();
+        self.through(t, &via, duration)
+    }
+
+    /// From where the hand is through `via`, within the speed limit.
+    fn through(&self, t: f64, via: &[Point3<f64>], duration: f64) -> Path {
+        Path::through(t, self.position, via, duration, self.settings.max_speed_m_s)
     }
 
     fn dwell(&mut self, t: f64) -> Flow {
