@@ -83,7 +83,7 @@ pub struct HandSettings {
     /// Random scripts: probability of hovering over a random task position before an object (default 0.3).
     pub random_hover_probability: f64,
     /// Random scripts: a hover stops at least this far from every frame, in cm along the task
-    /// axis (default 8: a frame's bars are 10 cm wide, so the hand stays 3 cm clear of them; a
+    /// axis (default 8: a frame is 10 cm wide, so the hand stays 3 cm clear of its edge; a
     /// hand still over a frame is a reach for it to anyone watching). With no such point
     /// between the outermost frames the human does not hover.
     pub random_hover_clearance_cm: f64,

@@ -19,7 +19,7 @@ pub struct OracleSettings {
     /// NaN counts as 0.
     pub reaction_time_s: f64,
     /// How near (cm along the task axis) the hand must be to the frame it reaches for before
-    /// the reach counts as the human's target: a frame's bars are 10 cm wide, so within 5 cm
+    /// the reach counts as the human's target: a frame is 10 cm wide, so within 5 cm
     /// the hand is over it. Negative or NaN counts as 0.
     pub claim_distance_cm: f64,
 }
