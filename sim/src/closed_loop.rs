@@ -239,17 +239,11 @@ impl Episode {
     fn target_frame(&self) -> Option<usize> {
         let p = self.target_p?;
         let lifted = self.perception.settings().lifted_m;
-        let s = self.scene.settings();
         let now = self.scene.time();
         (0..self.scene.frames().len())
             .filter(|&k| Perception::on_table(&self.scene, k, lifted))
             .filter(|&k| now - self.failed_at[k] >= self.settings.failed_pick_cooldown_s)
-            .map(|k| {
-                let at = s
-                    .section
-                    .p_cm(self.scene.frames()[k].centre(self.scene.world()).y);
-                (k, (at - p).abs())
-            })
+            .map(|k| (k, (self.scene.frame_cm(k) - p).abs()))
             .filter(|(_, d)| *d <= self.settings.target_tolerance_cm)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k)
@@ -388,12 +382,8 @@ impl Episode {
         // reaching for (a hand still crossing from the container has not yet claimed the frame
         // it is heading to).
         let hand_cm = self.perception.observe(&self.scene).hand;
-        let section = &self.scene.settings().section;
-        let frame_cm = self
-            .scene
-            .frames()
-            .iter()
-            .map(|frame| section.p_cm(frame.centre(self.scene.world()).y))
+        let frame_cm = (0..self.scene.frames().len())
+            .map(|k| self.scene.frame_cm(k))
             .collect();
         self.record.samples.push(Sample {
             t: self.scene.time(),

@@ -175,7 +175,7 @@ impl Perception {
             if !Self::on_table(scene, k, self.settings.lifted_m) {
                 continue;
             }
-            let p = s.section.p_cm(frame.centre(scene.world()).y);
+            let p = scene.frame_cm(k);
             match frame.kind {
                 FrameKind::Small => percept.small.push(p),
                 FrameKind::Large => percept.large.push(p),

@@ -523,6 +523,13 @@ impl Scene {
         &self.frames
     }
 
+    /// Where frame `k` lies along the task axis, cm (its centre's place on the section).
+    pub fn frame_cm(&self, k: usize) -> f64 {
+        self.settings
+            .section
+            .p_cm(self.frames[k].centre(&self.world).y)
+    }
+
     /// Each frame's state, in layout order.
     pub fn frame_states(&self) -> &[FrameState] {
         &self.states
