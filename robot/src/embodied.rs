@@ -21,6 +21,7 @@ const WELD_OPENING_GIVE_M: f64 = 0.001;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
     Moving,
+    Rise,
     Approach,
     Descend,
     Close,
@@ -39,6 +40,7 @@ impl Phase {
     fn name(self) -> &'static str {
         match self {
             Phase::Moving => "moving",
+            Phase::Rise => "rise",
             Phase::Approach => "approach",
             Phase::Descend => "descend",
             Phase::Close => "close",
@@ -68,6 +70,8 @@ struct Active {
     still_steps: u32,
     /// The opening at the previous step, m (how fast the pads still close).
     last_opening: f64,
+    /// Times the pick went back up because its object moved under the descending gripper.
+    retries: u32,
 }
 
 /// The iiwa with its RG2 in a world, with its skills.
@@ -180,6 +184,7 @@ impl Robot {
             aim: None,
             still_steps: 0,
             last_opening: f64::NAN,
+            retries: 0,
         });
         self.status = SkillStatus::Running(phase.name());
     }
@@ -529,10 +534,26 @@ impl Robot {
             (aim.translation.vector - object.grasp.translation.vector).norm() > s.replan_distance_m
         });
         match phase {
+            Phase::Rise => {
+                if self.settled(world) {
+                    next(active, Phase::Approach);
+                    active.aim = None;
+                }
+                Ok(false)
+            }
             Phase::Approach => {
                 self.opening = s.open_width_m;
                 if moved {
                     let above = raised(&object.grasp, s.approach_height_m);
+                    let tcp = self.tcp(world);
+                    let below = above.translation.z - tcp.translation.z;
+                    if below > s.rise_below_m {
+                        // Straight up first: the way across starts clear of every frame.
+                        self.goal = self.solve_near(&raised(&tcp, below), 100);
+                        next(active, Phase::Rise);
+                        active.aim = None;
+                        return Ok(false);
+                    }
                     self.check_free(world, &above)?;
                     self.goal = self.solve(&above, &self.motion.q.clone(), 300)?;
                     // The grasp itself must be reachable too, or the approach is pointless.
@@ -546,9 +567,21 @@ impl Robot {
                 Ok(false)
             }
             Phase::Descend => {
-                if moved {
+                if active.aim.is_none() {
                     self.goal = self.solve(&object.grasp, &self.motion.q.clone(), 300)?;
                     active.aim = Some(object.grasp);
+                } else if moved {
+                    // The pads met the frame and push it: back up and come down on it afresh.
+                    active.retries += 1;
+                    if active.retries > s.descend_retries {
+                        return Err(format!(
+                            "pick: object {k} moved under the gripper {} times",
+                            active.retries
+                        ));
+                    }
+                    next(active, Phase::Approach);
+                    active.aim = None;
+                    return Ok(false);
                 }
                 if self.settled(world) {
                     next(active, Phase::Close);

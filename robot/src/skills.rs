@@ -125,6 +125,12 @@ pub struct SkillSettings {
     pub partner_timeout_s: f64,
     /// Distance the object may move before the approach is re-planned, m.
     pub replan_distance_m: f64,
+    /// A pick that starts with the tool more than this below its approach pose first rises
+    /// straight up to it, m: a move across at table height sweeps the frames lying there.
+    pub rise_below_m: f64,
+    /// Times a pick goes back up to its approach pose because the object moved under the
+    /// descending gripper, before it fails (chasing a pushed frame at table height drags it).
+    pub descend_retries: u32,
     /// Position error of an IK solution above which a pose counts as unreachable, m.
     pub reach_tolerance_m: f64,
     /// How close (rad) the simulated joints must be to a goal before the next phase starts.
@@ -151,6 +157,8 @@ impl Default for SkillSettings {
             close_timeout_s: 1.5,
             partner_timeout_s: 10.0,
             replan_distance_m: 0.01,
+            rise_below_m: 0.02,
+            descend_retries: 2,
             reach_tolerance_m: 0.005,
             settle_tolerance_rad: 0.02,
             phase_timeout_s: 8.0,
@@ -181,6 +189,7 @@ impl SkillSettings {
         positive("grip_lost_s", self.grip_lost_s);
         positive("partner_timeout_s", self.partner_timeout_s);
         positive("replan_distance_m", self.replan_distance_m);
+        positive("rise_below_m", self.rise_below_m);
         positive("reach_tolerance_m", self.reach_tolerance_m);
         positive("settle_tolerance_rad", self.settle_tolerance_rad);
         positive("phase_timeout_s", self.phase_timeout_s);

@@ -102,10 +102,10 @@ impl Frame {
     }
 
     /// Tool-centre pose for grasping the near bar from above: tool z down, the fingers closing
-    /// across the bar (along the frame's x), the pads' lower edges 5 mm above the bar's bottom.
+    /// across the bar (along the frame's x), the pads' lower edges 12 mm above the bar's bottom.
     pub fn grasp_pose(&self, world: &PhysicsWorld) -> robot::Pose {
         let s = &self.spec;
-        let local = Translation3::new(-0.5 * (s.length - s.bar), 0.0, -0.5 * s.height + 0.032);
+        let bar = Point3::new(-0.5 * (s.length - s.bar), 0.0, 0.0);
         let pose = self.pose(world);
         // Only the frame's heading matters for the grasp; a tilted frame must not tip the tool.
         let x_axis = pose.rotation * Vector3::x();
@@ -115,7 +115,10 @@ impl Frame {
             &Vector3::z_axis(),
             heading + std::f64::consts::FRAC_PI_2,
         ) * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI);
-        let at = pose * Point3::from(local.vector);
+        // The height is measured up from the bar's centre in the world, so that a frame lying
+        // upside down is grasped at its top too, not 3 cm into the table.
+        let mut at = pose * bar;
+        at.z += -0.5 * s.height + 0.032;
         robot::Pose::from_parts(Translation3::from(at.coords), tool)
     }
 
