@@ -1,6 +1,6 @@
 //! Closed-loop episodes against the task logic: the deployed genome is right on every Table 1
-//! scenario and on the regression layouts, a genome wrong on purpose is caught, and the episode
-//! report has its documented shape.
+//! scenario and on the regression layouts, so is the embodied run's champion on the scenarios, a
+//! genome wrong on purpose is caught, and the episode report has its documented shape.
 
 use std::process::Output;
 
@@ -26,9 +26,10 @@ fn stdout_json(out: &Output) -> serde_json::Value {
     })
 }
 
-#[test]
-fn the_deployed_genome_is_right_on_every_table1_scenario() {
-    let spec = deployed().architecture();
+/// Runs every Table 1 scenario and fails on any wrong response, failure or unfinished task, or
+/// an embodied score not above `min_total`.
+fn assert_right_on_every_table1_scenario(genome: &Genome, who: &str, min_total: f64) {
+    let spec = genome.architecture();
     let settings = EmbodiedSettings::default();
     for name in scenarios::scenario::BUILTIN {
         let scenario = Scenario::builtin(name).expect("built-in scenario");
@@ -36,26 +37,46 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
             run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
         let j = &result.judgement;
         let wrong: Vec<_> = j.responses.iter().filter(|r| !r.correct).collect();
-        assert!(wrong.is_empty(), "{name}: {wrong:?}");
+        assert!(wrong.is_empty(), "{who}, {name}: {wrong:?}");
         assert!(
             result.outcome.report.failure.is_none(),
-            "{name}: {:?}",
+            "{who}, {name}: {:?}",
             result.outcome.report.failure
         );
         // The paper's identity: every large frame carried jointly, every small one by one agent.
         assert!(
             j.task_complete(&result.outcome.record.kinds),
-            "{name}: {:?}",
+            "{who}, {name}: {:?}",
             j.counts
         );
-        assert!(result.fitness.total > 0.9, "{name}: {:?}", result.fitness);
+        assert!(
+            result.fitness.total > min_total,
+            "{who}, {name}: {:?}",
+            result.fitness
+        );
         // It gives way to the human well within the oracle's reaction time.
         assert!(
             result.fitness.promptness > 0.5,
-            "{name}: {:?}",
+            "{who}, {name}: {:?}",
             result.fitness
         );
     }
+}
+
+#[test]
+fn the_deployed_genome_is_right_on_every_table1_scenario() {
+    assert_right_on_every_table1_scenario(&deployed(), "paper-fig5", 0.9);
+}
+
+#[test]
+fn the_champion_of_the_embodied_run_of_record_is_right_on_every_table1_scenario() {
+    // `evolve --fitness embodied --seed 1`'s champion (run U, docs/embodied-run): a change to
+    // the scene or the oracle that breaks an evolved controller shows here, not only in a run.
+    let path = "docs/embodied-run/run-U-champion.json";
+    let champion = Genome::load(path).expect("the run's champion");
+    // Slower than the deployed genome to give way (promptness 0.59-1), so a lower bar on the
+    // score: 0.90-0.995 on the eight scenarios.
+    assert_right_on_every_table1_scenario(&champion, path, 0.85);
 }
 
 #[test]
