@@ -8,6 +8,10 @@ use scenarios::{FrameKind, Layout};
 
 use crate::settings::{FrameSettings, SceneSettings};
 
+/// Height of the tool centre above a bar's bottom when grasping it, m: the RG2's 4 cm pads then
+/// clear the table by 12 mm and hold the 3 cm bar over most of their height.
+const GRASP_ABOVE_BOTTOM_M: f64 = 0.032;
+
 /// One frame in the world.
 #[derive(Debug, Clone)]
 pub struct Frame {
@@ -118,7 +122,7 @@ impl Frame {
         // The height is measured up from the bar's centre in the world, so that a frame lying
         // upside down is grasped at its top too, not 3 cm into the table.
         let mut at = pose * bar;
-        at.z += -0.5 * s.height + 0.032;
+        at.z += -0.5 * s.height + GRASP_ABOVE_BOTTOM_M;
         robot::Pose::from_parts(Translation3::from(at.coords), tool)
     }
 

@@ -26,6 +26,17 @@ fn step_until_phase(scene: &mut Scene, phase: &str, seconds: f64) {
     }
 }
 
+/// Steps a pick of frame `k` into its descent until the tool is `fraction` of the approach
+/// height above the grasp.
+fn descend_until(scene: &mut Scene, k: usize, fraction: f64) {
+    step_until_phase(scene, "descend", 10.0);
+    let grasp_z = scene.frames()[k].grasp_pose(scene.world()).translation.z;
+    let approach = scene.settings().skills.approach_height_m;
+    while scene.robot().tcp(scene.world()).translation.z > grasp_z + fraction * approach {
+        scene.step();
+    }
+}
+
 /// How far frame `k` has moved (m) and turned (rad) since `start`.
 fn displacement(scene: &Scene, k: usize, start: &Pose) -> (f64, f64) {
     let now = scene.frames()[k].pose(scene.world());
@@ -59,13 +70,8 @@ fn a_pick_redirected_low_over_the_table_rises_before_it_crosses() {
     let mut scene = scene("l:27,s:41");
     let start = scene.frames()[1].pose(scene.world());
     scene.command(Skill::Pick(1));
-    step_until_phase(&mut scene, "descend", 10.0);
-    let grasp_z = scene.frames()[1].grasp_pose(scene.world()).translation.z;
-    let approach = scene.settings().skills.approach_height_m;
     // Half way down onto the small frame, the controller turns to the large one.
-    while scene.robot().tcp(scene.world()).translation.z > grasp_z + 0.4 * approach {
-        scene.step();
-    }
+    descend_until(&mut scene, 1, 0.4);
     scene.command(Skill::Pick(0));
     let phases = phases_until_done(&mut scene, 25.0);
     let (moved, turned) = displacement(&scene, 1, &start);
@@ -81,12 +87,7 @@ fn a_pick_redirected_low_over_the_table_rises_before_it_crosses() {
 fn a_frame_pushed_under_the_descending_gripper_is_approached_afresh_and_grasped() {
     let mut scene = scene("s:30");
     scene.command(Skill::Pick(0));
-    step_until_phase(&mut scene, "descend", 10.0);
-    let grasp_z = scene.frames()[0].grasp_pose(scene.world()).translation.z;
-    let approach = scene.settings().skills.approach_height_m;
-    while scene.robot().tcp(scene.world()).translation.z > grasp_z + 0.5 * approach {
-        scene.step();
-    }
+    descend_until(&mut scene, 0, 0.5);
     // Something nudges the frame 3 cm along the table while the gripper comes down.
     let mut pose = scene.frames()[0].pose(scene.world());
     pose.translation.y += 0.03;
