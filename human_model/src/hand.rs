@@ -173,14 +173,19 @@ impl Hand {
     /// person reaches across a table: a straight line from the container would cut through the
     /// partner's workspace and sweep whatever the robot is carrying.
     fn reach_path(&mut self, t: f64, to: Point3<f64>, duration: f64) -> Path {
-        let approach = Vector3::from(self.settings.reach_approach_m);
         let from = self.back_out.unwrap_or(self.position);
         let mut via: Vec<Point3<f64>> = self.back_out.take().into_iter().collect();
-        if approach.norm() > 0.0 && (from - to).norm() > approach.norm() {
+        if let Some(approach) = self.approach().filter(|a| (from - to).norm() > a.norm()) {
             via.push(to + approach);
         }
         via.push(to);
         self.through(t, &via, duration)
+    }
+
+    /// The way a reach comes down onto an object, reversed (None: reaches go straight in).
+    fn approach(&self) -> Option<Vector3<f64>> {
+        let approach = Vector3::from(self.settings.reach_approach_m);
+        (approach.norm() > 0.0).then_some(approach)
     }
 
     fn path_to(&self, t: f64, to: Point3<f64>, duration: f64) -> Path {
@@ -325,8 +330,7 @@ impl Hand {
                     };
                     return Flow::Stay;
                 }
-                let approach = Vector3::from(self.settings.reach_approach_m);
-                self.back_out = (approach.norm() > 0.0).then(|| self.position + approach);
+                self.back_out = self.approach().map(|a| self.position + a);
                 self.dwell(t)
             }
             Activity::Grasp { object } => {

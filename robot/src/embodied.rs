@@ -535,9 +535,9 @@ impl Robot {
         });
         match phase {
             Phase::Rise => {
+                // The aim stays unset, so the approach plans afresh from up here.
                 if self.settled(world) {
                     next(active, Phase::Approach);
-                    active.aim = None;
                 }
                 Ok(false)
             }

@@ -649,8 +649,7 @@ impl HandView for View<'_> {
 
     fn container_drop_point(&self, object: usize) -> Point3<f64> {
         let s = self.settings;
-        let joint = self.needs_partner(object);
-        let z = if joint {
+        let (z, offset) = if self.needs_partner(object) {
             // Set down just above whatever is already in the container.
             let floor = s.table.top_z + s.container.wall;
             let packed = self
@@ -661,14 +660,15 @@ impl HandView for View<'_> {
                 .filter(|&(k, (_, state))| k != object && *state == FrameState::InContainer)
                 .map(|(_, (frame, _))| frame.top(self.world))
                 .fold(floor, f64::max);
-            self.hand_height_over(object, packed + s.container.joint_drop_clearance)
+            (
+                self.hand_height_over(object, packed + s.container.joint_drop_clearance),
+                s.container.human_drop_offset,
+            )
         } else {
-            self.container_clear_height(object)
-        };
-        let offset = if joint {
-            s.container.human_drop_offset
-        } else {
-            s.container.human_solo_drop_offset
+            (
+                self.container_clear_height(object),
+                s.container.human_solo_drop_offset,
+            )
         };
         Point3::new(
             s.container.centre_xy[0] + offset[0],
