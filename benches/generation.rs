@@ -6,7 +6,7 @@ use std::time::Instant;
 use controller::DnfSettings;
 use criterion::{criterion_group, criterion_main, Criterion};
 use evolution::config::EvolutionConfig;
-use evolution::population::{Fitness, Population};
+use evolution::neat::population::{Fitness, Population};
 use evolution::Genome;
 use scenarios::Protocol;
 

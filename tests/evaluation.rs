@@ -160,7 +160,7 @@ fn settle_early_scores_match_full_settling_closely() {
 #[test]
 fn random_evolved_genomes_evaluate_to_scores_in_the_unit_interval() {
     use evolution::config::EvolutionConfig;
-    use evolution::seeds::{rng, Purpose};
+    use evolution::neat::seeds::{rng, Purpose};
     let mut config = EvolutionConfig::default();
     config.mutation.add_field = 0.2;
     config.mutation.add_coupling = 0.6;
@@ -169,9 +169,9 @@ fn random_evolved_genomes_evaluate_to_scores_in_the_unit_interval() {
     let mut innovations = evolution::InnovationTracker::new(1);
     for i in 0..24 {
         let mut r = rng(99, 0, i, Purpose::Initial);
-        let mut genome = evolution::init::minimal_genome(&config, &mut r);
+        let mut genome = evolution::neat::init::minimal_genome(&config, &mut r);
         for _ in 0..12 {
-            evolution::mutation::mutate(&mut genome, &config, &mut innovations, &mut r);
+            evolution::neat::mutation::mutate(&mut genome, &config, &mut innovations, &mut r);
         }
         assert!(genome.validate().is_ok());
         let e = evaluate(

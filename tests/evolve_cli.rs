@@ -333,9 +333,9 @@ fn record_champion_records_each_new_best_once_and_the_recording_replays() {
 
 #[test]
 fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
-    let default = sim::fitness::EmbodiedSettings::default()
-        .episodes
-        .confirmations;
+    let default = evolution::EvolutionConfig::preset(evolution::config::Preset::Embodied)
+        .stop
+        .confirmation_evaluations;
     assert!(default > 0, "an embodied run confirms by default");
     for (confirm, expected) in [(None, default), (Some("0"), 0)] {
         let dir = scratch(&format!("embodied-{expected}"));
@@ -411,7 +411,7 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
     let file = scratch("embodied-file-settings").with_extension("toml");
     std::fs::write(
         &file,
-        "[episodes]\nrandom = 2\nconfirmations = 1\n[weights]\npromptness = 0.5\n",
+        "[episodes]\nrandom = 2\n[weights]\npromptness = 0.5\n",
     )
     .expect("write");
     let file_arg = file.to_str().expect("path");
@@ -424,6 +424,8 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
             "20",
             "--embodied",
             file_arg,
+            "--confirm",
+            "1",
             // Every genome passes the pre-filter, so the share's genomes run episodes.
             "--prefilter",
             "0",
@@ -502,5 +504,30 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
         assert!(!other.exists(), "no run folder for a refused run");
     }
     let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&file);
+}
+
+#[test]
+fn an_episode_file_that_sets_the_confirmations_is_refused_with_where_they_went() {
+    let dir = scratch("embodied-old-confirmations");
+    let file = scratch("embodied-old-confirmations-settings").with_extension("toml");
+    std::fs::write(&file, "[episodes]\nconfirmations = 3\n").expect("write");
+    let out = small_run(
+        &dir,
+        &[
+            "--fitness",
+            "embodied",
+            "--embodied",
+            file.to_str().expect("path"),
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("episodes.confirmations")
+            && stderr.contains("stop.confirmation_evaluations"),
+        "{stderr}"
+    );
+    assert!(!dir.join("checkpoint.json").exists());
     let _ = std::fs::remove_file(&file);
 }

@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use evolution::config::EvolutionConfig;
-use evolution::population::{Fitness, Population};
+use evolution::neat::population::{Fitness, Population};
 use evolution::Genome;
 
 /// A cheap stand-in fitness that rewards structure, so the population grows couplings and hidden

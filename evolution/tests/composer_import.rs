@@ -25,13 +25,6 @@ fn import_value(value: &Value) -> Genome {
 #[test]
 fn the_authors_file_gives_the_deployed_genome() {
     let path = authors_composer_path();
-    if !path.exists() {
-        eprintln!(
-            "skipped: {} does not exist (it lives outside the repository)",
-            path.display()
-        );
-        return;
-    }
     let imported = import_composer_file(&path).unwrap_or_else(|e| panic!("{e}"));
     let deployed = Genome::load(fig5_path()).expect("loads");
     assert_eq!(imported.fields, deployed.fields);

@@ -2,7 +2,7 @@
 //! values are rejected with messages naming the key.
 
 use evolution::config::{
-    DisabledGenes, EvolutionConfig, Range, StopRule, CODE_SURVIVAL_FRACTION, PAPER_TOML,
+    DisabledGenes, EvolutionConfig, Preset, Range, StopRule, CODE_SURVIVAL_FRACTION, PAPER_TOML,
 };
 use evolution::ConfigError;
 
@@ -40,6 +40,73 @@ fn paper_toml_on_disk_loads() {
     assert_eq!(
         EvolutionConfig::load(&path).unwrap(),
         EvolutionConfig::default()
+    );
+}
+
+#[test]
+fn the_presets_on_disk_are_the_compiled_ones() {
+    for preset in [Preset::Paper, Preset::Embodied] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(preset.file_name());
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text, preset.text(), "{}", path.display());
+        // Every key of a preset is one the configuration knows.
+        EvolutionConfig::from_toml(preset.text(), preset.file_name()).unwrap();
+    }
+    assert_eq!(
+        EvolutionConfig::preset(Preset::Paper),
+        EvolutionConfig::default()
+    );
+}
+
+#[test]
+fn the_embodied_preset_is_the_paper_with_the_rules_of_embodied_runs() {
+    let paper = EvolutionConfig::default();
+    let embodied = EvolutionConfig::preset(Preset::Embodied);
+    embodied.validate().unwrap();
+    let s = &embodied.speciation;
+    assert_eq!((s.target_species, s.threshold_step), (10, 0.5));
+    // The threshold only rises above the paper's.
+    assert_eq!(s.threshold_min, paper.speciation.threshold);
+    let r = &embodied.reproduction;
+    assert!(r.elite_with_record);
+    assert_eq!((r.clean_elites, r.parent_floor), (3, Some(1.0)));
+    assert_eq!(
+        (
+            embodied.stop.candidates,
+            embodied.stop.confirmation_evaluations
+        ),
+        (8, 14)
+    );
+    // Everything else is the paper's.
+    let mut back = embodied.clone();
+    back.speciation = paper.speciation.clone();
+    back.reproduction = paper.reproduction.clone();
+    back.stop = paper.stop.clone();
+    assert_eq!(back, paper);
+}
+
+#[test]
+fn a_file_is_read_over_its_preset() {
+    let text = "[stop]\ncandidates = 2\n[population]\nsize = 50\n";
+    let over = EvolutionConfig::from_toml_over(Preset::Embodied, text, "mine.toml").unwrap();
+    let mut expected = EvolutionConfig::preset(Preset::Embodied);
+    expected.stop.candidates = 2;
+    expected.population.size = 50;
+    assert_eq!(over, expected);
+    // The same file over the paper's keeps the paper's rules.
+    let paper = EvolutionConfig::from_toml(text, "mine.toml").unwrap();
+    assert_eq!(paper.stop.confirmation_evaluations, 0);
+    assert_eq!(paper.reproduction.parent_floor, None);
+    // A wrong key is still reported where the file has it.
+    let message =
+        EvolutionConfig::from_toml_over(Preset::Embodied, "[stop]\ncandidatez = 2\n", "mine.toml")
+            .unwrap_err()
+            .to_string();
+    assert!(
+        message.starts_with("mine.toml: ")
+            && message.contains("candidatez")
+            && message.contains("line 2"),
+        "{message}"
     );
 }
 

@@ -3,9 +3,9 @@
 //! that pool nothing leave runs as they were; a resumed run still ends as the uninterrupted one.
 
 use evolution::config::EvolutionConfig;
-use evolution::evidence::Evidence;
-use evolution::evolve::evolve;
-use evolution::population::{Evaluator, Fitness, Population};
+use evolution::neat::evidence::Evidence;
+use evolution::neat::population::{Evaluator, Fitness, Population};
+use evolution::run::evolve::evolve;
 use evolution::Genome;
 
 /// Rewards couplings; each evaluation is one trial that passes under seeds with a clear lowest
@@ -363,8 +363,9 @@ fn later_candidates_are_confirmed_when_the_champion_fails() {
     // A generation whose champion cannot be confirmed and whose runner-up (the only member
     // with its total) can.
     let runner_up = |p: &Population| {
-        let total =
-            |m: &evolution::population::Individual| m.fitness.as_ref().map_or(0.0, |f| f.total);
+        let total = |m: &evolution::neat::population::Individual| {
+            m.fitness.as_ref().map_or(0.0, |f| f.total)
+        };
         let champion = p.champion.as_ref().expect("champion");
         let below: Vec<_> = p
             .members

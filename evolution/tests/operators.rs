@@ -6,11 +6,11 @@ use std::collections::BTreeMap;
 
 use controller::{Architecture, KernelSpec};
 use evolution::config::{DisabledGenes, EvolutionConfig, Range};
-use evolution::crossover::{crossover, crossover_with};
-use evolution::distance::{compare_genes, compatibility};
-use evolution::init::minimal_genome;
-use evolution::innovation::InnovationTracker;
-use evolution::mutation::{
+use evolution::neat::crossover::{crossover, crossover_with};
+use evolution::neat::distance::{compare_genes, compatibility};
+use evolution::neat::init::minimal_genome;
+use evolution::neat::innovation::InnovationTracker;
+use evolution::neat::mutation::{
     add_coupling, add_field, free_pairs, mutate, mutate_coupling_gene, mutate_field_gene,
     toggle_coupling,
 };

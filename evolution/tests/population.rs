@@ -2,9 +2,9 @@
 //! number of threads, and resuming from a checkpoint.
 
 use evolution::config::EvolutionConfig;
-use evolution::evolve::evolve;
-use evolution::population::{Evaluator, Fitness, Population};
-use evolution::run_folder::{RunFolder, RunInfo};
+use evolution::neat::population::{Evaluator, Fitness, Population};
+use evolution::run::evolve::evolve;
+use evolution::run::folder::{RunFolder, RunInfo};
 use evolution::Genome;
 
 /// Rewards couplings and one hidden field, with a little seed-dependent noise.

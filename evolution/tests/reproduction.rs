@@ -1,12 +1,12 @@
 //! Offspring allocation, stagnation, the plateau rule, survivors and elitism, speciation.
 
 use evolution::config::EvolutionConfig;
-use evolution::init::minimal_genome;
-use evolution::reproduction::{
+use evolution::neat::init::minimal_genome;
+use evolution::neat::reproduction::{
     allocate_offspring, eligible_species, keeps_champion, parent_count, survivors,
 };
-use evolution::seeds::{rng, Purpose};
-use evolution::species::{speciate, Species};
+use evolution::neat::seeds::{rng, Purpose};
+use evolution::neat::species::{speciate, Species};
 use evolution::Genome;
 use proptest::prelude::*;
 
@@ -169,7 +169,7 @@ fn identical_genomes_share_a_species_and_distant_ones_do_not() {
         &mut rng(1, 0, 0, Purpose::Speciation),
     );
     assert_eq!(joined[0], joined[1]);
-    let d = evolution::distance::compatibility(&a, &far, &config);
+    let d = evolution::neat::distance::compatibility(&a, &far, &config);
     if d >= config.speciation.threshold {
         assert_ne!(joined[0], joined[2]);
         assert_eq!(list.len(), 2);

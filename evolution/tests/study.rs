@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use controller::KernelSpec;
 use evolution::config::EvolutionConfig;
-use evolution::population::{Champion, Fitness, Population};
-use evolution::run_folder::{RunFolder, RunInfo, CHECKPOINT_FILE, GENERATIONS_FILE};
-use evolution::species::Species;
-use evolution::stats::{GenerationRecord, SpeciesRecord};
+use evolution::neat::population::{Champion, Fitness, Population};
+use evolution::neat::species::Species;
+use evolution::run::folder::{RunFolder, RunInfo, CHECKPOINT_FILE, GENERATIONS_FILE};
+use evolution::run::records::{GenerationRecord, SpeciesRecord};
 use evolution::study::{
     self, load_experiment, mean, median, ranks, spearman, std_dev, RunOutcome, RunState, Stats,
     StudyError, Summary,

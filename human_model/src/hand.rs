@@ -81,8 +81,8 @@ pub struct Hand {
     /// set its frame down below the height it crossed at.
     rise_to: Option<Point3<f64>>,
     /// Where the hand backs out to, the way it came in, before it moves anywhere else after a
-    /// reach that came down onto an object it did not carry off (random-30269: a hand leaving
-    /// a frame it only reached for swept two frames 5-9 cm along the table).
+    /// reach that came down onto an object it did not carry off: a hand leaving sideways sweeps
+    /// the frames beside it along the table (docs/embodied-evolution.md, the human's scripts).
     back_out: Option<Point3<f64>>,
     events: Vec<HandEvent>,
 }

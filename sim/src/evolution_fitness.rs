@@ -6,8 +6,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use controller::DnfSettings;
-use evolution::evidence::Evidence;
-use evolution::population::{Evaluator, Fitness};
+use evolution::neat::evidence::Evidence;
+use evolution::neat::population::{Evaluator, Fitness};
 use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
@@ -140,11 +140,6 @@ impl EmbodiedEvaluator {
     /// Episodes per embodied genome.
     pub fn episodes_per_genome(&self) -> usize {
         self.named.len() + self.settings.episodes.random
-    }
-
-    /// Further evaluations a stop candidate must pass (the episode set's `confirmations`).
-    pub fn confirmations(&self) -> usize {
-        self.settings.episodes.confirmations
     }
 
     /// The names of the fitness objectives: the protocol's, the embodied score, and whether

@@ -69,12 +69,11 @@ pub struct EpisodeSet {
     pub random_seed: u64,
     /// Whether the random layouts are fixed or drawn anew for each evaluation.
     pub random_draw: RandomDraw,
-    /// Evolution: further evaluations (each with its own random layouts) a genome that meets
-    /// the stop rule must pass too before the run ends (`stop.confirmation_evaluations` of an
-    /// embodied run unless the configuration or `--confirm` says otherwise). The default, 14
-    /// evaluations of 40 episodes, gives a candidate that is right every time a
-    /// record credible at `max_failure_rate` in the generation it appears, not generations later.
-    pub confirmations: usize,
+    /// Where the number of a stop candidate's confirmations once was; it is the evolution
+    /// configuration's `stop.confirmation_evaluations` now (evolution/embodied.toml), and is
+    /// read here only so that the settings kept in older run folders still load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub confirmations: Option<usize>,
     /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
     /// wrong in one stage runs no further ones, as it already misses "every episode right".
     pub stage_size: usize,
@@ -106,7 +105,7 @@ impl Default for EpisodeSet {
             random: 32,
             random_seed: 1_000,
             random_draw: RandomDraw::PerEvaluation,
-            confirmations: 14,
+            confirmations: None,
             stage_size: 8,
             pool_evidence: true,
             max_failure_rate: 0.005,

@@ -2,7 +2,7 @@
 //! their episodes, random layouts are fixed or drawn per evaluation, and scores are
 //! deterministic.
 
-use evolution::population::Evaluator;
+use evolution::neat::population::Evaluator;
 use evolution::Genome;
 use scenarios::Protocol;
 use sim::evolution_fitness::EmbodiedEvaluator;
@@ -87,7 +87,6 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
     assert!(first.total > 1.5, "{first:?}");
     assert_eq!(first.objectives[8], 1.0, "{first:?}");
     assert_eq!(evaluator.evaluate(&genome, 11), first);
-    assert_eq!(evaluator.confirmations(), 14);
     assert_eq!(evaluator.episodes_per_genome(), 3);
 }
 
@@ -249,7 +248,7 @@ fn a_candidate_settles_only_on_a_credible_record() {
     assert!(!judge.settles(&once));
     let with_record = |trials: u64, successes: u64| {
         let mut fitness = once.clone();
-        fitness.evidence = Some(evolution::evidence::Evidence {
+        fitness.evidence = Some(evolution::neat::evidence::Evidence {
             evaluations: (trials / 50) as u32,
             trials,
             successes,
@@ -289,4 +288,15 @@ fn a_candidate_settles_only_on_a_credible_record() {
             "{rate} {confidence}: {message}"
         );
     }
+}
+
+#[test]
+fn the_embodied_preset_breeds_from_the_genomes_that_ran_episodes() {
+    // Every genome that ran episodes scores above the floor, every other at most 1: the preset's
+    // parent floor must be that line.
+    let preset = evolution::EvolutionConfig::preset(evolution::config::Preset::Embodied);
+    assert_eq!(
+        preset.reproduction.parent_floor,
+        Some(sim::evolution_fitness::EPISODE_FITNESS_FLOOR)
+    );
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use controller::DnfSettings;
-use evolution::population::Population;
+use evolution::neat::population::Population;
 use scenarios::Scenario;
 use sim::fitness::EmbodiedSettings;
 

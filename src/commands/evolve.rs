@@ -5,18 +5,18 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context, Result};
-use evolution::config::EvolutionConfig;
-use evolution::evolve::evolve;
-use evolution::population::{Evaluator, Fitness, Population};
-use evolution::run_folder::{RunFolder, RunInfo, CHAMPION_FILE, EMBODIED_FILE};
-use evolution::stats::GenerationRecord;
+use evolution::config::{EvolutionConfig, Preset};
+use evolution::neat::population::{Evaluator, Fitness, Population};
+use evolution::run::evolve::evolve;
+use evolution::run::folder::{RunFolder, RunInfo, CHAMPION_FILE, EMBODIED_FILE};
+use evolution::run::records::GenerationRecord;
 // The protocol of a run is kept in its folder so that a resumed run scores as it started.
 use evolution::study::PROTOCOL_FILE;
 use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
 use sim::evolution_fitness::{
-    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE, EPISODE_FITNESS_FLOOR,
+    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE,
 };
 use sim::fitness::EmbodiedSettings;
 
@@ -29,8 +29,8 @@ const EMBODIED_SETTINGS_FILE: &str = "embodied.toml";
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Evolution configuration TOML (default: the paper's, evolution/paper.toml); missing keys keep
-    /// the paper's values.
+    /// Evolution configuration TOML, read over the preset of the fitness (evolution/paper.toml, or
+    /// evolution/embodied.toml with --fitness embodied): missing keys keep the preset's values.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Seed of the run: the same seed gives the same run on any number of threads.
@@ -148,64 +148,29 @@ pub fn timestamp() -> String {
     )
 }
 
-/// The species count an embodied run's threshold adapts toward. With the paper's fixed threshold
-/// the population of `evolve --fitness embodied --seed 1` split from generation 57, once its
-/// champions grew a second hidden field (11 species, then 98 by generation 66): species of about
-/// ten genomes, most of them below the pre-filter, left fewer than half of the share running
-/// episodes and no lineage large enough to refine a record. The threshold never falls below the
-/// paper's, so a run with fewer species evolves exactly as with the fixed threshold.
-pub const EMBODIED_TARGET_SPECIES: usize = 10;
+/// The configuration a run of this fitness starts from: the paper's, or for an embodied run
+/// evolution/embodied.toml (the paper's with the rules of runs scored by episodes).
+pub fn preset(embodied: bool) -> Preset {
+    if embodied {
+        Preset::Embodied
+    } else {
+        Preset::Paper
+    }
+}
 
-/// How far an embodied run's threshold moves per generation. The split of run H went from 11
-/// species to 98 in nine generations, and its population of generation 66 needed a threshold
-/// of about 7 to form 10-12 species: the usual 0.3 a generation would take ten generations to
-/// get there, 0.5 six.
-pub const EMBODIED_THRESHOLD_STEP: f64 = 0.5;
-
-/// How many members with a flawless record of episodes, besides its champion, a species of an
-/// embodied run copies unchanged. In run P (one elite a species) the genomes right in all 40
-/// episodes of generation 117 each had one draw: one of them was right on 400 regression
-/// layouts, ranked third, and was gone four generations later.
-pub const EMBODIED_CLEAN_ELITES: usize = 3;
-
-/// How many genomes meeting the stop rule a generation of an embodied run puts to
-/// confirmation. Run P confirmed one a generation, the best by total, which near the top ranks
-/// promptness more than reliability; each failed, often after a few evaluations, while others
-/// right in every episode so far were never tried. Resumed from P's generation 141 under the
-/// rules above, generations 142-144 had 25 such genomes each, and four candidates a
-/// generation took 6-15 confirmation evaluations of at most 40 episodes in all (a wrong genome
-/// is usually caught in its first or second), against 3,000-3,460 episodes in the generation.
-pub const EMBODIED_STOP_CANDIDATES: usize = 8;
-
-/// The configuration of a new run: the file (or the paper's), the command-line overrides, checked.
-/// An embodied run confirms a stop candidate on the episode set's further evaluations unless
-/// `--confirm` or the file sets `stop.confirmation_evaluations`.
-/// A species' champion with a record of episodes is kept whatever the species' size unless
-/// the file sets `reproduction.elite_with_record`; so are up to [`EMBODIED_CLEAN_ELITES`] more
-/// members right in every episode so far (`reproduction.clean_elites`). A species with two
-/// members that ran episodes breeds from those alone (`reproduction.parent_floor`, default
-/// [`EPISODE_FITNESS_FLOOR`]): in run P, a species bred from its best fifth also when fewer
-/// than a fifth passed the pre-filter (generation 133: 46 genomes ran episodes, 709 were in
-/// the species of the best), its parents were then mostly genomes below the pre-filter, and
-/// the genomes running episodes fell from about 100 a generation to 1-14 in four generations.
-/// Up to [`EMBODIED_STOP_CANDIDATES`] genomes a generation go to confirmation
-/// (`stop.candidates`). An embodied run's compatibility threshold
-/// rises above the paper's (never below it) to keep at most [`EMBODIED_TARGET_SPECIES`] species, by
-/// [`EMBODIED_THRESHOLD_STEP`] a generation, unless the file sets `speciation.target_species`
-/// (or `threshold_min`, `threshold_step`).
+/// The configuration of a new run: `preset` with the file (if any) read over it, then the
+/// command-line overrides, checked.
 pub fn load_config(
     path: Option<&Path>,
+    preset: Preset,
     population: Option<usize>,
     generations: Option<usize>,
     confirm: Option<usize>,
-    embodied: Option<&EmbodiedSettings>,
 ) -> Result<EvolutionConfig> {
     let mut config = match path {
-        Some(path) => EvolutionConfig::load(path)?,
-        None => EvolutionConfig::default(),
+        Some(path) => EvolutionConfig::load_over(preset, path)?,
+        None => EvolutionConfig::preset(preset),
     };
-    let own = own_keys(path)?;
-    let sets = |table: &str, key: &str| own.get(table).and_then(|t| t.get(key)).is_some();
     if let Some(n) = population {
         config.population.size = n;
     }
@@ -214,52 +179,11 @@ pub fn load_config(
     }
     if let Some(n) = confirm {
         config.stop.confirmation_evaluations = n;
-    } else if let Some(settings) = embodied {
-        if !sets("stop", "confirmation_evaluations") {
-            config.stop.confirmation_evaluations = settings.episodes.confirmations;
-        }
-    }
-    let embodied = embodied.is_some();
-    if embodied {
-        let r = &mut config.reproduction;
-        if !sets("reproduction", "elite_with_record") {
-            r.elite_with_record = true;
-        }
-        if !sets("reproduction", "clean_elites") {
-            r.clean_elites = EMBODIED_CLEAN_ELITES;
-        }
-        if !sets("reproduction", "parent_floor") {
-            r.parent_floor = Some(EPISODE_FITNESS_FLOOR);
-        }
-        if !sets("stop", "candidates") {
-            config.stop.candidates = EMBODIED_STOP_CANDIDATES;
-        }
-    }
-    if embodied && !sets("speciation", "target_species") {
-        config.speciation.target_species = EMBODIED_TARGET_SPECIES;
-        if !sets("speciation", "threshold_min") {
-            config.speciation.threshold_min = config.speciation.threshold;
-        }
-        if !sets("speciation", "threshold_step") {
-            config.speciation.threshold_step = EMBODIED_THRESHOLD_STEP;
-        }
     }
     if let Err(problems) = config.validate() {
         bail!("invalid configuration:\n  - {}", problems.join("\n  - "));
     }
     Ok(config)
-}
-
-/// The configuration file's own tables, read once, to tell what it sets itself from what
-/// the defaults fill in (an empty table without a file).
-fn own_keys(path: Option<&Path>) -> Result<toml::Table> {
-    let Some(path) = path else {
-        return Ok(toml::Table::new());
-    };
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    text.parse()
-        .with_context(|| format!("{} is not valid TOML", path.display()))
 }
 
 /// A run ready to start or continue in its folder.
@@ -450,12 +374,19 @@ pub fn run(args: Args) -> Result<()> {
                 embodied: args.embodied.clone(),
             }
             .settings()?;
+            if let (Some(_), Some(file)) = (episodes.episodes.confirmations, &args.embodied) {
+                bail!(
+                    "{}: episodes.confirmations is no longer an episode setting: the evolution \
+                     configuration's stop.confirmation_evaluations (--config, or --confirm N) sets it",
+                    file.display()
+                );
+            }
             let config = load_config(
                 args.config.as_deref(),
+                preset(embodied),
                 args.population,
                 args.generations,
                 args.confirm,
-                embodied.then_some(&episodes),
             )?;
             if embodied && !(0.0..=1.0).contains(&args.prefilter) {
                 bail!("--prefilter must be in [0, 1], not {}", args.prefilter);

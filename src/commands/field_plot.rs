@@ -24,7 +24,7 @@ pub fn draw(arch: &Architecture, path: &Path) -> Result<()> {
         let pad = ((hi - lo) * 0.1).max(0.5);
         let mut chart = ChartBuilder::on(panel)
             .caption(
-                format!("nf{id}: {}", evolution::ids::describe(id)),
+                format!("nf{id}: {}", evolution::genome::ids::describe(id)),
                 ("sans-serif", 18),
             )
             .margin(8)

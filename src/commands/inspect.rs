@@ -34,7 +34,7 @@ pub fn dot(genome: &Genome) -> String {
             f.id,
             f.id,
             f.role.as_str(),
-            evolution::ids::describe(f.id),
+            evolution::genome::ids::describe(f.id),
             f.kernel.kind()
         ));
     }
@@ -74,7 +74,7 @@ pub fn run(args: Args) -> Result<()> {
             "  nf{:<3} {:<6} {:<14} tau {:>8.4}  h {:>8.4}  beta {:>5.2}  {} {}",
             f.id,
             f.role.as_str(),
-            evolution::ids::describe(f.id),
+            evolution::genome::ids::describe(f.id),
             f.tau,
             f.h,
             f.beta,

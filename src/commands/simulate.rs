@@ -133,7 +133,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     for i in 0..arch.field_count() {
         let id = arch.field_ids()[i];
-        let role = evolution::ids::describe(id);
+        let role = evolution::genome::ids::describe(id);
         let bumps = arch.bumps(i);
         let summary = if bumps.is_empty() {
             format!("no bump (max u {:.3})", arch.max_activation(i))

@@ -6,9 +6,9 @@ use serde_json::{json, Map, Value};
 use super::elements::{Element, Kind};
 use super::links::Links;
 use super::names::KernelRole;
+use crate::genome::ids;
+use crate::genome::values::Problems;
 use crate::genome::{CouplingGene, FieldGene, Genome};
-use crate::ids;
-use crate::json_read::Problems;
 
 /// The genome: fields sorted by id, couplings sorted by innovation, every coupling enabled.
 pub(crate) fn genome(

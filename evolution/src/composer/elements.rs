@@ -4,7 +4,7 @@ use controller::{DnfSettings, KernelSpec};
 use serde_json::Value;
 
 use super::names::{self, KernelKind, KernelRole};
-use crate::json_read::{describe, Object, Problems, Sign};
+use crate::genome::values::{describe, Object, Problems, Sign};
 
 /// One element of the file, as far as the import needs it.
 #[derive(Debug)]

@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 
 use super::elements::{Element, Kind};
 use super::names::KernelRole;
-use crate::json_read::Problems;
+use crate::genome::values::Problems;
 
 /// What the links of one field turned out to be.
 #[derive(Debug, Default)]

@@ -18,10 +18,10 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::error::ComposerError;
+use crate::genome::error::ComposerError;
+use crate::genome::text;
+use crate::genome::values::{describe, Problems};
 use crate::genome::Genome;
-use crate::json_read::{describe, Problems};
-use crate::json_text;
 use elements::Element;
 
 /// Imports the dnf-composer text `text`; `origin` names it in errors and in `meta.imported_from`.
@@ -32,7 +32,7 @@ pub fn import_composer(text: &str, origin: &str) -> Result<Genome, ComposerError
         origin: origin.to_string(),
         problems,
     };
-    let value = json_text::parse(text).map_err(|p| invalid(vec![p]))?;
+    let value = text::parse(text).map_err(|p| invalid(vec![p]))?;
     import(&value, origin).map_err(invalid)
 }
 

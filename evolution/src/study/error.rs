@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-use crate::run_folder::RunError;
+use crate::run::folder::RunError;
 
 /// What went wrong reading a run or experiment folder.
 #[derive(Debug, Error)]

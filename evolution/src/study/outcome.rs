@@ -8,9 +8,9 @@ use super::error::StudyError;
 use super::records::read_generations;
 use crate::config::EvolutionConfig;
 use crate::genome::Genome;
-use crate::population::{Champion, Population};
-use crate::run_folder::{RunInfo, CHECKPOINT_FILE, CONFIG_FILE, RUN_FILE};
-use crate::stats::GenerationRecord;
+use crate::neat::population::{Champion, Population};
+use crate::run::folder::{RunInfo, CHECKPOINT_FILE, CONFIG_FILE, RUN_FILE};
+use crate::run::records::GenerationRecord;
 
 /// The copy of the evaluation protocol `neatfield evolve` keeps in a run folder.
 pub const PROTOCOL_FILE: &str = "protocol.toml";

@@ -5,8 +5,8 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 
 use super::error::StudyError;
-use crate::run_folder::{GENERATIONS_FILE, SPECIES_FILE};
-use crate::stats::{GenerationRecord, SpeciesRecord};
+use crate::run::folder::{GENERATIONS_FILE, SPECIES_FILE};
+use crate::run::records::{GenerationRecord, SpeciesRecord};
 
 /// Every record of a JSON-lines file. An unterminated last line is skipped: it is a write a kill
 /// interrupted, which a resume cuts away too.

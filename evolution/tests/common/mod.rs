@@ -12,9 +12,18 @@ pub fn fig5_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/genomes/paper-fig5.json")
 }
 
-/// The authors' published dnf-composer file; it lives outside the repository.
+/// The authors' published dnf-composer file. It lives outside the repository, in the
+/// `shared/reference/` folder laid beside the checkout; a test that needs it fails, never skips,
+/// without it.
 pub fn authors_composer_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/composer-deployed.json")
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/reference/composer-deployed.json");
+    assert!(
+        path.exists(),
+        "{} is missing: the tests need the authors' dnf-composer file in shared/reference/ beside the checkout",
+        path.display()
+    );
+    path
 }
 
 /// Our own composer-format fixture.

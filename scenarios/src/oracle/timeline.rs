@@ -41,10 +41,9 @@ impl<'a> Timeline<'a> {
     }
 
     /// The human's target in `s`, dropped if it is not a frame, or if the hand is not yet near
-    /// it: a partner can tell which frame the human reaches for only once the hand is over it
-    /// (random-30221: the hand set off from 23 cm for the frame at 49 cm, and the robot, on
-    /// its way there, was judged slow to give way while the hand was still 20 cm short). A
-    /// sample without positions keeps its target.
+    /// it: a partner can tell which frame the human reaches for only once the hand is over it,
+    /// so the reaction time runs from there, not from the start of a long reach. A sample
+    /// without positions keeps its target.
     pub fn target(&self, s: &Sample) -> Option<usize> {
         s.human_target
             .filter(|&k| k < self.kinds.len())

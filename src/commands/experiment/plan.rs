@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
-use evolution::run_folder::{RunFolder, RunInfo, CHECKPOINT_FILE, CONFIG_FILE};
+use evolution::run::folder::{RunFolder, RunInfo, CHECKPOINT_FILE, CONFIG_FILE};
 use evolution::study::{run_name, run_seed};
 
 use super::setup::{config_difference, same_but_generations, write, Experiment};

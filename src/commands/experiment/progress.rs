@@ -3,7 +3,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use evolution::stats::GenerationRecord;
+use evolution::run::records::GenerationRecord;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 /// Progress over the runs of an experiment and the generations of each.

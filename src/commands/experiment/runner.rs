@@ -6,8 +6,8 @@ use std::sync::Mutex;
 
 use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
-use evolution::population::Population;
-use evolution::run_folder::RunFolder;
+use evolution::neat::population::Population;
+use evolution::run::folder::RunFolder;
 
 use super::super::evolve::{run_in_folder, RunSetup};
 use super::plan::{Planned, Step};

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use controller::DnfSettings;
 use evolution::config::EvolutionConfig;
-use evolution::run_folder::{RunInfo, CONFIG_FILE};
+use evolution::run::folder::{RunInfo, CONFIG_FILE};
 use serde::{Deserialize, Serialize};
 use sim::evolution_fitness::{check_share, DEFAULT_EMBODIED_SHARE};
 
-use super::super::evolve::{default_protocol, load_config, FitnessKind};
+use super::super::evolve::{default_protocol, load_config, preset, FitnessKind};
 use super::Args;
 
 /// What every run of an experiment shares, kept in the experiment folder.
@@ -129,14 +129,13 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
         .as_deref()
         .or(stored.as_ref().map(|s| s.fitness.as_str()))
         == Some("embodied");
-    // A stored experiment's configuration already holds its confirmations.
-    let defaults = sim::fitness::EmbodiedSettings::default();
+    // A stored experiment's configuration holds every key, so it is read over the paper's.
     let config = load_config(
         base,
+        preset(embodied && stored.is_none()),
         args.population,
         args.generations,
         args.confirm,
-        (embodied && stored.is_none()).then_some(&defaults),
     )?;
     let simulation_given = args.simulation.settings.is_some()
         || args.simulation.no_noise

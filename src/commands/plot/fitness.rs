@@ -1,7 +1,7 @@
 //! Best and mean fitness over the generations of one run, beside the champion's objectives.
 
 use anyhow::Result;
-use evolution::stats::GenerationRecord;
+use evolution::run::records::GenerationRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use anyhow::Result;
-use evolution::stats::SpeciesRecord;
+use evolution::run::records::SpeciesRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -3,11 +3,11 @@
 use controller::KernelSpec;
 use serde_json::{Map, Value};
 
-use crate::genome::{CouplingGene, FieldGene, Genome, Role};
-use crate::json_read::{describe, integer_value, report_non_finite, Object, Problems};
-use crate::validate::{
+use crate::genome::validate::{
     check_topology, coupling_label, field_label, sign_of, CouplingView, FieldView, RESERVED_KEYS,
 };
+use crate::genome::values::{describe, integer_value, report_non_finite, Object, Problems};
+use crate::genome::{CouplingGene, FieldGene, Genome, Role};
 
 const FIELD_KEYS: [&str; 6] = ["id", "role", "tau", "h", "beta", "kernel"];
 const COUPLING_KEYS: [&str; 5] = ["innovation", "source", "target", "enabled", "kernel"];

@@ -14,9 +14,9 @@ use rand::Rng;
 use serde_json::Map;
 
 use crate::config::{CrossoverConfig, DisabledGenes};
-use crate::draw::chance;
+use crate::genome::ids;
 use crate::genome::{CouplingGene, FieldGene, Genome, Role};
-use crate::ids;
+use crate::neat::draw::chance;
 
 /// The child of `a` and `b` with the paper's inheritance rules ([`CrossoverConfig::default`]).
 ///

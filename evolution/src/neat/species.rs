@@ -4,8 +4,8 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::config::EvolutionConfig;
-use crate::distance::compatibility;
 use crate::genome::Genome;
+use crate::neat::distance::compatibility;
 
 /// A species of the population.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

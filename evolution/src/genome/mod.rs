@@ -1,12 +1,24 @@
 //! The genome: field genes and coupling genes, plus whatever else its file carries.
+//!
+//! Reading a genome file goes through the steps in order: `text` (JSON text, tolerating the
+//! `NaN` other tools write), `values` (typed values, every problem collected), `read` (the
+//! genome), `validate` (the rules); `file` loads and saves the format, `decode` turns a
+//! genome into the controller's architecture.
+
+mod decode;
+pub(crate) mod error;
+pub(crate) mod file;
+pub mod ids;
+mod read;
+pub(crate) mod text;
+pub(crate) mod validate;
+pub(crate) mod values;
 
 use std::fmt;
 
 use controller::KernelSpec;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-
-use crate::ids;
 
 /// What a field is for: it receives a stimulus, drives the robot, or neither.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -51,7 +63,7 @@ impl fmt::Display for Role {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FieldGene {
-    /// Field id; fixed meaning for 1-4 (see [`crate::ids`]).
+    /// Field id; fixed meaning for 1-4 (see [`crate::genome::ids`]).
     pub id: u32,
     /// Input, output or hidden; must agree with the id.
     pub role: Role,

@@ -3,9 +3,9 @@
 use std::time::Instant;
 
 use crate::config::EvolutionConfig;
-use crate::population::{Evaluator, Population};
-use crate::run_folder::{RunError, RunFolder};
-use crate::stats::{self, GenerationRecord};
+use crate::neat::population::{Evaluator, Population};
+use crate::run::folder::{RunError, RunFolder};
+use crate::run::records::{self, GenerationRecord};
 
 /// Runs `population` to the end, writing every generation to `folder` if given and reporting it
 /// to `on_generation`. Resumes cleanly from a checkpointed (already speciated) population.
@@ -25,7 +25,7 @@ pub fn evolve(
             population.speciate(config);
             population.confirm_champion(evaluator, config);
             let (record, species) =
-                stats::record(population, config, start.elapsed().as_secs_f64());
+                records::record(population, config, start.elapsed().as_secs_f64());
             if let Some(folder) = folder {
                 // Records first, checkpoint last: a kill in between replays this generation.
                 folder.record(&record, &species)?;

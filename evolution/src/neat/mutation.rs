@@ -7,11 +7,11 @@ use std::collections::BTreeSet;
 use rand::Rng;
 
 use crate::config::EvolutionConfig;
-use crate::draw::{self, chance, pick};
 use crate::genome::{CouplingGene, FieldGene, Genome, Role};
-use crate::innovation::InnovationTracker;
+use crate::neat::draw::{self, chance, pick};
+use crate::neat::innovation::InnovationTracker;
 
-pub use crate::perturb::{flip_sign, mutate_coupling_gene, mutate_field_gene, step_kernel};
+pub use crate::neat::perturb::{flip_sign, mutate_coupling_gene, mutate_field_gene, step_kernel};
 
 /// What one call of [`mutate`] did, for statistics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

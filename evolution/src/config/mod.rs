@@ -10,11 +10,62 @@ use std::path::Path;
 use controller::KernelSpec;
 use serde::{Deserialize, Serialize};
 
-use crate::config_check::Checker;
-pub use crate::config_error::ConfigError;
+mod check;
+mod error;
+
+use check::Checker;
+pub use error::ConfigError;
 
 /// The paper's configuration, written out with a comment per key.
-pub const PAPER_TOML: &str = include_str!("../paper.toml");
+pub const PAPER_TOML: &str = include_str!("../../paper.toml");
+
+/// The configuration of embodied runs: the keys in which it differs from the paper's.
+pub const EMBODIED_TOML: &str = include_str!("../../embodied.toml");
+
+/// A built-in configuration a run starts from; a user's file is read over it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// The paper's configuration (`paper.toml`), for runs scored by the abstract evaluation.
+    Paper,
+    /// The paper's with the rules of embodied runs (`embodied.toml`).
+    Embodied,
+}
+
+impl Preset {
+    /// The preset's file name beside this crate's manifest.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            Preset::Paper => "paper.toml",
+            Preset::Embodied => "embodied.toml",
+        }
+    }
+
+    /// The preset's TOML text (compiled in).
+    pub fn text(self) -> &'static str {
+        match self {
+            Preset::Paper => PAPER_TOML,
+            Preset::Embodied => EMBODIED_TOML,
+        }
+    }
+
+    /// The preset's keys as a TOML table (paper.toml's defaults under it).
+    fn table(self) -> toml::Table {
+        // Both files are compiled in and parsed by the tests, so this cannot fail at run time.
+        toml::from_str(self.text()).unwrap_or_default()
+    }
+}
+
+/// `over`'s keys replace `base`'s, table by table.
+fn layer(base: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(below)), toml::Value::Table(above)) => layer(below, above),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
 
 /// Share of each species the authors' selection loop kept (it dropped about 44% instead of 80%).
 pub const CODE_SURVIVAL_FRACTION: f64 = 0.56;
@@ -633,10 +684,33 @@ pub struct Quirks {
 impl EvolutionConfig {
     /// Parses and validates TOML text; `origin` (a file name) prefixes every message.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ConfigError> {
-        let config: EvolutionConfig = toml::from_str(text).map_err(|e| ConfigError::Parse {
+        Self::from_toml_over(Preset::Paper, text, origin)
+    }
+
+    /// Reads, parses and validates a TOML file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ConfigError> {
+        Self::load_over(Preset::Paper, path)
+    }
+
+    /// A built-in configuration.
+    pub fn preset(preset: Preset) -> Self {
+        // Compiled in and checked by the tests; the default only guards a broken build.
+        Self::from_toml_over(preset, "", preset.file_name()).unwrap_or_default()
+    }
+
+    /// Parses and validates TOML text read over `preset`: a key the text leaves out keeps the
+    /// preset's value. `origin` (a file name) prefixes every message.
+    pub fn from_toml_over(preset: Preset, text: &str, origin: &str) -> Result<Self, ConfigError> {
+        let parse_error = |e: toml::de::Error| ConfigError::Parse {
             origin: origin.to_string(),
             message: e.to_string().trim_end().to_string(),
-        })?;
+        };
+        // Read alone first, so that a wrong key or type is reported at the text's line and column.
+        toml::from_str::<EvolutionConfig>(text).map_err(parse_error)?;
+        let own: toml::Table = toml::from_str(text).map_err(parse_error)?;
+        let mut table = preset.table();
+        layer(&mut table, own);
+        let config: EvolutionConfig = toml::Value::Table(table).try_into().map_err(parse_error)?;
         config.validate().map_err(|problems| ConfigError::Invalid {
             origin: origin.to_string(),
             problems,
@@ -644,14 +718,14 @@ impl EvolutionConfig {
         Ok(config)
     }
 
-    /// Reads, parses and validates a TOML file.
-    pub fn load(path: impl AsRef<Path>) -> Result<Self, ConfigError> {
+    /// Reads, parses and validates a TOML file over `preset`.
+    pub fn load_over(preset: Preset, path: impl AsRef<Path>) -> Result<Self, ConfigError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|error| ConfigError::Io {
             path: path.to_path_buf(),
             error,
         })?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_toml_over(preset, &text, &path.display().to_string())
     }
 
     /// The configuration as TOML, every key written (it parses back to an equal value).

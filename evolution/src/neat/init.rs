@@ -4,9 +4,9 @@ use rand::Rng;
 use serde_json::Map;
 
 use crate::config::EvolutionConfig;
-use crate::draw;
+use crate::genome::ids;
 use crate::genome::Genome;
-use crate::ids;
+use crate::neat::draw;
 
 /// A minimal genome: inputs 1-3 and output 4, no couplings, no hidden fields; every parameter
 /// uniform within its bounds, self-kernels Gaussian or Mexican hat by the configured probability,

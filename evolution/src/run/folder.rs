@@ -10,8 +10,8 @@ use thiserror::Error;
 
 use crate::atomic;
 use crate::config::EvolutionConfig;
-use crate::population::{Champion, Population};
-use crate::stats::{GenerationRecord, SpeciesRecord};
+use crate::neat::population::{Champion, Population};
+use crate::run::records::{GenerationRecord, SpeciesRecord};
 
 /// File names inside a run folder.
 pub const CONFIG_FILE: &str = "config.toml";

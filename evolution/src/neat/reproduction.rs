@@ -2,7 +2,7 @@
 //! rule, survivor selection and elitism.
 
 use crate::config::EvolutionConfig;
-use crate::species::Species;
+use crate::neat::species::Species;
 
 /// Offspring per species in proportion to `shares` (sum of adjusted fitness) among the eligible
 /// species, rounded by largest remainder so the counts sum to exactly `total`. With no positive

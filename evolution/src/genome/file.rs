@@ -9,11 +9,11 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_json::Value;
 
 use crate::atomic;
-use crate::error::GenomeError;
+use crate::genome::error::GenomeError;
+use crate::genome::read::genome_from_value;
+use crate::genome::text;
+use crate::genome::validate::RESERVED_KEYS;
 use crate::genome::Genome;
-use crate::json_text;
-use crate::reader::genome_from_value;
-use crate::validate::RESERVED_KEYS;
 
 /// The origin reported for genomes parsed from a string without a name.
 pub const TEXT_ORIGIN: &str = "<text>";
@@ -28,7 +28,7 @@ impl Genome {
             origin: origin.to_string(),
             problems,
         };
-        let value = json_text::parse(text).map_err(|p| invalid(vec![p]))?;
+        let value = text::parse(text).map_err(|p| invalid(vec![p]))?;
         genome_from_value(&value).map_err(invalid)
     }
 

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::config::EvolutionConfig;
-use crate::population::Population;
+use crate::neat::population::Population;
 
 /// One line of generations.jsonl.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

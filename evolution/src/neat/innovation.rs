@@ -12,8 +12,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::genome::ids;
 use crate::genome::Genome;
-use crate::ids;
 
 /// One run's innovation counter, hidden-id counter and this generation's assignments.
 ///

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use controller::{ArchitectureSpec, CouplingSpec, FieldSpec};
 
-use crate::error::GenomeError;
+use crate::genome::error::GenomeError;
 use crate::genome::Genome;
 
 impl Genome {

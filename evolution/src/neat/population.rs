@@ -5,15 +5,17 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{EvolutionConfig, StopRule};
-use crate::crossover::crossover_with;
-use crate::evidence::Evidence;
 use crate::genome::Genome;
-use crate::init::minimal_genome;
-use crate::innovation::InnovationTracker;
-use crate::mutation::mutate;
-use crate::reproduction::{allocate_offspring, eligible_species, keeps_champion, parent_count};
-use crate::seeds::{self, Purpose};
-use crate::species::{choose_representatives, speciate, Species};
+use crate::neat::crossover::crossover_with;
+use crate::neat::evidence::Evidence;
+use crate::neat::init::minimal_genome;
+use crate::neat::innovation::InnovationTracker;
+use crate::neat::mutation::mutate;
+use crate::neat::reproduction::{
+    allocate_offspring, eligible_species, keeps_champion, parent_count,
+};
+use crate::neat::seeds::{self, Purpose};
+use crate::neat::species::{choose_representatives, speciate, Species};
 
 /// The objectives of one evaluation and their mean (the fitness NEAT selects on).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -533,8 +535,8 @@ impl Population {
                 count -= 1;
             }
             // Members right in every trial so far keep gathering evidence too: with the species
-            // champion alone, run P's clean genomes of generation 117 (one of them right on 400
-            // regression layouts) were gone four generations later.
+            // champion alone, flawless genomes behind it are lost before their records can grow
+            // (docs/embodied-evolution.md, clean elites).
             let clean = members[1..].iter().map(|&i| &self.members[i]).filter(|m| {
                 m.fitness
                     .as_ref()

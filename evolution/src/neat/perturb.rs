@@ -8,8 +8,8 @@ use controller::KernelSpec;
 use rand::Rng;
 
 use crate::config::{EvolutionConfig, KernelStepRates, Range};
-use crate::draw::{self, chance, random_sign};
 use crate::genome::{CouplingGene, FieldGene};
+use crate::neat::draw::{self, chance, random_sign};
 
 /// Mutates one field gene: steps its self-kernel, or its dynamics (step or redraw tau and h), or
 /// redraws its self-kernel, by the configured branch probabilities.

@@ -5,9 +5,9 @@ use std::collections::HashMap;
 
 use controller::KernelSpec;
 
+use crate::genome::ids;
+use crate::genome::values::{check_number, Problems, Sign};
 use crate::genome::{Genome, Role};
-use crate::ids;
-use crate::json_read::{check_number, Problems, Sign};
 
 /// Top-level keys the genome itself owns; `extra` must not repeat them.
 pub(crate) const RESERVED_KEYS: [&str; 2] = ["fields", "couplings"];

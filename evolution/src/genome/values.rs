@@ -3,7 +3,7 @@
 
 use serde_json::{Map, Value};
 
-use crate::json_text;
+use crate::genome::text;
 
 /// Problems found so far, in the order they were found.
 #[derive(Debug, Default)]
@@ -62,7 +62,7 @@ pub(crate) fn check_number(
 
 /// Short description of a JSON value for "got ..." in messages.
 pub(crate) fn describe(value: &Value) -> String {
-    if let Some(token) = json_text::non_finite(value) {
+    if let Some(token) = text::non_finite(value) {
         return token.to_string();
     }
     match value {
@@ -119,10 +119,10 @@ impl<'a> Object<'a> {
     pub(crate) fn number(&self, key: &str, sign: Sign, problems: &mut Problems) -> Option<f64> {
         let value = self.get(key, problems)?;
         let path = format!("{}{key}", self.prefix);
-        if let Some(token) = json_text::non_finite(value) {
+        if let Some(token) = text::non_finite(value) {
             problems.add(
                 self.owner,
-                format!("`{path}` {}", json_text::non_finite_reason(token)),
+                format!("`{path}` {}", text::non_finite_reason(token)),
             );
             return None;
         }
@@ -168,9 +168,7 @@ impl<'a> Object<'a> {
     /// A string at `key`.
     pub(crate) fn string(&self, key: &str, problems: &mut Problems) -> Option<&'a str> {
         let value = self.get(key, problems)?;
-        let s = value
-            .as_str()
-            .filter(|_| json_text::non_finite(value).is_none());
+        let s = value.as_str().filter(|_| text::non_finite(value).is_none());
         if s.is_none() {
             problems.add(
                 self.owner,
@@ -217,10 +215,10 @@ pub(crate) fn integer_value(
     max: u64,
     problems: &mut Problems,
 ) -> Option<u64> {
-    if let Some(token) = json_text::non_finite(value) {
+    if let Some(token) = text::non_finite(value) {
         problems.add(
             owner,
-            format!("`{path}` {}", json_text::non_finite_reason(token)),
+            format!("`{path}` {}", text::non_finite_reason(token)),
         );
         return None;
     }
@@ -273,10 +271,10 @@ pub(crate) fn report_non_finite(owner: &str, path: &str, value: &Value, problems
             }
         }
         _ => {
-            if let Some(token) = json_text::non_finite(value) {
+            if let Some(token) = text::non_finite(value) {
                 problems.add(
                     owner,
-                    format!("`{path}` {}", json_text::non_finite_reason(token)),
+                    format!("`{path}` {}", text::non_finite_reason(token)),
                 );
             }
         }

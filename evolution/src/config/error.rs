@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-use crate::error::{bullets, plural};
+use crate::genome::error::{bullets, plural};
 
 /// Why an evolution configuration could not be loaded.
 #[derive(Debug, Error)]

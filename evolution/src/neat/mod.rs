@@ -1,0 +1,17 @@
+//! NEAT for DNF architectures: random draws, the initial genomes, innovation numbers, the
+//! mutation and crossover operators, the compatibility distance and speciation, reproduction,
+//! and the population that runs one generation; evidence pooled over evaluations; the seeds of
+//! every draw.
+
+pub mod crossover;
+pub mod distance;
+pub mod draw;
+pub mod evidence;
+pub mod init;
+pub mod innovation;
+pub mod mutation;
+mod perturb;
+pub mod population;
+pub mod reproduction;
+pub mod seeds;
+pub mod species;
