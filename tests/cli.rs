@@ -114,10 +114,10 @@ fn imported_composer_file_scores_like_the_shipped_genome() {
         env!("CARGO_MANIFEST_DIR"),
         "/../shared/reference/composer-deployed.json"
     );
-    if !std::path::Path::new(composer).exists() {
-        eprintln!("skipped: {composer} (the authors' file lives outside the repository)");
-        return;
-    }
+    assert!(
+        std::path::Path::new(composer).exists(),
+        "{composer} is missing: the tests need the authors' dnf-composer file in shared/reference/ beside the checkout"
+    );
     let out = std::env::temp_dir().join(format!("neatfield-import-{}.json", std::process::id()));
     let done = neatfield(&["import", composer, "-o", out.to_str().expect("path")]);
     assert!(

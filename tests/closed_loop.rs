@@ -70,9 +70,9 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
 
 #[test]
 fn the_champion_of_the_embodied_run_of_record_is_right_on_every_table1_scenario() {
-    // `evolve --fitness embodied --seed 1`'s champion (run U, docs/embodied-run): a change to
+    // `evolve --fitness embodied --seed 1`'s champion (docs/embodied-evolution.md): a change to
     // the scene or the oracle that breaks an evolved controller shows here, not only in a run.
-    let path = "docs/embodied-run/run-U-champion.json";
+    let path = "tests/fixtures/embodied-run-champion.json";
     let champion = Genome::load(path).expect("the run's champion");
     // Slower than the deployed genome to give way (promptness 0.59-1), so a lower bar on the
     // score: 0.90-0.995 on the eight scenarios.
