@@ -4,7 +4,8 @@ mod common;
 
 use common::*;
 use controller::{ArchitectureSpec, KernelSpec};
-use evolution::{ids, CouplingGene, FieldGene, Genome, GenomeError, Role};
+use evolution::genome::ids;
+use evolution::{CouplingGene, FieldGene, Genome, GenomeError, Role};
 use serde_json::json;
 
 #[test]
