@@ -7,7 +7,7 @@
 //! - [`ik`]: damped-least-squares inverse kinematics within the joint limits;
 //! - [`motion`]: joint targets moved toward a goal within the velocity limits;
 //! - [`trajectory`]: joint motion within velocity and acceleration limits, goals changeable at any step;
-//! - [`skills`] and [`embodied`]: the skills (home, move_to, pick, place, hold_with, withdraw) as
+//! - [`skills`] and [`skill_runtime`]: the skills (home, move_to, pick, place, hold_with, withdraw) as
 //!   state machines advanced every physics step;
 //! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
 
@@ -15,20 +15,20 @@
 
 pub mod chain;
 pub mod description;
-pub mod embodied;
 pub mod error;
 pub mod ik;
 pub mod model;
 pub mod motion;
 pub mod physics;
+pub mod skill_runtime;
 pub mod skills;
 pub mod trajectory;
 
 pub use chain::Chain;
-pub use embodied::Robot;
 pub use error::{IkError, RobotError};
 pub use ik::{IkOptions, IkSolution};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
+pub use skill_runtime::Robot;
 pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 
 /// A rigid transform (position and orientation), in metres; the frame it maps from is named where it is used.
