@@ -1,4 +1,4 @@
-//! Errors of reading a robot description and of solving kinematics.
+//! Errors of reading a robot description, of solving kinematics and of running a skill.
 
 use std::path::PathBuf;
 
@@ -6,8 +6,11 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
     /// Skill or motion settings are unusable.
-    #[error("robot settings: {0}")]
-    Settings(String),
+    #[error("robot settings: {}", problems.join("; "))]
+    Settings {
+        /// Every problem found, each naming its setting.
+        problems: Vec<String>,
+    },
     /// The URDF file could not be read.
     #[error("{}: cannot read: {source}", file.display())]
     Read {
@@ -17,12 +20,12 @@ pub enum RobotError {
         source: std::io::Error,
     },
     /// The text is not XML or not a URDF urdf-rs understands.
-    #[error("{file}: not a valid URDF: {message}")]
+    #[error("{file}: not a valid URDF: {source}")]
     Parse {
         /// The file (or source name) the text came from.
         file: String,
-        /// urdf-rs's message.
-        message: String,
+        /// What urdf-rs found wrong.
+        source: crate::urdf_rs::UrdfError,
     },
     /// An element parsed but its content is unusable (a missing limit, NaN, a dangling link, ...).
     #[error("{file}: {element}: {problem}")]
@@ -99,5 +102,103 @@ pub enum IkError {
     NotConverged {
         /// The closest configuration found (within the joint limits).
         best: crate::IkSolution,
+    },
+}
+
+/// Why a skill failed; the robot reports it as [`crate::SkillStatus::Failed`] with this text.
+#[derive(Debug, thiserror::Error)]
+pub enum SkillError {
+    /// The skill's object is not in the scene any more (packed, fallen, or never there).
+    #[error("{skill}: object {object} is not there")]
+    ObjectMissing {
+        /// The skill's name.
+        skill: &'static str,
+        /// The object asked for.
+        object: usize,
+    },
+    /// `place` was asked with nothing in the gripper.
+    #[error("place: the gripper holds nothing")]
+    HoldsNothing,
+    /// `hold_with` was asked for an object the gripper does not hold.
+    #[error("hold_with: the gripper does not hold object {object}")]
+    NotHeld {
+        /// The object.
+        object: usize,
+    },
+    /// The partner did not take the object in time.
+    #[error("hold_with: the partner did not take object {object} within {timeout_s} s")]
+    PartnerTimeout {
+        /// The object.
+        object: usize,
+        /// The time allowed, s.
+        timeout_s: f64,
+    },
+    /// The grip on the object carried with the partner was lost.
+    #[error("hold_with: lost the grip on object {object}")]
+    LostGrip {
+        /// The object.
+        object: usize,
+    },
+    /// The object kept moving under the descending gripper.
+    #[error("pick: object {object} moved under the gripper {retries} times")]
+    MovedUnderGripper {
+        /// The object.
+        object: usize,
+        /// Times the pick went back up.
+        retries: u32,
+    },
+    /// The fingers closed without an object between them.
+    #[error("pick: the gripper closed on nothing at object {object}")]
+    ClosedOnNothing {
+        /// The object.
+        object: usize,
+    },
+    /// The pads did not settle on the object in time.
+    #[error("pick: no grasp of object {object} within {timeout_s} s")]
+    NoGrasp {
+        /// The object.
+        object: usize,
+        /// The time allowed, s.
+        timeout_s: f64,
+    },
+    /// The object slipped out while it was lifted.
+    #[error("pick: dropped object {object} while lifting")]
+    Dropped {
+        /// The object.
+        object: usize,
+    },
+    /// A phase took longer than the phase timeout (a blocked arm).
+    #[error("{skill}: phase {phase} took over {timeout_s} s")]
+    PhaseTimeout {
+        /// The skill's name.
+        skill: &'static str,
+        /// The phase's name.
+        phase: &'static str,
+        /// The time allowed, s.
+        timeout_s: f64,
+    },
+    /// The skill reached a phase it has no step for (a bug in the state machine).
+    #[error("{skill}: no phase {phase} (internal state error)")]
+    NoPhase {
+        /// The skill's name.
+        skill: &'static str,
+        /// The phase's name.
+        phase: &'static str,
+    },
+    /// No joint angles put the tool at the pose.
+    #[error("pose ({:.3}, {:.3}, {:.3}) m is out of reach: {source}", position[0], position[1], position[2])]
+    OutOfReach {
+        /// The tool position asked for (world frame), m.
+        position: [f64; 3],
+        /// Why inverse kinematics found no solution (boxed: it holds the closest configuration).
+        source: Box<IkError>,
+    },
+    /// The gripper at the pose would overlap a fixed part of the scene.
+    #[error("pose ({:.3}, {:.3}, {:.3}) m puts the gripper into a fixed part of the scene (collider {collider:?})", position[0], position[1], position[2])]
+    IntoFixedPart {
+        /// The tool position asked for (world frame), m.
+        position: [f64; 3],
+        /// The collider the gripper would overlap, as rapier's (index, generation).
+        collider: (u32, u32),
     },
 }

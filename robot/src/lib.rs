@@ -25,7 +25,7 @@ pub mod skills;
 pub mod trajectory;
 
 pub use chain::Chain;
-pub use error::{IkError, RobotError};
+pub use error::{IkError, RobotError, SkillError};
 pub use ik::{IkOptions, IkSolution};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
 pub use skill_runtime::Robot;

@@ -130,7 +130,7 @@ impl RobotModel {
     pub fn from_urdf_str(xml: &str, source: &str) -> Result<Self, RobotError> {
         let robot = urdf_rs::read_from_string(xml).map_err(|e| RobotError::Parse {
             file: source.to_string(),
-            message: e.to_string(),
+            source: e,
         })?;
         Self::from_urdf(&robot, source)
     }
@@ -325,6 +325,9 @@ impl RobotModel {
     }
 }
 
+/// What is wrong with an `<origin>` that [`read_pose`] refuses.
+const POSE_NOT_FINITE: &str = "xyz and rpy must be finite";
+
 /// The link's inertial, or (part, problem) when its numbers are unusable.
 fn read_inertial(link: &urdf_rs::Link) -> Result<Option<Inertial>, (String, String)> {
     let inertial = &link.inertial;
@@ -352,7 +355,12 @@ fn read_inertial(link: &urdf_rs::Link) -> Result<Option<Inertial>, (String, Stri
     }
     Ok(Some(Inertial {
         mass,
-        origin: read_pose(&inertial.origin).map_err(|p| ("<inertial><origin>".to_string(), p))?,
+        origin: read_pose(&inertial.origin).ok_or_else(|| {
+            (
+                "<inertial><origin>".to_string(),
+                POSE_NOT_FINITE.to_string(),
+            )
+        })?,
         inertia: Matrix3::new(
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         ),
@@ -371,7 +379,8 @@ fn read_joint(joint: &urdf_rs::Joint) -> Result<Joint, (String, String)> {
             return Err(("type".into(), format!("unsupported joint type {other:?}")));
         }
     };
-    let origin = read_pose(&joint.origin).map_err(|p| ("<origin>".to_string(), p))?;
+    let origin = read_pose(&joint.origin)
+        .ok_or_else(|| ("<origin>".to_string(), POSE_NOT_FINITE.to_string()))?;
     let axis = Vector3::from(joint.axis.xyz.0);
     let axis = if kind == JointKind::Fixed {
         Unit::new_normalize(Vector3::x())
@@ -446,14 +455,15 @@ fn read_joint(joint: &urdf_rs::Joint) -> Result<Joint, (String, String)> {
 }
 
 /// A URDF `<origin>` as a pose: translation `xyz`, rotation from fixed-axis roll, pitch, yaw
-/// (R = Rz(yaw) Ry(pitch) Rx(roll), which is nalgebra's `from_euler_angles`).
-fn read_pose(pose: &urdf_rs::Pose) -> Result<Pose, String> {
+/// (R = Rz(yaw) Ry(pitch) Rx(roll), which is nalgebra's `from_euler_angles`); `None` when a
+/// number is not finite ([`POSE_NOT_FINITE`]).
+fn read_pose(pose: &urdf_rs::Pose) -> Option<Pose> {
     let [x, y, z] = pose.xyz.0;
     let [roll, pitch, yaw] = pose.rpy.0;
     if ![x, y, z, roll, pitch, yaw].iter().all(|v| v.is_finite()) {
-        return Err("xyz and rpy must be finite".into());
+        return None;
     }
-    Ok(Pose::from_parts(
+    Some(Pose::from_parts(
         Translation3::new(x, y, z),
         UnitQuaternion::from_euler_angles(roll, pitch, yaw),
     ))

@@ -5,7 +5,7 @@
 use rapier3d::prelude::*;
 
 use crate::description::{FINGER_LINKS, GRIPPER_MAX_OPENING};
-use crate::error::RobotError;
+use crate::error::{RobotError, SkillError};
 use crate::ik::{self, IkOptions};
 use crate::model::RobotModel;
 use crate::physics::{insert_robot, pose_to_rapier, MotorGains, SimRobot};
@@ -116,7 +116,7 @@ impl Robot {
     ) -> Result<Self, RobotError> {
         let problems = settings.problems();
         if !problems.is_empty() {
-            return Err(RobotError::Settings(problems.join("; ")));
+            return Err(RobotError::Settings { problems });
         }
         let chain = model.arm_to_tcp()?;
         let limits: Vec<AxisLimits> = chain
@@ -286,12 +286,12 @@ impl Robot {
                 Ok(false) => {
                     if active.phase_time > self.settings.phase_timeout_s {
                         self.stop_here();
-                        SkillStatus::Failed(format!(
-                            "{}: phase {} took over {} s",
-                            active.skill.name(),
-                            active.phase.name(),
-                            self.settings.phase_timeout_s
-                        ))
+                        let timeout = SkillError::PhaseTimeout {
+                            skill: active.skill.name(),
+                            phase: active.phase.name(),
+                            timeout_s: self.settings.phase_timeout_s,
+                        };
+                        SkillStatus::Failed(timeout.to_string())
                     } else {
                         SkillStatus::Running(active.phase.name())
                     }
@@ -299,7 +299,7 @@ impl Robot {
                 Err(reason) => {
                     self.stop_here();
                     active.phase = Phase::Finished;
-                    SkillStatus::Failed(reason)
+                    SkillStatus::Failed(reason.to_string())
                 }
             };
             // A failed or finished skill holds its last goal until the next command.
@@ -386,7 +386,7 @@ impl Robot {
         world: &PhysicsWorld,
         context: &SkillContext,
         active: &mut Active,
-    ) -> Result<bool, String> {
+    ) -> Result<bool, SkillError> {
         let s = self.settings.clone();
         let next = |active: &mut Active, phase: Phase| {
             active.phase = phase;
@@ -409,15 +409,15 @@ impl Robot {
                 Ok(self.settled(world))
             }
             (Skill::Pick(k), phase) => {
-                let object = context
-                    .object
-                    .clone()
-                    .ok_or_else(|| format!("pick: object {k} is not there"))?;
+                let object = context.object.clone().ok_or(SkillError::ObjectMissing {
+                    skill: "pick",
+                    object: k,
+                })?;
                 self.pick(world, k, &object, active, phase, &s, next)
             }
             (Skill::Place, Phase::Transfer) => {
                 if self.held.is_none() {
-                    return Err("place: the gripper holds nothing".to_string());
+                    return Err(SkillError::HoldsNothing);
                 }
                 if active.aim.is_none() {
                     self.goal = self.solve(&context.drop, &self.motion.q.clone(), 300)?;
@@ -445,18 +445,18 @@ impl Robot {
             }
             (_, Phase::Retreat) => Ok(self.settled(world)),
             (Skill::HoldWith(k), Phase::AwaitPartner) => {
-                let object = context
-                    .object
-                    .clone()
-                    .ok_or_else(|| format!("hold_with: object {k} is not there"))?;
+                let object = context.object.clone().ok_or(SkillError::ObjectMissing {
+                    skill: "hold_with",
+                    object: k,
+                })?;
                 if self.held != Some(object.body) {
-                    return Err(format!("hold_with: the gripper does not hold object {k}"));
+                    return Err(SkillError::NotHeld { object: k });
                 }
                 if active.phase_time > s.partner_timeout_s {
-                    return Err(format!(
-                        "hold_with: the partner did not take object {k} within {} s",
-                        s.partner_timeout_s
-                    ));
+                    return Err(SkillError::PartnerTimeout {
+                        object: k,
+                        timeout_s: s.partner_timeout_s,
+                    });
                 }
                 if object.partner_holds {
                     self.opening = 0.0;
@@ -481,7 +481,7 @@ impl Robot {
                     return Ok(false);
                 }
                 if self.held.is_none() {
-                    return Err(format!("hold_with: lost the grip on object {k}"));
+                    return Err(SkillError::LostGrip { object: k });
                 }
                 // The partner moves the frame; the gripper goes where its grasp now is (the
                 // hand's pose plus a fixed offset would ignore the frame turning in the grip,
@@ -509,11 +509,10 @@ impl Robot {
                 }
                 Ok(false)
             }
-            (skill, phase) => Err(format!(
-                "{}: no phase {} (internal state error)",
-                skill.name(),
-                phase.name()
-            )),
+            (skill, phase) => Err(SkillError::NoPhase {
+                skill: skill.name(),
+                phase: phase.name(),
+            }),
         }
     }
 
@@ -529,7 +528,7 @@ impl Robot {
         phase: Phase,
         s: &SkillSettings,
         next: impl Fn(&mut Active, Phase),
-    ) -> Result<bool, String> {
+    ) -> Result<bool, SkillError> {
         let moved = active.aim.is_none_or(|aim| {
             (aim.translation.vector - object.grasp.translation.vector).norm() > s.replan_distance_m
         });
@@ -574,10 +573,10 @@ impl Robot {
                     // The pads met the frame and push it: back up and come down on it afresh.
                     active.retries += 1;
                     if active.retries > s.descend_retries {
-                        return Err(format!(
-                            "pick: object {k} moved under the gripper {} times",
-                            active.retries
-                        ));
+                        return Err(SkillError::MovedUnderGripper {
+                            object: k,
+                            retries: active.retries,
+                        });
                     }
                     next(active, Phase::Approach);
                     active.aim = None;
@@ -592,13 +591,13 @@ impl Robot {
                 self.opening = 0.0;
                 let opening = self.opening(world);
                 if opening < s.closed_on_nothing_m {
-                    return Err(format!("pick: the gripper closed on nothing at object {k}"));
+                    return Err(SkillError::ClosedOnNothing { object: k });
                 }
                 if active.phase_time > s.close_timeout_s {
-                    return Err(format!(
-                        "pick: no grasp of object {k} within {} s",
-                        s.close_timeout_s
-                    ));
+                    return Err(SkillError::NoGrasp {
+                        object: k,
+                        timeout_s: s.close_timeout_s,
+                    });
                 }
                 // The pads sink slowly into a held bar (soft contacts), so "still" means
                 // closing far slower than the free closing speed, not stopped.
@@ -624,11 +623,14 @@ impl Robot {
             }
             Phase::Lift => {
                 if self.held != Some(object.body) {
-                    return Err(format!("pick: dropped object {k} while lifting"));
+                    return Err(SkillError::Dropped { object: k });
                 }
                 Ok(self.settled(world))
             }
-            other => Err(format!("pick: no phase {}", other.name())),
+            other => Err(SkillError::NoPhase {
+                skill: "pick",
+                phase: other.name(),
+            }),
         }
     }
 
@@ -644,7 +646,12 @@ impl Robot {
     }
 
     /// Joint angles that put the tool at `target` (world frame), or why not.
-    fn solve(&self, target: &Pose, seed: &[f64], iterations: usize) -> Result<Vec<f64>, String> {
+    fn solve(
+        &self,
+        target: &Pose,
+        seed: &[f64],
+        iterations: usize,
+    ) -> Result<Vec<f64>, SkillError> {
         let local = self.base.inverse() * target;
         let options = IkOptions {
             max_iterations: iterations,
@@ -674,11 +681,9 @@ impl Robot {
                     attempt(home).map_err(|_| first)
                 }
             })
-            .map_err(|e| {
-                format!(
-                    "pose ({:.3}, {:.3}, {:.3}) m is out of reach: {e}",
-                    p.x, p.y, p.z
-                )
+            .map_err(|source| SkillError::OutOfReach {
+                position: [p.x, p.y, p.z],
+                source: Box::new(source),
             })
     }
 
@@ -700,7 +705,7 @@ impl Robot {
 
     /// Fails if the gripper at tool pose `tcp` would overlap a fixed part of the scene (table,
     /// container, pedestal): such a request is refused before the arm moves.
-    fn check_free(&self, world: &PhysicsWorld, tcp: &Pose) -> Result<(), String> {
+    fn check_free(&self, world: &PhysicsWorld, tcp: &Pose) -> Result<(), SkillError> {
         // The RG2 body and the open pads as one box: from the flange to 2 cm past the tool centre.
         let half = Vector::new(0.0375, 0.5 * GRIPPER_MAX_OPENING as f32, 0.11);
         let shape = Cuboid::new(half);
@@ -716,13 +721,10 @@ impl Robot {
         match hit {
             Some(handle) => {
                 let p = tcp.translation.vector;
-                Err(format!(
-                    "pose ({:.3}, {:.3}, {:.3}) m puts the gripper into a fixed part of the scene (collider {:?})",
-                    p.x,
-                    p.y,
-                    p.z,
-                    handle.into_raw_parts()
-                ))
+                Err(SkillError::IntoFixedPart {
+                    position: [p.x, p.y, p.z],
+                    collider: handle.into_raw_parts(),
+                })
             }
             None => Ok(()),
         }

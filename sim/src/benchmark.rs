@@ -62,19 +62,23 @@ pub fn measure_benchmark_episode(
     settings: &SceneSettings,
     runs: usize,
 ) -> Result<EpisodeSpeed, SceneError> {
-    let mut best: Option<EpisodeSpeed> = None;
-    for _ in 0..runs.max(1) {
+    let once = || -> Result<EpisodeSpeed, SceneError> {
         let start = Instant::now();
         let report = run_benchmark_episode(settings)?;
         let wall = start.elapsed().as_secs_f64();
-        let speed = EpisodeSpeed {
+        Ok(EpisodeSpeed {
             steps_per_second: report.steps as f64 / wall,
             seconds_per_step: wall / report.steps as f64,
             real_time_factor: report.sim_time_s / wall,
-        };
-        if best.is_none_or(|b| speed.real_time_factor > b.real_time_factor) {
-            best = Some(speed);
+        })
+    };
+    // At least one run, so there is always a figure.
+    let mut best = once()?;
+    for _ in 1..runs {
+        let speed = once()?;
+        if speed.real_time_factor > best.real_time_factor {
+            best = speed;
         }
     }
-    best.ok_or_else(|| SceneError::Robot("no benchmark run".to_string()))
+    Ok(best)
 }

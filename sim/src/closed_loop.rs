@@ -161,8 +161,7 @@ impl Episode {
         }
         let physics_hz = 1.0 / scene_settings.physics.dt_s;
         let physics_per_cycle = (physics_hz / settings.control_hz).round().max(1.0) as usize;
-        let arch = Architecture::new(spec, *dnf, seed)
-            .map_err(|e| SceneError::Controller(e.to_string()))?;
+        let arch = Architecture::new(spec, *dnf, seed)?;
         let roles = &settings.fields;
         let mut fields = [0; 4];
         for (slot, id) in
@@ -170,9 +169,9 @@ impl Episode {
                 .iter_mut()
                 .zip([roles.small, roles.large, roles.hand, roles.output])
         {
-            *slot = arch.field_index(id).map_err(|_| {
-                SceneError::Controller(format!("the architecture has no field {id}"))
-            })?;
+            *slot = arch
+                .field_index(id)
+                .map_err(|source| SceneError::MissingField { id, source })?;
         }
         let scene = Scene::new(layout, script, scene_settings)?;
         let record = EpisodeRecord {
@@ -444,9 +443,7 @@ impl Episode {
         let percept = self.perception.sense(&self.scene);
         let stimuli = percept.stimuli(self.perception.settings(), &self.scene.settings().section);
         for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
-            self.arch
-                .set_stimuli(*field, stimuli)
-                .map_err(|e| SceneError::Controller(e.to_string()))?;
+            self.arch.set_stimuli(*field, stimuli)?;
         }
         self.arch.run(1);
         self.read_out();

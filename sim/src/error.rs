@@ -2,7 +2,9 @@
 
 use thiserror::Error;
 
-/// What can go wrong setting up or reading a scene.
+/// What can go wrong setting up or reading a scene. A variant that wraps another crate's error
+/// says it in its message too (the recordings and reports print only this message) and returns
+/// it as its source.
 #[derive(Debug, Error)]
 pub enum SceneError {
     /// Scene settings are invalid.
@@ -13,18 +15,37 @@ pub enum SceneError {
         /// What is wrong.
         message: String,
     },
+    /// Scene settings are not TOML of the settings format.
+    #[error("{origin}: {source}")]
+    SettingsToml {
+        /// The file or text they came from.
+        origin: String,
+        /// What the TOML reader found wrong.
+        source: toml::de::Error,
+    },
     /// The hand's script does not fit the layout.
     #[error("human script: {0}")]
-    Script(String),
+    Script(#[from] human_model::ScriptError),
     /// A scenario could not be resolved.
     #[error("{0}")]
-    Scenario(String),
+    Scenario(#[from] scenarios::ScenarioFileError),
+    /// A random layout could not be drawn.
+    #[error("{0}")]
+    Layout(#[from] scenarios::LayoutError),
     /// The controller refused the architecture or an input.
     #[error("controller: {0}")]
-    Controller(String),
+    Controller(#[from] controller::ControllerError),
+    /// The architecture lacks a field the closed loop reads or drives.
+    #[error("controller: the architecture has {source}")]
+    MissingField {
+        /// The field id asked for.
+        id: u32,
+        /// The controller's refusal.
+        source: controller::ControllerError,
+    },
     /// The robot could not be built.
     #[error("robot: {0}")]
-    Robot(String),
+    Robot(#[from] robot::RobotError),
     /// A robot script item is malformed or names no frame.
     #[error("robot script item {index} `{item}`: {message}")]
     RobotScript {

@@ -127,7 +127,7 @@ impl EpisodeSet {
     pub fn named(&self) -> Result<Vec<Scenario>, SceneError> {
         self.scenarios
             .iter()
-            .map(|name| Scenario::resolve(name).map_err(|e| SceneError::Scenario(e.to_string())))
+            .map(|name| Ok(Scenario::resolve(name)?))
             .collect()
     }
 
@@ -149,8 +149,11 @@ impl EpisodeSet {
     fn random_from(&self, first: u64, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
         (0..self.random as u64)
             .map(|i| {
-                Scenario::random(first.wrapping_add(i), &LayoutRules::default(), &scene.hand)
-                    .map_err(|e| SceneError::Scenario(e.to_string()))
+                Ok(Scenario::random(
+                    first.wrapping_add(i),
+                    &LayoutRules::default(),
+                    &scene.hand,
+                )?)
             })
             .collect()
     }

@@ -74,9 +74,7 @@ impl Scene {
                 message: problems.join("; "),
             });
         }
-        script
-            .validate(layout.objects.len())
-            .map_err(|e| SceneError::Script(e.to_string()))?;
+        script.validate(layout.objects.len())?;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -settings.physics.gravity as f32);
         world.integration_parameters.dt = settings.physics.dt_s as f32;
@@ -91,7 +89,7 @@ impl Scene {
             settings.physics.contact_damping_ratio as f32;
         world.integration_parameters.friction_in_bias_pass = settings.physics.friction_in_bias_pass;
         let furniture = insert_furniture(&mut world, &settings);
-        let model = RobotModel::iiwa14_rg2().map_err(|e| SceneError::Robot(e.to_string()))?;
+        let model = RobotModel::iiwa14_rg2()?;
         let base = robot::Pose::from_parts(
             Translation3::from(settings.robot_base()),
             UnitQuaternion::identity(),
@@ -103,8 +101,7 @@ impl Scene {
             MotorGains::default(),
             settings.skills.clone(),
             settings.physics.dt_s,
-        )
-        .map_err(|e| SceneError::Robot(e.to_string()))?;
+        )?;
         let frames = insert_frames(&mut world, layout, &settings);
         let rest = settings.hand_rest();
         let half = settings.hand.half_segment_m() as f32;

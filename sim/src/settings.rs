@@ -325,10 +325,11 @@ impl Default for SafetySettings {
 impl SceneSettings {
     /// Reads settings from TOML text (missing keys keep their defaults).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, crate::SceneError> {
-        let settings: Self = toml::from_str(text).map_err(|e| crate::SceneError::Settings {
-            origin: origin.to_string(),
-            message: e.to_string(),
-        })?;
+        let settings: Self =
+            toml::from_str(text).map_err(|source| crate::SceneError::SettingsToml {
+                origin: origin.to_string(),
+                source,
+            })?;
         let problems = settings.problems();
         if problems.is_empty() {
             Ok(settings)

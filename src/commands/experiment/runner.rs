@@ -127,7 +127,7 @@ pub fn run_all(
                     if let Err(e) = run_one(plan, experiment, config, share, progress) {
                         stop.store(true, Ordering::Relaxed);
                         if let Ok(mut errors) = errors.lock() {
-                            errors.push(format!("{}: {e:#}", plan.name));
+                            errors.push(format!("{}: {}", plan.name, crate::said_once(&e)));
                         }
                     }
                 }
