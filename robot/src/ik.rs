@@ -7,6 +7,18 @@ use crate::chain::Chain;
 use crate::error::IkError;
 use crate::Pose;
 
+/// Metres of position error one radian of orientation error counts as when the solver keeps
+/// its closest configuration (a tenth: a millimetre is worth about 0.6 degrees).
+const ORIENTATION_WEIGHT_M_PER_RAD: f64 = 0.1;
+
+/// Pose error (6-vector norm) from which the step gets the full damping; closer, the damping
+/// shrinks in proportion.
+const FULL_DAMPING_ERROR: f64 = 0.1;
+
+/// The least share of the damping, however close the target: the step stays damped at a
+/// singular pose.
+const LEAST_DAMPING_SHARE: f64 = 0.02;
+
 /// Settings of [`solve`]; the defaults reach arm poses to well under a millimetre.
 #[derive(Debug, Clone)]
 pub struct IkOptions {
@@ -96,8 +108,8 @@ pub fn solve(
         }
         let current = evaluate(chain, &q, target, iteration + 1)?;
         // Keep the closest configuration so far; a damped step can overshoot near the limits.
-        if current.position_error + 0.1 * current.orientation_error
-            <= best.position_error + 0.1 * best.orientation_error
+        if current.position_error + ORIENTATION_WEIGHT_M_PER_RAD * current.orientation_error
+            <= best.position_error + ORIENTATION_WEIGHT_M_PER_RAD * best.orientation_error
         {
             best = current;
         } else {
@@ -154,7 +166,8 @@ fn limited_step(
     // Full damping far from the target (steady near singularities); less close to it, where the
     // damped step would otherwise stall short of the tolerance and the rest-posture pull would
     // leak through the inexact null space.
-    let lambda = options.damping * (error.norm() / 0.1).clamp(0.02, 1.0);
+    let lambda =
+        options.damping * (error.norm() / FULL_DAMPING_ERROR).clamp(LEAST_DAMPING_SHARE, 1.0);
     let lambda2 = lambda * lambda;
     loop {
         let mut j = jacobian.clone();

@@ -10,6 +10,12 @@ use crate::description::{ARM_JOINTS, FINGER_JOINTS};
 use crate::error::RobotError;
 use crate::model::{JointKind, RobotModel};
 
+/// Each finger's travel from closed, m: half the RG2's largest opening (0.110 m).
+const FINGER_TRAVEL_M: f64 = 0.055;
+
+/// Friction of every robot collider (rapier's default is 0.5; the pads must hold a bar).
+const LINK_FRICTION: f32 = 1.0;
+
 /// Position-motor gains; the defaults are robot.md's measured choice for 240 Hz steps
 /// (force-based, arm error under 0.001 rad with gravity on).
 #[derive(Debug, Clone, Copy)]
@@ -71,7 +77,9 @@ pub fn insert_robot(
     let options = UrdfLoaderOptions {
         make_roots_fixed: true,
         shift: base,
-        collider_blueprint: ColliderBuilder::default().density(0.0).friction(1.0),
+        collider_blueprint: ColliderBuilder::default()
+            .density(0.0)
+            .friction(LINK_FRICTION),
         rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
         ..Default::default()
     };
@@ -192,7 +200,7 @@ impl SimRobot {
 
     /// Sets the gripper opening target (m between the pads, 0..0.110), half on each finger.
     pub fn set_opening_target(&self, world: &mut PhysicsWorld, opening: f64) {
-        let each = (0.5 * opening).clamp(0.0, 0.055) as f32;
+        let each = (0.5 * opening).clamp(0.0, FINGER_TRAVEL_M) as f32;
         for joint in &self.fingers {
             set_target(world, joint, each);
         }
@@ -256,7 +264,7 @@ impl SimRobot {
         };
         multibody.forward_kinematics(&world.bodies, true);
         let mut displacement = vec![0.0; multibody.ndofs()];
-        let each = (0.5 * opening).clamp(0.0, 0.055);
+        let each = (0.5 * opening).clamp(0.0, FINGER_TRAVEL_M);
         let goals = self
             .arm
             .iter()

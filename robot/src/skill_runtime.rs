@@ -17,6 +17,47 @@ use crate::{Chain, Pose};
 /// count as closed on a welded grasp, m (the finger motors give about this much under the grip).
 const WELD_OPENING_GIVE_M: f64 = 0.001;
 
+/// The RG2's finger speed, m/s, if the URDF's finger joint has no velocity limit (the URDF's value).
+const RG2_FINGER_SPEED_M_S: f64 = 0.127;
+
+/// IK iterations for a goal the skill plans and must reach (a pose, the grasp, the drop, the
+/// lift): enough to converge from across the workspace.
+const IK_ITERATIONS: usize = 300;
+
+/// IK iterations for a short move straight up (rise, retreat, back off): the start is close.
+const MOVE_UP_IK_ITERATIONS: usize = 100;
+
+/// IK iterations per physics step while following the partner: the goal moves a little each
+/// step, and the last solution is a close start.
+const FOLLOW_IK_ITERATIONS: usize = 30;
+
+/// How far short of the open width the pads may be and still count as open for the descent, m.
+const OPEN_BEFORE_DESCENT_M: f64 = 0.005;
+
+/// How far short of the open width the pads may be and count as having let go, m.
+const OPEN_AFTER_RELEASE_M: f64 = 0.01;
+
+/// Pads closing slower than this share of their free closing speed count as still on the
+/// object (soft contacts let them sink slowly into a held bar).
+const STILL_CLOSING_SHARE: f64 = 0.1;
+
+/// How close the commanded motion must be to its goal to have arrived, rad (well below the
+/// settle tolerance: the commanded motion snaps onto its goal when it gets there).
+const COMMAND_ARRIVED_RAD: f64 = 1e-6;
+
+/// Orientation error up to which an IK result that missed its tolerances still counts as
+/// reaching the pose, rad (its position error must be within `reach_tolerance_m`).
+const REACH_ORIENTATION_TOLERANCE_RAD: f64 = 0.02;
+
+/// Half the gripper box's width across the finger axis (tool x), m: the RG2 body is 7.5 cm wide.
+const GRIPPER_BOX_HALF_X_M: f32 = 0.0375;
+
+/// Half the gripper box's height along tool z, m: from the flange to 2 cm past the tool centre.
+const GRIPPER_BOX_HALF_Z_M: f32 = 0.11;
+
+/// The gripper box's centre along tool z from the tool centre, m (toward the flange).
+const GRIPPER_BOX_CENTRE_Z_M: f64 = -0.09;
+
 /// The phases the skills move through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
@@ -127,11 +168,11 @@ impl Robot {
             .collect();
         let sim = insert_robot(model, world, pose_to_rapier(&base), gains)?;
         let home: Vec<f64> = settings.home.to_vec();
-        // The RG2's width changes at 0.127 m/s (the URDF's finger velocity).
+        // The RG2's width changes at the URDF's finger velocity.
         let opening_rate = model
             .joint(crate::description::FINGER_JOINTS[0])
             .and_then(|j| j.limits)
-            .map_or(0.127, |l| l.velocity);
+            .map_or(RG2_FINGER_SPEED_M_S, |l| l.velocity);
         sim.set_posture(world, &home, settings.open_width_m);
         let pads = FINGER_LINKS.map(|name| {
             sim.link(name)
@@ -403,7 +444,7 @@ impl Robot {
             (Skill::MoveTo(pose), Phase::Moving) => {
                 if active.aim.is_none() {
                     self.check_free(world, &pose)?;
-                    self.goal = self.solve(&pose, &self.motion.q.clone(), 300)?;
+                    self.goal = self.solve(&pose, &self.motion.q.clone(), IK_ITERATIONS)?;
                     active.aim = Some(pose);
                 }
                 Ok(self.settled(world))
@@ -420,7 +461,7 @@ impl Robot {
                     return Err(SkillError::HoldsNothing);
                 }
                 if active.aim.is_none() {
-                    self.goal = self.solve(&context.drop, &self.motion.q.clone(), 300)?;
+                    self.goal = self.solve(&context.drop, &self.motion.q.clone(), IK_ITERATIONS)?;
                     active.aim = Some(context.drop);
                 }
                 if self.settled(world) {
@@ -430,7 +471,7 @@ impl Robot {
             }
             (Skill::Place, Phase::Release) | (Skill::HoldWith(_), Phase::Release) => {
                 self.opening = s.open_width_m;
-                if self.opening(world) >= s.open_width_m - 0.01 {
+                if self.opening(world) >= s.open_width_m - OPEN_AFTER_RELEASE_M {
                     self.held = None;
                     // Out over the walls whatever the height it let go at (a frame carried with
                     // the partner is set down low in the container): the next move goes across.
@@ -438,7 +479,7 @@ impl Robot {
                     let lift = s.retreat_height_m
                         + (context.drop.translation.z - tcp.translation.z).max(0.0);
                     let up = raised(&tcp, lift);
-                    self.goal = self.solve_near(&up, 100);
+                    self.goal = self.solve_near(&up, MOVE_UP_IK_ITERATIONS);
                     next(active, Phase::Retreat);
                 }
                 Ok(false)
@@ -491,7 +532,7 @@ impl Robot {
                     // frame, and following a turn the arm itself caused would only feed it.
                     let heading = active.aim.get_or_insert(object.grasp).rotation;
                     let target = Pose::from_parts(object.grasp.translation, heading);
-                    self.goal = self.solve_near(&target, 30);
+                    self.goal = self.solve_near(&target, FOLLOW_IK_ITERATIONS);
                 }
                 // Following lasts as long as the partner carries: no phase timeout.
                 active.phase_time = 0.0;
@@ -501,7 +542,7 @@ impl Robot {
                 self.opening = s.open_width_m;
                 if active.aim.is_none() {
                     let up = raised(&self.tcp(world), s.retreat_height_m);
-                    self.goal = self.solve_near(&up, 100);
+                    self.goal = self.solve_near(&up, MOVE_UP_IK_ITERATIONS);
                     active.aim = Some(up);
                 }
                 if self.settled(world) {
@@ -548,18 +589,20 @@ impl Robot {
                     let below = above.translation.z - tcp.translation.z;
                     if below > s.rise_below_m {
                         // Straight up first: the way across starts clear of every frame.
-                        self.goal = self.solve_near(&raised(&tcp, below), 100);
+                        self.goal = self.solve_near(&raised(&tcp, below), MOVE_UP_IK_ITERATIONS);
                         next(active, Phase::Rise);
                         active.aim = None;
                         return Ok(false);
                     }
                     self.check_free(world, &above)?;
-                    self.goal = self.solve(&above, &self.motion.q.clone(), 300)?;
+                    self.goal = self.solve(&above, &self.motion.q.clone(), IK_ITERATIONS)?;
                     // The grasp itself must be reachable too, or the approach is pointless.
-                    self.solve(&object.grasp, &self.goal.clone(), 300)?;
+                    self.solve(&object.grasp, &self.goal.clone(), IK_ITERATIONS)?;
                     active.aim = Some(object.grasp);
                 }
-                if self.settled(world) && self.opening(world) >= s.open_width_m - 0.005 {
+                if self.settled(world)
+                    && self.opening(world) >= s.open_width_m - OPEN_BEFORE_DESCENT_M
+                {
                     next(active, Phase::Descend);
                     active.aim = None;
                 }
@@ -567,7 +610,7 @@ impl Robot {
             }
             Phase::Descend => {
                 if active.aim.is_none() {
-                    self.goal = self.solve(&object.grasp, &self.motion.q.clone(), 300)?;
+                    self.goal = self.solve(&object.grasp, &self.motion.q.clone(), IK_ITERATIONS)?;
                     active.aim = Some(object.grasp);
                 } else if moved {
                     // The pads met the frame and push it: back up and come down on it afresh.
@@ -603,7 +646,7 @@ impl Robot {
                 // closing far slower than the free closing speed, not stopped.
                 let rate = (opening - active.last_opening).abs() / self.dt;
                 active.last_opening = opening;
-                let still = rate < 0.1 * self.opening_rate;
+                let still = rate < STILL_CLOSING_SHARE * self.opening_rate;
                 if self.pads_touch(world, object.body) && still {
                     active.still_steps += 1;
                 } else {
@@ -616,7 +659,7 @@ impl Robot {
                         return Ok(true);
                     }
                     let aim = active.aim.unwrap_or(object.grasp);
-                    self.goal = self.solve_near(&raised(&aim, s.lift_height_m), 300);
+                    self.goal = self.solve_near(&raised(&aim, s.lift_height_m), IK_ITERATIONS);
                     next(active, Phase::Lift);
                 }
                 Ok(false)
@@ -636,7 +679,7 @@ impl Robot {
 
     /// Whether the commanded motion has reached its goal and the simulated joints have followed.
     fn settled(&self, world: &PhysicsWorld) -> bool {
-        if !self.motion.has_arrived(&self.goal, 1e-6) {
+        if !self.motion.has_arrived(&self.goal, COMMAND_ARRIVED_RAD) {
             return false;
         }
         let q = self.sim.arm_positions(world);
@@ -663,7 +706,7 @@ impl Robot {
             Ok(solution) => Ok(solution.q),
             Err(crate::IkError::NotConverged { best })
                 if best.position_error <= self.settings.reach_tolerance_m
-                    && best.orientation_error <= 0.02 =>
+                    && best.orientation_error <= REACH_ORIENTATION_TOLERANCE_RAD =>
             {
                 Ok(best.q)
             }
@@ -707,9 +750,13 @@ impl Robot {
     /// container, pedestal): such a request is refused before the arm moves.
     fn check_free(&self, world: &PhysicsWorld, tcp: &Pose) -> Result<(), SkillError> {
         // The RG2 body and the open pads as one box: from the flange to 2 cm past the tool centre.
-        let half = Vector::new(0.0375, 0.5 * GRIPPER_MAX_OPENING as f32, 0.11);
+        let half = Vector::new(
+            GRIPPER_BOX_HALF_X_M,
+            0.5 * GRIPPER_MAX_OPENING as f32,
+            GRIPPER_BOX_HALF_Z_M,
+        );
         let shape = Cuboid::new(half);
-        let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, -0.09);
+        let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, GRIPPER_BOX_CENTRE_Z_M);
         let own = &self.bodies;
         let predicate =
             |_: ColliderHandle, c: &Collider| c.parent().is_none_or(|p| !own.contains(&p));

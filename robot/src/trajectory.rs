@@ -8,6 +8,19 @@ use crate::model::JointLimits;
 /// URDF has no acceleration limits, so they live here.
 pub const IIWA14_ACCELERATIONS: [f64; 7] = [8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
 
+/// Speed below which a joint counts as stopped, rad/s or m/s (rounding, not motion).
+const STOPPED_SPEED: f64 = 1e-9;
+
+/// The least share of the limits a motion runs at, so a speed of 0 still arrives.
+const LEAST_SPEED_SHARE: f64 = 1e-3;
+
+/// Relative slack on the one-step braking bound, for rounding in `l.acceleration * speed * dt`.
+const ROUNDING_SLACK: f64 = 1e-9;
+
+/// Distance from the goal within which a motion slow enough to stop in one step snaps onto it,
+/// rad or m (no endless creep toward it).
+const SNAP_DISTANCE: f64 = 1e-4;
+
 /// One joint's limits for motion: position range, speed and acceleration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisLimits {
@@ -62,14 +75,14 @@ impl JointMotion {
 
     /// Whether the motion is at `goal` and stopped (within `tolerance`, rad or m).
     pub fn has_arrived(&self, goal: &[f64], tolerance: f64) -> bool {
-        self.distance_to(goal) <= tolerance && self.v.iter().all(|v| v.abs() <= 1e-9)
+        self.distance_to(goal) <= tolerance && self.v.iter().all(|v| v.abs() <= STOPPED_SPEED)
     }
 
     /// Advances `dt` seconds toward `goal` (clamped to the position limits) along the straight
     /// line in joint space, at no more than `speed` (0..1) of the velocity and acceleration
     /// limits, braking so as to stop at the goal.
     pub fn step(&mut self, goal: &[f64], limits: &[AxisLimits], speed: f64, dt: f64) {
-        let speed = speed.clamp(1e-3, 1.0);
+        let speed = speed.clamp(LEAST_SPEED_SHARE, 1.0);
         let goal: Vec<f64> = goal
             .iter()
             .zip(limits)
@@ -105,7 +118,7 @@ impl JointMotion {
             .v
             .iter()
             .zip(limits)
-            .all(|(v, l)| v.abs() <= l.acceleration * speed * dt * (1.0 + 1e-9));
+            .all(|(v, l)| v.abs() <= l.acceleration * speed * dt * (1.0 + ROUNDING_SLACK));
         for i in 0..self.q.len() {
             let l = &limits[i];
             let wanted = if distance > 0.0 {
@@ -124,7 +137,7 @@ impl JointMotion {
         }
         // Within a step's worth of braking of the goal: arrive and stop (no endless creep).
         let close = self.distance_to(&goal);
-        if slow && close <= 1e-4 {
+        if slow && close <= SNAP_DISTANCE {
             self.q = goal;
             self.v.iter_mut().for_each(|v| *v = 0.0);
         }

@@ -19,6 +19,18 @@ use crate::scene::{FrameState, Scene};
 use crate::scripted::{report, SceneReport};
 use crate::settings::SceneSettings;
 
+/// Where the output field sits in an episode's `fields` (small, large, hand, output: the order
+/// of [`FieldRoles`] and of the percept's stimuli).
+const OUTPUT_FIELD: usize = 3;
+
+/// Mixed into the episode's seed for the camera's generator, so its jitter and drops are not
+/// drawn from the same stream as the architecture's noise.
+const PERCEPTION_SEED_SALT: u64 = 0x5eed_cafe;
+
+/// Slack on the hold time, s: a hold of exactly `target_hold_s` counts despite the clock's
+/// rounding (time is steps times the physics step).
+const HOLD_SLACK_S: f64 = 1e-9;
+
 /// Which field of the architecture plays which part (task.md: nf1 small, nf2 large, nf3 hand, nf4 output).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -181,7 +193,7 @@ impl Episode {
             robot: Vec::new(),
             packed: Vec::new(),
         };
-        let perception = Perception::new(settings.perception.clone(), seed ^ 0x5eed_cafe);
+        let perception = Perception::new(settings.perception.clone(), seed ^ PERCEPTION_SEED_SALT);
         Ok(Self {
             carriers: vec![None; layout.objects.len()],
             scene,
@@ -222,7 +234,7 @@ impl Episode {
 
     /// Exactly one bump -> its centroid (kept if it moved less than the minimum change).
     fn read_out(&mut self) {
-        let bumps = self.arch.bumps(self.fields[3]);
+        let bumps = self.arch.bumps(self.fields[OUTPUT_FIELD]);
         self.target_p = match (bumps.as_slice(), self.target_p) {
             ([bump], Some(previous))
                 if (bump.centroid - previous).abs() < self.settings.min_target_change_cm =>
@@ -269,7 +281,7 @@ impl Episode {
             self.candidate = raw;
             self.since = now;
         }
-        if now - self.since >= self.settings.target_hold_s - 1e-9 {
+        if now - self.since >= self.settings.target_hold_s - HOLD_SLACK_S {
             self.settled = self.candidate;
         }
         self.settled

@@ -35,6 +35,10 @@ pub struct EmbodiedCounts {
 /// run breeds a species from the genomes above it when it has two.
 pub const EPISODE_FITNESS_FLOOR: f64 = 1.0;
 
+/// The most the `episodes_right` objective gives a record with a wrong episode (scaled by its
+/// share of right episodes): below the stop rule's 0.90, so such a record never stops a run.
+const IMPERFECT_RECORD_CEILING: f64 = 0.89;
+
 /// The default largest share of a generation's genomes that runs episodes.
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
@@ -270,7 +274,8 @@ impl EmbodiedEvaluator {
                 let right = if evidence.flawless() || self.credible(&evidence) {
                     1.0
                 } else {
-                    0.89 * evidence.successes as f64 / evidence.trials.max(1) as f64
+                    IMPERFECT_RECORD_CEILING * evidence.successes as f64
+                        / evidence.trials.max(1) as f64
                 };
                 let mut objectives = first.objectives;
                 objectives.extend([score, right]);

@@ -4,6 +4,16 @@ use rapier3d::prelude::*;
 
 use crate::settings::SceneSettings;
 
+/// Half the floor slab's size, m: 10 m square (out to the blow-up distance, 5 m from the
+/// origin) and 10 cm thick, its top at z = 0.
+const FLOOR_HALF_SIZE_M: [f64; 3] = [5.0, 5.0, 0.05];
+
+/// The pedestal ends this far under the robot's mounting face, m, so it never touches the base link.
+const PEDESTAL_GAP_M: f64 = 0.001;
+
+/// The pedestal's least height, m (a base mounted at the floor still gets a valid cylinder).
+const PEDESTAL_LEAST_HEIGHT_M: f64 = 0.01;
+
 /// The fixed colliders, by role (for reports and contact checks).
 #[derive(Debug, Clone)]
 pub struct Furniture {
@@ -37,7 +47,12 @@ fn cuboid(
 /// Inserts the furniture as fixed colliders without bodies.
 pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furniture {
     let mu = s.physics.furniture_friction;
-    let floor = cuboid(world, [0.0, 0.0, -0.05], [5.0, 5.0, 0.05], mu);
+    let floor = cuboid(
+        world,
+        [0.0, 0.0, -FLOOR_HALF_SIZE_M[2]],
+        FLOOR_HALF_SIZE_M,
+        mu,
+    );
     let t = &s.table;
     let table = cuboid(
         world,
@@ -54,8 +69,7 @@ pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furnitur
         mu,
     );
     let base = s.robot.base;
-    // The pedestal ends 1 mm under the mounting face so it never touches the base link.
-    let height = (base[2] - 0.001).max(0.01);
+    let height = (base[2] - PEDESTAL_GAP_M).max(PEDESTAL_LEAST_HEIGHT_M);
     let pedestal = world.colliders.insert(
         ColliderBuilder::cylinder((0.5 * height) as f32, s.robot.pedestal_radius as f32)
             .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))

@@ -14,6 +14,10 @@ use serde::{Deserialize, Serialize};
 use crate::scene::{FrameState, Scene};
 use crate::settings::SectionSettings;
 
+/// Slack on a percept's age, s: an image exactly `latency_s` old is due despite rounding in the
+/// scene's clock.
+const AGE_SLACK_S: f64 = 1e-9;
+
 /// Perception settings; the defaults are a perfect camera and the paper's stimuli.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -217,10 +221,14 @@ impl Perception {
         self.history.push_back(now);
         // Deliver the newest percept at least `latency` old.
         let due = scene.time() - self.settings.latency_s;
-        while self.history.len() > 1 && self.history[1].t <= due + 1e-9 {
+        while self.history.len() > 1 && self.history[1].t <= due + AGE_SLACK_S {
             self.history.pop_front();
         }
-        let ready = self.history.front().filter(|p| p.t <= due + 1e-9).cloned();
+        let ready = self
+            .history
+            .front()
+            .filter(|p| p.t <= due + AGE_SLACK_S)
+            .cloned();
         let dropped = self.settings.drop_probability > 0.0
             && self.rng.random::<f64>() < self.settings.drop_probability;
         let percept = match (dropped, &self.delivered, ready) {

@@ -15,6 +15,10 @@ use crate::frames::{insert_frames, Frame};
 use crate::furniture::{insert_furniture, Furniture};
 use crate::settings::SceneSettings;
 
+/// How far below the table top a frame's centre must be to count as fallen off, m (the centre of
+/// a frame on the table is above the top, one in the container is not below it).
+const FALLEN_BELOW_TABLE_M: f64 = 0.05;
+
 /// Where a frame is, as the task sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FrameState {
@@ -360,7 +364,7 @@ impl Scene {
             && c.z < s.table.top_z + s.container.wall_height + 0.5 * self.frames[k].spec.height;
         if inside {
             FrameState::InContainer
-        } else if c.z < s.table.top_z - 0.05 {
+        } else if c.z < s.table.top_z - FALLEN_BELOW_TABLE_M {
             FrameState::Dropped
         } else {
             FrameState::OnTable
