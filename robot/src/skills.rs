@@ -113,11 +113,9 @@ pub struct SkillSettings {
     pub grasp_settle_s: f64,
     /// Seconds both pads must be off a held object before the grip counts as lost.
     pub grip_lost_s: f64,
-    /// Hold a grasped object with a fixed joint to the gripper while the fingers stay closed.
-    /// Friction alone needs robot.md's 240 Hz x 8 to hold (3.6); at the scene's cheaper step
-    /// small frames slid out in transit and large ones out of a joint carry (2% and 16% of
-    /// random episodes), and a grip fought out through the pads could shake the arm apart.
-    /// The pads must still close on the object for a grasp to count.
+    /// Hold a grasped object with a fixed joint to the gripper while the fingers stay closed:
+    /// friction alone holds only at robot.md's 240 Hz x 8 (3.6), and at the scene's cheaper step
+    /// frames slide out of the pads. The pads must still close on the object for a grasp to count.
     pub weld_grasp: bool,
     /// Seconds a closing gripper may take.
     pub close_timeout_s: f64,

@@ -85,12 +85,9 @@ pub struct EpisodeSet {
     /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
     /// confirmations included, makes it at least `confidence` likely that it fails fewer than
     /// this share of episodes (uniform prior: 597 episodes in a row right are just enough for
-    /// 0.005 at 0.95, about 950 with one wrong). A record credible at 0.2% (1,496 in a row)
-    /// asked more than the paper's controller gives (wrong in about 3 of 1,000 random
-    /// layouts, so it makes 1,496 in a row about 1% of the times it tries): no run got there.
-    /// With a flawless record at this bound a champion passes 100 fresh layouts about 86% of
-    /// the time (598/698); 0.01 let a genome wrong in one episode of 100 through 5% of the times
-    /// it was tried, this bound 0.25%.
+    /// 0.005 at 0.95, about 950 with one wrong). The bound is strict enough that a genome wrong
+    /// in one episode of 100 rarely passes (0.25% of tries), yet within reach of a controller as
+    /// good as the paper's (wrong in about 3 of 1,000 random layouts).
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,

@@ -160,8 +160,7 @@ impl Perception {
         let s = scene.settings();
         // A frame off the section (one that bounced out of the container onto the table
         // beside it, say) gives no stimulus, so it is no task object either: neither the
-        // read-out nor the oracle may count it (random-20045: a large frame at 64 cm, which
-        // the human then packed, was judged a joint carry the robot never joined).
+        // read-out nor the oracle may count it, or the robot is judged on what it cannot see.
         let over_section = s.section.contains(s.section.p_cm(c.y))
             && c.x > s.table.x_range[0]
             && c.x < s.table.x_range[1];
@@ -192,8 +191,7 @@ impl Perception {
             && hand.y <= s.table.y_range[1]
             && hand.z <= s.table.top_z + self.settings.hand_height_m;
         // Off the section the hand gives no stimulus, so the human's reach there is nothing the
-        // robot could answer (random-20045: the human took a frame that had bounced out of the
-        // container to 59 cm, the hand beyond 60 cm, and the robot was judged for not joining).
+        // robot could answer and must not count as one.
         let p = s.section.p_cm(hand.y);
         if over && s.section.contains(p) {
             percept.hand = Some(p);

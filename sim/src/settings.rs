@@ -237,9 +237,8 @@ pub struct ContainerSettings {
     /// (x, y), m (on the near side too: the robot holds the frame's other end).
     pub human_drop_offset: [f64; 2],
     /// Where the human lets go frames it carries alone, relative to the container's centre
-    /// (x, y), m: on the far side, clear of where the robot lets its frames go (random-30384:
-    /// both dropped small frames at y 0.50, and the robot's, carried in, struck the one the
-    /// human had just let go of off the table).
+    /// (x, y), m: on the far side, clear of where the robot lets its frames go, so the robot's
+    /// frame carried in cannot knock the human's off the table.
     pub human_solo_drop_offset: [f64; 2],
 }
 

@@ -257,8 +257,8 @@ fn a_candidate_settles_only_on_a_credible_record() {
         });
         fitness
     };
-    // 500 episodes with one wrong were credible at the old 1%; not at the default 0.5%, nor
-    // are 940 with one wrong, nor 596 in a row; 597 in a row are just enough.
+    // At the default 0.5%, neither 500 nor 940 episodes with one wrong are credible, nor 596
+    // in a row; 597 in a row are just enough.
     assert!(!judge.settles(&with_record(500, 499)));
     assert!(!judge.settles(&with_record(940, 939)));
     assert!(!judge.settles(&with_record(596, 596)));

@@ -68,7 +68,7 @@ fn a_frame_off_the_section_is_no_task_object() {
     let camera = Perception::new(PerceptionSettings::default(), 1);
     let lifted = camera.settings().lifted_m;
     let x = 0.85;
-    // Beside the container, where a frame that bounced out of it lands (random-20045: 64 cm).
+    // Beside the container, where a frame that bounced out of it lands (64 cm, off the section).
     let y = |p_cm: f64| sim::settings::SectionSettings::default().y(p_cm);
     put_frame(&mut s, 1, x, y(64.0));
     s.step();
