@@ -84,12 +84,9 @@ pub struct EpisodeSet {
     /// Evolution, with pooled evidence: a stop candidate ends the run only when its record,
     /// confirmations included, makes it at least `confidence` likely that it fails fewer than
     /// this share of episodes (uniform prior: 597 episodes in a row right are just enough for
-    /// 0.005 at 0.95, about 950 with one wrong). A record credible at 0.2% (1,496 in a row)
-    /// asked more than the paper's controller gives (wrong in about 3 of 1,000 random
-    /// layouts, so it makes 1,496 in a row about 1% of the times it tries): no run got there.
-    /// With a flawless record at this bound a champion passes 100 fresh layouts about 86% of
-    /// the time (598/698); 0.01 let a genome wrong in one episode of 100 through 5% of the times
-    /// it was tried, this bound 0.25%.
+    /// 0.005 at 0.95, about 950 with one wrong). The bound is strict enough that a genome wrong
+    /// in one episode of 100 rarely passes (0.25% of tries), yet within reach of a controller as
+    /// good as the paper's (wrong in about 3 of 1,000 random layouts).
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,
@@ -126,7 +123,7 @@ impl EpisodeSet {
     pub fn named(&self) -> Result<Vec<Scenario>, SceneError> {
         self.scenarios
             .iter()
-            .map(|name| Scenario::resolve(name).map_err(|e| SceneError::Scenario(e.to_string())))
+            .map(|name| Ok(Scenario::resolve(name)?))
             .collect()
     }
 
@@ -148,18 +145,27 @@ impl EpisodeSet {
     fn random_from(&self, first: u64, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
         (0..self.random as u64)
             .map(|i| {
-                Scenario::random(first.wrapping_add(i), &LayoutRules::default(), &scene.hand)
-                    .map_err(|e| SceneError::Scenario(e.to_string()))
+                Ok(Scenario::random(
+                    first.wrapping_add(i),
+                    &LayoutRules::default(),
+                    &scene.hand,
+                )?)
             })
             .collect()
     }
 }
 
+/// SplitMix64's increment (the golden ratio in 64 bits), added before its finaliser.
+const SPLITMIX64_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// SplitMix64's two finaliser multipliers.
+const SPLITMIX64_MULTIPLIERS: [u64; 2] = [0xbf58_476d_1ce4_e5b9, 0x94d0_49bb_1331_11eb];
+
 /// SplitMix64's finaliser (a bijection): well-spread layout seeds from an evaluation seed.
 pub(crate) fn mix(seed: u64) -> u64 {
-    let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    let mut z = seed.wrapping_add(SPLITMIX64_GAMMA);
+    z = (z ^ (z >> 30)).wrapping_mul(SPLITMIX64_MULTIPLIERS[0]);
+    z = (z ^ (z >> 27)).wrapping_mul(SPLITMIX64_MULTIPLIERS[1]);
     z ^ (z >> 31)
 }
 

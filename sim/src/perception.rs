@@ -14,6 +14,10 @@ use serde::{Deserialize, Serialize};
 use crate::scene::{FrameState, Scene};
 use crate::settings::SectionSettings;
 
+/// Slack on a percept's age, s: an image exactly `latency_s` old is due despite rounding in the
+/// scene's clock.
+const AGE_SLACK_S: f64 = 1e-9;
+
 /// Perception settings; the defaults are a perfect camera and the paper's stimuli.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -156,8 +160,7 @@ impl Perception {
         let s = scene.settings();
         // A frame off the section (one that bounced out of the container onto the table
         // beside it, say) gives no stimulus, so it is no task object either: neither the
-        // read-out nor the oracle may count it (random-20045: a large frame at 64 cm, which
-        // the human then packed, was judged a joint carry the robot never joined).
+        // read-out nor the oracle may count it, or the robot is judged on what it cannot see.
         let over_section = s.section.contains(s.section.p_cm(c.y))
             && c.x > s.table.x_range[0]
             && c.x < s.table.x_range[1];
@@ -188,8 +191,7 @@ impl Perception {
             && hand.y <= s.table.y_range[1]
             && hand.z <= s.table.top_z + self.settings.hand_height_m;
         // Off the section the hand gives no stimulus, so the human's reach there is nothing the
-        // robot could answer (random-20045: the human took a frame that had bounced out of the
-        // container to 59 cm, the hand beyond 60 cm, and the robot was judged for not joining).
+        // robot could answer and must not count as one.
         let p = s.section.p_cm(hand.y);
         if over && s.section.contains(p) {
             percept.hand = Some(p);
@@ -217,10 +219,14 @@ impl Perception {
         self.history.push_back(now);
         // Deliver the newest percept at least `latency` old.
         let due = scene.time() - self.settings.latency_s;
-        while self.history.len() > 1 && self.history[1].t <= due + 1e-9 {
+        while self.history.len() > 1 && self.history[1].t <= due + AGE_SLACK_S {
             self.history.pop_front();
         }
-        let ready = self.history.front().filter(|p| p.t <= due + 1e-9).cloned();
+        let ready = self
+            .history
+            .front()
+            .filter(|p| p.t <= due + AGE_SLACK_S)
+            .cloned();
         let dropped = self.settings.drop_probability > 0.0
             && self.rng.random::<f64>() < self.settings.drop_probability;
         let percept = match (dropped, &self.delivered, ready) {

@@ -15,6 +15,10 @@ use crate::frames::{insert_frames, Frame};
 use crate::furniture::{insert_furniture, Furniture};
 use crate::settings::SceneSettings;
 
+/// How far below the table top a frame's centre must be to count as fallen off, m (the centre of
+/// a frame on the table is above the top, one in the container is not below it).
+const FALLEN_BELOW_TABLE_M: f64 = 0.05;
+
 /// Where a frame is, as the task sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FrameState {
@@ -74,9 +78,7 @@ impl Scene {
                 message: problems.join("; "),
             });
         }
-        script
-            .validate(layout.objects.len())
-            .map_err(|e| SceneError::Script(e.to_string()))?;
+        script.validate(layout.objects.len())?;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -settings.physics.gravity as f32);
         world.integration_parameters.dt = settings.physics.dt_s as f32;
@@ -91,7 +93,7 @@ impl Scene {
             settings.physics.contact_damping_ratio as f32;
         world.integration_parameters.friction_in_bias_pass = settings.physics.friction_in_bias_pass;
         let furniture = insert_furniture(&mut world, &settings);
-        let model = RobotModel::iiwa14_rg2().map_err(|e| SceneError::Robot(e.to_string()))?;
+        let model = RobotModel::iiwa14_rg2()?;
         let base = robot::Pose::from_parts(
             Translation3::from(settings.robot_base()),
             UnitQuaternion::identity(),
@@ -103,8 +105,7 @@ impl Scene {
             MotorGains::default(),
             settings.skills.clone(),
             settings.physics.dt_s,
-        )
-        .map_err(|e| SceneError::Robot(e.to_string()))?;
+        )?;
         let frames = insert_frames(&mut world, layout, &settings);
         let rest = settings.hand_rest();
         let half = settings.hand.half_segment_m() as f32;
@@ -363,7 +364,7 @@ impl Scene {
             && c.z < s.table.top_z + s.container.wall_height + 0.5 * self.frames[k].spec.height;
         if inside {
             FrameState::InContainer
-        } else if c.z < s.table.top_z - 0.05 {
+        } else if c.z < s.table.top_z - FALLEN_BELOW_TABLE_M {
             FrameState::Dropped
         } else {
             FrameState::OnTable

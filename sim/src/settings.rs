@@ -237,9 +237,8 @@ pub struct ContainerSettings {
     /// (x, y), m (on the near side too: the robot holds the frame's other end).
     pub human_drop_offset: [f64; 2],
     /// Where the human lets go frames it carries alone, relative to the container's centre
-    /// (x, y), m: on the far side, clear of where the robot lets its frames go (random-30384:
-    /// both dropped small frames at y 0.50, and the robot's, carried in, struck the one the
-    /// human had just let go of off the table).
+    /// (x, y), m: on the far side, clear of where the robot lets its frames go, so the robot's
+    /// frame carried in cannot knock the human's off the table.
     pub human_solo_drop_offset: [f64; 2],
 }
 
@@ -325,10 +324,11 @@ impl Default for SafetySettings {
 impl SceneSettings {
     /// Reads settings from TOML text (missing keys keep their defaults).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, crate::SceneError> {
-        let settings: Self = toml::from_str(text).map_err(|e| crate::SceneError::Settings {
-            origin: origin.to_string(),
-            message: e.to_string(),
-        })?;
+        let settings: Self =
+            toml::from_str(text).map_err(|source| crate::SceneError::SettingsToml {
+                origin: origin.to_string(),
+                source,
+            })?;
         let problems = settings.problems();
         if problems.is_empty() {
             Ok(settings)
