@@ -10,7 +10,7 @@ use sim::SceneError;
 
 use crate::error::RecordError;
 use crate::inputs::EpisodeInputs;
-use crate::recorder::{Recorder, RecordingStats};
+use crate::recorder::{Live, Recorder, RecordingStats};
 
 /// An episode's result and what became of its recording.
 #[derive(Debug)]
@@ -82,4 +82,31 @@ pub fn run_recorded(inputs: &EpisodeInputs, mut recorder: Recorder) -> RecordedE
     let result = run_observed(inputs, &mut recorder);
     let recording = recorder.finish(inputs, result.as_ref());
     RecordedEpisode { result, recording }
+}
+
+/// Runs the episode feeding a live view, recording it to `record` too if given (a new file).
+/// Without a file, `recording` holds what was streamed (no path, no bytes).
+pub fn run_live(inputs: &EpisodeInputs, live: Live, record: Option<&Path>) -> RecordedEpisode {
+    let file = match record {
+        Some(path) => match File::create_new(path) {
+            Ok(file) => Some((file, path)),
+            Err(reason) => {
+                return RecordedEpisode {
+                    result: run_plain(inputs),
+                    recording: Err(RecordError::Create {
+                        path: path.to_path_buf(),
+                        reason,
+                    }),
+                }
+            }
+        },
+        None => None,
+    };
+    match Recorder::start(file, Some(live), inputs) {
+        Ok(recorder) => run_recorded(inputs, recorder),
+        Err(e) => RecordedEpisode {
+            result: run_plain(inputs),
+            recording: Err(e),
+        },
+    }
 }

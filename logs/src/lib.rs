@@ -9,6 +9,7 @@
 //! - [`reader`]: a recording read back ([`Recording::open`]);
 //! - [`check`]: a recording's episode run again and compared; [`timeline`]: its decisions;
 //!   [`plot`]: the output field over time;
+//! - [`live`]: the same topics served to a Foxglove viewer while the episode runs;
 //! - [`messages`], [`topics`]: the file format; [`kinematics`], [`scene_view`], [`describe`]:
 //!   what goes into it.
 
@@ -20,6 +21,7 @@ pub mod episode;
 pub mod error;
 pub mod inputs;
 pub mod kinematics;
+pub mod live;
 pub mod messages;
 pub mod plot;
 pub mod reader;
@@ -35,5 +37,6 @@ pub use check::{check_recording, CheckReport};
 pub use episode::{record_scenario, RecordedEpisode};
 pub use error::{ReadError, RecordError};
 pub use inputs::EpisodeInputs;
+pub use live::{LiveAddress, LiveServer};
 pub use reader::Recording;
-pub use recorder::{Recorder, RecordingStats};
+pub use recorder::{Live, Recorder, RecordingStats};

@@ -321,6 +321,11 @@ impl Recording {
         Ok(out)
     }
 
+    /// The file's bytes.
+    pub fn bytes(&self) -> &[u8] {
+        &self.bytes.0
+    }
+
     /// The size of the file, bytes.
     pub fn size(&self) -> u64 {
         self.bytes.0.len() as u64

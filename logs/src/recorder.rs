@@ -3,10 +3,22 @@
 //! and writes them. Log times come from the simulation clock and every message's timestamp is
 //! its log time. Finishing writes the verdicts, the outcome and the metadata; a recorder
 //! dropped on an error path still finishes its file.
+//!
+//! The scene topics are written so that the latest message of each, at any instant, is the
+//! whole of its part of the scene (what a viewer restores after a seek, or gives a client that
+//! connects mid-episode): every `/scene/objects` message holds every frame (and deletes those
+//! that fell off), the hand is deleted once it has left the table, `/scene/table` is sent
+//! again once a second, and `/scene/fields` draws every field at [`FIELD_VIEW_HZ`].
+//!
+//! The same messages can feed a live view ([`LiveServer`]), the episode then paced to the
+//! wall clock if asked ([`Live::speed`]).
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use foxglove::messages::log::Level;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
@@ -16,20 +28,21 @@ use robot::{Pose, RobotModel};
 use serde_json::json;
 use sim::closed_loop::{Episode, EpisodeObserver};
 use sim::fitness::ScenarioResult;
-use sim::{Scene, SceneError};
+use sim::{FrameState, Scene, SceneError};
 
 use crate::describe;
 use crate::error::RecordError;
 use crate::inputs::{outcome_json, EpisodeInputs};
 use crate::kinematics::{joint_states, joint_values, robot_transforms};
+use crate::live::LiveServer;
 use crate::messages::{FieldBump, FieldState, FieldStimuli, PerceptionState, RobotDescription};
-use crate::scene_view;
+use crate::scene_view::{self, FieldRow};
 use crate::time::{nanos, seconds, timestamp};
 use crate::topics::{self, attachments};
 use crate::writer::{Outgoing, Writer};
 
 /// The version of the recording format (the topics and the message layouts).
-pub const FORMAT_VERSION: &str = "1";
+pub const FORMAT_VERSION: &str = "2";
 
 /// The foxglove SDK the recordings are written with.
 pub const FOXGLOVE_VERSION: &str = "foxglove-sdk-rust/0.30";
@@ -38,6 +51,32 @@ pub const FOXGLOVE_VERSION: &str = "foxglove-sdk-rust/0.30";
 const MOVED_M: f64 = 1e-4;
 /// A frame that turned less than this since it was last logged is not logged again, rad.
 const MOVED_RAD: f64 = 1e-3;
+
+/// The scene topics are sent again at least this often, ns (1 s): a viewer that clears its
+/// scene on a jump, or a client that connects, has it back within a second.
+pub const KEYFRAME_NS: u64 = 1_000_000_000;
+/// Rate of the `/scene/fields` drawing, Hz (every 4th control cycle at the default 120 Hz; the
+/// `/fields/...` topics keep every cycle).
+pub const FIELD_VIEW_HZ: f64 = 30.0;
+
+/// A live view fed by a recorder.
+#[derive(Debug, Clone)]
+pub struct Live {
+    /// The server.
+    pub server: Arc<LiveServer>,
+    /// Simulated seconds per wall-clock second (none: as fast as the episode runs).
+    pub speed: Option<f64>,
+    /// Set to stop streaming (the episode then runs to its end unpaced and unseen).
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// What the hand entity shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum HandShown {
+    Nothing,
+    At(Point3<f64>),
+    Gone,
+}
 
 /// What a finished recording holds.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,13 +97,22 @@ pub struct Recorder {
     writer: Writer,
     model: RobotModel,
     layout: scenarios::Layout,
+    roles: sim::closed_loop::FieldRoles,
+    dx: f64,
     scene_events: usize,
     robot_events: usize,
     fields: Vec<(usize, u32)>,
+    rows: Vec<FieldRow>,
     started: bool,
-    /// Where each frame and the hand were last logged: only what moved is logged again.
+    /// Where each frame was last logged (none: not yet, or deleted) and the hand: a scene
+    /// message is sent when something moved, and at least once a [`KEYFRAME_NS`].
     shown: Vec<Option<Pose>>,
-    hand_shown: Option<Point3<f64>>,
+    dropped: Vec<bool>,
+    hand_shown: HandShown,
+    last_keyframe: Option<u64>,
+    next_field_view: u64,
+    live: Option<Live>,
+    paced_from: Option<Instant>,
     messages: u64,
     last_ns: u64,
     failed: Option<String>,
@@ -82,12 +130,32 @@ impl Recorder {
 
     /// Records into an open, seekable file; `path` names it in messages.
     pub fn from_file(file: File, path: &Path, inputs: &EpisodeInputs) -> Result<Self, RecordError> {
-        let path = path.to_path_buf();
+        Self::start(Some((file, path)), None, inputs)
+    }
+
+    /// Records into a file, or feeds a live view, or both (a new episode on the live server:
+    /// viewers drop the previous one's state).
+    pub fn start(
+        file: Option<(File, &Path)>,
+        live: Option<Live>,
+        inputs: &EpisodeInputs,
+    ) -> Result<Self, RecordError> {
+        let path = file
+            .as_ref()
+            .map(|(_, p)| p.to_path_buf())
+            .unwrap_or_default();
         let model = RobotModel::iiwa14_rg2().map_err(|e| RecordError::Inputs {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        let writer = Writer::start(file).map_err(|message| RecordError::Write {
+        if let Some(live) = &live {
+            live.server.new_episode();
+        }
+        let writer = Writer::start(
+            file.map(|(f, _)| f),
+            live.as_ref().map(|l| l.server.clone()),
+        )
+        .map_err(|message| RecordError::Write {
             path: path.clone(),
             message,
         })?;
@@ -96,12 +164,20 @@ impl Recorder {
             writer,
             model,
             layout: inputs.scenario.layout.clone(),
+            roles: inputs.settings.control.fields.clone(),
+            dx: inputs.dnf.dx,
             scene_events: 0,
             robot_events: 0,
             fields: Vec::new(),
+            rows: Vec::new(),
             started: false,
             shown: Vec::new(),
-            hand_shown: None,
+            dropped: Vec::new(),
+            hand_shown: HandShown::Nothing,
+            last_keyframe: None,
+            next_field_view: 0,
+            live,
+            paced_from: None,
             messages: 0,
             last_ns: 0,
             failed: None,
@@ -192,22 +268,42 @@ impl Recorder {
         }
     }
 
-    fn start(&mut self, episode: &Episode, ns: u64) {
+    fn begin(&mut self, episode: &Episode, ns: u64) {
         let scene = episode.scene();
-        let stamp = timestamp(ns);
         let description = RobotDescription {
             data: IIWA14_RG2_URDF.to_string(),
         };
         self.send(Outgoing::Description(ns, description));
-        let table = SceneUpdate {
-            deletions: Vec::new(),
-            entities: scene_view::furniture(scene, stamp),
-        };
-        self.send(Outgoing::Table(ns, table));
         let ids = episode.architecture().field_ids().to_vec();
         self.fields = ids.iter().copied().enumerate().collect();
+        self.rows = scene_view::field_rows(scene.settings(), &self.roles, self.dx, &ids);
         self.writer.send(Outgoing::OpenFields(ids));
         self.log_robot(scene, ns);
+    }
+
+    /// `/scene/fields`: every field drawn now.
+    fn log_field_view(&mut self, episode: &Episode, ns: u64) {
+        let stamp = timestamp(ns);
+        let arch = episode.architecture();
+        let entities = self
+            .fields
+            .iter()
+            .zip(&self.rows)
+            .map(|(&(i, _), row)| {
+                scene_view::field_entity(
+                    row,
+                    arch.resting_level(i),
+                    arch.activation(i),
+                    arch.output(i),
+                    stamp,
+                )
+            })
+            .collect();
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities,
+        };
+        self.send(Outgoing::FieldView(ns, update));
     }
 
     fn log_cycle(&mut self, episode: &Episode, ns: u64) {
@@ -253,7 +349,14 @@ impl Recorder {
         };
         self.send(Outgoing::Perception(ns, perception));
         self.send(Outgoing::Decision(ns, describe::decision(episode, stamp)));
-        self.log_moved(scene, ns);
+        if ns >= self.next_field_view {
+            self.log_field_view(episode, ns);
+            let period = (1e9 / FIELD_VIEW_HZ).round() as u64;
+            // The next drawing is due a period after this one's due time, less a little so
+            // that a control period that divides it exactly lands on it.
+            self.next_field_view = (self.next_field_view + period).max(ns + period / 2);
+        }
+        self.log_scene(scene, ns);
         let robot = &episode.record().robot;
         let new: Vec<_> = robot
             .iter()
@@ -267,48 +370,102 @@ impl Recorder {
         self.log_scene_events(scene, ns);
     }
 
-    /// The frames that moved since they were last logged, and the hand if it moved (SceneUpdate
-    /// entities stay until replaced, so what rests need not be sent again).
-    fn log_moved(&mut self, scene: &Scene, ns: u64) {
+    /// The scene topics: `/scene/objects` (every frame) when a frame moved or fell off,
+    /// `/scene/hand` when the hand moved, came or left, and all of them with `/scene/table` at
+    /// least once a [`KEYFRAME_NS`].
+    fn log_scene(&mut self, scene: &Scene, ns: u64) {
         let stamp = timestamp(ns);
+        let keyframe = self
+            .last_keyframe
+            .is_none_or(|k| ns >= k.saturating_add(KEYFRAME_NS));
+        if keyframe {
+            self.last_keyframe = Some(ns);
+            let table = SceneUpdate {
+                deletions: Vec::new(),
+                entities: scene_view::furniture(scene, stamp),
+            };
+            self.send(Outgoing::Table(ns, table));
+        }
         let world = scene.world();
-        self.shown.resize(scene.frames().len(), None);
-        let mut moved = Vec::new();
+        let n = scene.frames().len();
+        self.shown.resize(n, None);
+        self.dropped.resize(n, false);
+        let mut changed = keyframe;
         for (k, frame) in scene.frames().iter().enumerate() {
+            let dropped = scene.frame_states()[k] == FrameState::Dropped;
             let pose = frame.pose(world);
             let still = self.shown[k].is_some_and(|last| {
                 let d = (last.translation.vector - pose.translation.vector).norm();
                 d < MOVED_M && last.rotation.angle_to(&pose.rotation) < MOVED_RAD
             });
-            if !still {
-                self.shown[k] = Some(pose);
-                moved.push(k);
-            }
+            changed |= dropped != self.dropped[k] || (!dropped && !still);
         }
-        if !moved.is_empty() {
-            let entities = scene_view::frames(scene, stamp)
-                .into_iter()
-                .enumerate()
-                .filter(|(k, _)| moved.contains(k))
-                .map(|(_, e)| e)
-                .collect();
-            let update = SceneUpdate {
-                deletions: Vec::new(),
-                entities,
-            };
+        if changed {
+            let mut update = SceneUpdate::default();
+            for (k, e) in scene_view::frames(scene, stamp).into_iter().enumerate() {
+                self.dropped[k] = scene.frame_states()[k] == FrameState::Dropped;
+                if self.dropped[k] {
+                    self.shown[k] = None;
+                    update
+                        .deletions
+                        .push(scene_view::deletion(&scene_view::frame_id(k), stamp));
+                } else {
+                    self.shown[k] = Some(scene.frames()[k].pose(world));
+                    update.entities.push(e);
+                }
+            }
             self.send(Outgoing::Objects(ns, update));
         }
-        let hand = scene.hand_position();
-        if self
-            .hand_shown
-            .is_none_or(|last| (last - hand).norm() >= MOVED_M)
-        {
-            self.hand_shown = Some(hand);
-            let update = SceneUpdate {
-                deletions: Vec::new(),
-                entities: vec![scene_view::hand(scene, stamp)],
+        let hand = scene_view::hand_in_workspace(scene).then(|| scene.hand_position());
+        let send = match (hand, self.hand_shown) {
+            (Some(p), HandShown::At(last)) => keyframe || (last - p).norm() >= MOVED_M,
+            (Some(_), _) => true,
+            (None, HandShown::Gone) => keyframe,
+            (None, _) => true,
+        };
+        if send {
+            let update = match hand {
+                Some(p) => {
+                    self.hand_shown = HandShown::At(p);
+                    SceneUpdate {
+                        deletions: Vec::new(),
+                        entities: vec![scene_view::hand(scene, stamp)],
+                    }
+                }
+                None => {
+                    self.hand_shown = HandShown::Gone;
+                    SceneUpdate {
+                        deletions: vec![scene_view::deletion(scene_view::HAND_ID, stamp)],
+                        entities: Vec::new(),
+                    }
+                }
             };
             self.send(Outgoing::Hand(ns, update));
+        }
+    }
+
+    /// Live and paced: waits until the wall clock has caught up with the simulation.
+    fn pace(&mut self, ns: u64) {
+        let Some(live) = &self.live else {
+            return;
+        };
+        if live
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            self.failed = Some("the live view moved on to a newer episode".to_string());
+            return;
+        }
+        self.writer.flush();
+        let Some(speed) = live.speed.filter(|s| s.is_finite() && *s > 0.0) else {
+            return;
+        };
+        let from = *self.paced_from.get_or_insert_with(Instant::now);
+        let due = from + Duration::from_secs_f64(seconds(ns) / speed);
+        let now = Instant::now();
+        if due > now {
+            std::thread::sleep(due - now);
         }
     }
 
@@ -393,10 +550,11 @@ impl EpisodeObserver for Recorder {
         self.last_ns = ns;
         if !self.started {
             self.started = true;
-            self.start(episode, ns);
+            self.begin(episode, ns);
         }
         self.log_cycle(episode, ns);
         self.watch();
+        self.pace(ns);
     }
 }
 

@@ -1,10 +1,13 @@
 //! The scene as Foxglove entities: the table, pedestal and container, every window frame in the
 //! colour of its type, and the hand's capsule, each with a stable id, drawn from the colliders
-//! themselves so what is shown is what is simulated.
+//! themselves so what is shown is what is simulated; and every field's activation drawn along
+//! the task section behind the table ([`field_rows`], [`field_entity`]).
 
+use foxglove::messages::scene_entity_deletion::Type as DeletionType;
 use foxglove::messages::{
-    Color, CubePrimitive, CylinderPrimitive, Pose as FoxPose, Quaternion, SceneEntity,
-    SpherePrimitive, Timestamp, Vector3,
+    line_primitive, Color, CubePrimitive, CylinderPrimitive, LinePrimitive, Point3,
+    Pose as FoxPose, Quaternion, SceneEntity, SceneEntityDeletion, SpherePrimitive, TextPrimitive,
+    Timestamp, Vector3,
 };
 use nalgebra::{UnitQuaternion, Vector3 as NVector3};
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld};
@@ -53,6 +56,30 @@ const HAND_COLOUR: Color = Color {
     b: 0.60,
     a: 1.0,
 };
+
+/// Colour of the hand field and of fields of no known part (hidden fields).
+const HIDDEN_COLOUR: Color = Color {
+    r: 0.60,
+    g: 0.40,
+    b: 0.80,
+    a: 1.0,
+};
+/// Colour of the output field.
+const OUTPUT_COLOUR: Color = Color {
+    r: 0.15,
+    g: 0.70,
+    b: 0.30,
+    a: 1.0,
+};
+const ZERO_LINE_COLOUR: Color = Color {
+    r: 0.35,
+    g: 0.35,
+    b: 0.35,
+    a: 1.0,
+};
+
+/// The entity id of the hand.
+pub const HAND_ID: &str = "hand";
 
 /// The entity id of frame `k` (its layout index).
 pub fn frame_id(k: usize) -> String {
@@ -195,5 +222,189 @@ pub fn hand(scene: &Scene, stamp: Timestamp) -> SceneEntity {
             color: Some(HAND_COLOUR),
         });
     }
+    e
+}
+
+/// Deletes the entity `id` (of those logged before `stamp`).
+pub fn deletion(id: &str, stamp: Timestamp) -> SceneEntityDeletion {
+    SceneEntityDeletion {
+        timestamp: Some(stamp),
+        r#type: DeletionType::MatchingId as i32,
+        id: id.to_string(),
+    }
+}
+
+/// Whether the hand is in the workspace: its capsule over the table's footprint. A hand that
+/// has left (back at its rest point, say) is deleted from the scene, not drawn where it stopped.
+pub fn hand_in_workspace(scene: &Scene) -> bool {
+    let s = scene.settings();
+    let p = scene.hand_position();
+    let reach = s.hand.half_segment_m() + s.hand.radius_m;
+    let (x, y) = (s.table.x_range, s.table.y_range);
+    p.x + reach >= x[0]
+        && p.x - reach <= x[1]
+        && p.y + s.hand.radius_m >= y[0]
+        && p.y - s.hand.radius_m <= y[1]
+}
+
+/// Height of the field view's rows: 1 unit of activation u, m.
+pub const FIELD_U_SCALE_M: f64 = 0.015;
+/// Height of an output g(u) of 1, m.
+pub const FIELD_G_SCALE_M: f64 = 0.08;
+/// Vertical distance between the rows of the field view, m.
+pub const FIELD_ROW_SPACING_M: f64 = 0.20;
+/// How far behind the table's far edge the field view stands, m.
+pub const FIELD_VIEW_BEHIND_M: f64 = 0.15;
+/// Height of the lowest row's zero line above the table top, m.
+pub const FIELD_VIEW_ABOVE_M: f64 = 0.35;
+/// The drawn heights are rounded to multiples of 2^-12 m (0.24 mm): invisible, and their low
+/// mantissa bits are zero, so the recording compresses well.
+pub const FIELD_QUANTUM_M: f64 = 1.0 / 4096.0;
+
+/// Rounds a drawn height to [`FIELD_QUANTUM_M`].
+pub fn quantise(z: f64) -> f64 {
+    (z / FIELD_QUANTUM_M).round() * FIELD_QUANTUM_M
+}
+
+/// Where one field is drawn: a row in the vertical plane behind the table, along the task axis
+/// (sample i of the field at the section's position (i + 1) dx, as the camera maps it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldRow {
+    /// The field's id.
+    pub id: u32,
+    /// Its part: small, large, hand, output or hidden.
+    pub part: &'static str,
+    /// Where its zero line starts (task position 0), world frame, m.
+    pub origin: [f64; 3],
+    /// Spacing of samples along the task axis (world y), m.
+    pub dy: f64,
+    color: Color,
+}
+
+/// The rows of the fields `ids` (architecture order): the output field lowest, nearest the
+/// frames it acts on, the others above it in architecture order.
+pub fn field_rows(
+    settings: &sim::SceneSettings,
+    roles: &sim::closed_loop::FieldRoles,
+    dx: f64,
+    ids: &[u32],
+) -> Vec<FieldRow> {
+    let part = |id: u32| -> (&'static str, Color) {
+        if id == roles.output {
+            ("output", OUTPUT_COLOUR)
+        } else if id == roles.small {
+            ("small", SMALL_COLOUR)
+        } else if id == roles.large {
+            ("large", LARGE_COLOUR)
+        } else if id == roles.hand {
+            ("hand", HAND_COLOUR)
+        } else {
+            ("hidden", HIDDEN_COLOUR)
+        }
+    };
+    let mut order: Vec<u32> = ids
+        .iter()
+        .copied()
+        .filter(|&id| id == roles.output)
+        .collect();
+    order.extend(ids.iter().copied().filter(|&id| id != roles.output));
+    let x = settings.table.x_range[1] + FIELD_VIEW_BEHIND_M;
+    let y0 = settings.section.y(0.0);
+    let z0 = settings.table.top_z + FIELD_VIEW_ABOVE_M;
+    let mut rows: Vec<FieldRow> = order
+        .iter()
+        .enumerate()
+        .map(|(level, &id)| {
+            let (part, color) = part(id);
+            FieldRow {
+                id,
+                part,
+                origin: [x, y0, z0 + level as f64 * FIELD_ROW_SPACING_M],
+                dy: settings.section.y(dx) - y0,
+                color,
+            }
+        })
+        .collect();
+    // Back in architecture order, as the caller holds the fields.
+    rows.sort_by_key(|r| ids.iter().position(|&i| i == r.id));
+    rows
+}
+
+fn line(pose: &FoxPose, points: Vec<Point3>, thickness: f64, color: Color) -> LinePrimitive {
+    LinePrimitive {
+        r#type: line_primitive::Type::LineStrip as i32,
+        pose: Some(*pose),
+        thickness,
+        scale_invariant: false,
+        points,
+        color: Some(color),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+/// The entity id of field `id` in the field view (`field-nf4`).
+pub fn field_entity_id(id: u32) -> String {
+    format!("field-{}", crate::topics::field_name(id))
+}
+
+/// One field drawn in its row: u(x) (thick), g(u) (thin, paler), the resting level h and the
+/// zero line, and its name. Points are in the row's frame: y along the task axis, z up.
+pub fn field_entity<T: Copy + Into<f64>>(
+    row: &FieldRow,
+    h: f64,
+    u: &[T],
+    output: &[T],
+    stamp: Timestamp,
+) -> SceneEntity {
+    let mut e = entity(&field_entity_id(row.id), stamp);
+    let [x, y, z] = row.origin;
+    let pose = fox_pose(&Pose::translation(x, y, z));
+    let curve = |values: &[T], scale: f64| -> Vec<Point3> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Point3 {
+                x: 0.0,
+                y: (i + 1) as f64 * row.dy,
+                z: quantise(v.into() * scale),
+            })
+            .collect()
+    };
+    let across = |z: f64| {
+        let end = (u.len().max(1)) as f64 * row.dy;
+        vec![
+            Point3 {
+                x: 0.0,
+                y: row.dy,
+                z,
+            },
+            Point3 { x: 0.0, y: end, z },
+        ]
+    };
+    let pale = Color {
+        a: 0.55,
+        ..row.color
+    };
+    e.lines
+        .push(line(&pose, across(0.0), 0.002, ZERO_LINE_COLOUR));
+    e.lines.push(line(
+        &pose,
+        across(quantise(h * FIELD_U_SCALE_M)),
+        0.002,
+        pale,
+    ));
+    e.lines
+        .push(line(&pose, curve(output, FIELD_G_SCALE_M), 0.004, pale));
+    e.lines
+        .push(line(&pose, curve(u, FIELD_U_SCALE_M), 0.008, row.color));
+    e.texts.push(TextPrimitive {
+        pose: Some(fox_pose(&Pose::translation(x, y - 0.03, z + 0.03))),
+        billboard: true,
+        font_size: 0.04,
+        scale_invariant: false,
+        color: Some(row.color),
+        text: format!("{} {}", crate::topics::field_name(row.id), row.part),
+    });
     e
 }

@@ -4,12 +4,16 @@
 pub const TF: &str = "/tf";
 /// The robot's joint positions and velocities (URDF joint names).
 pub const JOINT_STATES: &str = "/joint_states";
-/// The window frames.
+/// The window frames: every message holds every frame on the scene (and deletes those that
+/// fell off), so the latest message is the whole picture.
 pub const OBJECTS: &str = "/scene/objects";
-/// The table, the pedestal and the container (logged once, at the start).
+/// The table, the pedestal and the container (at the start, then once a second).
 pub const TABLE: &str = "/scene/table";
-/// The human hand's capsule.
+/// The human hand's capsule while it is over the table, its deletion once it has left.
 pub const HAND: &str = "/scene/hand";
+/// Every field's activation u(x) and output g(u) drawn along the task section, behind the
+/// table, with its resting level and zero line.
+pub const FIELD_VIEW: &str = "/scene/fields";
 /// Prefix of the per-field topics (`/fields/nf4`).
 pub const FIELDS_PREFIX: &str = "/fields/";
 /// The stimuli fed to the fields.
@@ -48,13 +52,18 @@ pub fn field_name(id: u32) -> String {
     format!("nf{id}")
 }
 
+/// The scene topics: each message describes its part of the scene completely (what it holds
+/// and what it deletes), and each is sent again at least once a second.
+pub const SCENE_TOPICS: [&str; 4] = [OBJECTS, TABLE, HAND, FIELD_VIEW];
+
 /// Every fixed topic with its schema name (the per-field topics come on top).
-pub const FIXED_TOPICS: [(&str, &str); 9] = [
+pub const FIXED_TOPICS: [(&str, &str); 10] = [
     (TF, SCHEMA_TF),
     (JOINT_STATES, SCHEMA_JOINT_STATES),
     (OBJECTS, SCHEMA_SCENE),
     (TABLE, SCHEMA_SCENE),
     (HAND, SCHEMA_SCENE),
+    (FIELD_VIEW, SCHEMA_SCENE),
     (PERCEPTION, SCHEMA_PERCEPTION),
     (DECISION, SCHEMA_DECISION),
     (EVENTS, SCHEMA_LOG),

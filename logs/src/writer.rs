@@ -13,9 +13,10 @@ use std::thread::JoinHandle;
 
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
 use foxglove::{
-    Channel, Context, McapAttachment, McapCompression, McapWriteOptions, McapWriterHandle,
+    Channel, Context, Encode, McapAttachment, McapCompression, McapWriteOptions, McapWriterHandle,
 };
 
+use crate::live::LiveServer;
 use crate::messages::{Decision, FieldState, PerceptionState, RobotDescription};
 use crate::sink::{FileState, WatchedFile};
 use crate::topics;
@@ -38,6 +39,8 @@ pub enum Outgoing {
     Table(u64, SceneUpdate),
     /// A `/scene/hand` message.
     Hand(u64, SceneUpdate),
+    /// A `/scene/fields` message.
+    FieldView(u64, SceneUpdate),
     /// Opens the topics `/fields/nf<id>` of these field ids, in architecture order.
     OpenFields(Vec<u32>),
     /// A message of the field at this position in the architecture.
@@ -62,6 +65,7 @@ struct Channels {
     objects: Channel<SceneUpdate>,
     table: Channel<SceneUpdate>,
     hand: Channel<SceneUpdate>,
+    field_view: Channel<SceneUpdate>,
     perception: Channel<PerceptionState>,
     decision: Channel<Decision>,
     events: Channel<Log>,
@@ -77,11 +81,36 @@ impl Channels {
             objects: ctx.channel_builder(topics::OBJECTS).build(),
             table: ctx.channel_builder(topics::TABLE).build(),
             hand: ctx.channel_builder(topics::HAND).build(),
+            field_view: ctx.channel_builder(topics::FIELD_VIEW).build(),
             perception: ctx.channel_builder(topics::PERCEPTION).build(),
             decision: ctx.channel_builder(topics::DECISION).build(),
             events: ctx.channel_builder(topics::EVENTS).build(),
             description: ctx.channel_builder(topics::ROBOT_DESCRIPTION).build(),
             fields: Vec::new(),
+        }
+    }
+}
+
+/// The MCAP file being written.
+struct FileSink {
+    ctx: Arc<Context>,
+    handle: McapWriterHandle<BufWriter<WatchedFile>>,
+    ch: Channels,
+}
+
+/// The live view being fed: each message encoded once and published by topic.
+struct LiveSink {
+    server: Arc<LiveServer>,
+    fields: Vec<String>,
+    buf: Vec<u8>,
+}
+
+impl LiveSink {
+    fn publish<T: Encode>(&mut self, topic: &str, message: &T, t: u64) {
+        self.buf.clear();
+        if message.encode(&mut self.buf).is_ok() {
+            self.server
+                .publish(topic, T::get_schema, T::get_message_encoding, &self.buf, t);
         }
     }
 }
@@ -96,27 +125,39 @@ pub struct Writer {
 }
 
 impl Writer {
-    /// Starts writing an MCAP file into `file` (zstd chunks, one compression thread).
-    pub fn start(file: File) -> Result<Self, String> {
-        let (watched, state) = WatchedFile::new(file);
-        let options = McapWriteOptions::new()
-            .compression(Some(McapCompression::Zstd))
-            .compression_level(1)
-            // zstd in the writer's own thread: the same episode gives the same bytes.
-            .compression_threads(0);
-        let ctx = Context::new();
-        let handle = ctx
-            .mcap_writer_with_options(options)
-            .create(BufWriter::new(watched))
-            .map_err(|e| e.to_string())?;
-        // Channels are made after the writer exists: a message logged on a context without a
-        // writer is dropped.
-        let channels = Channels::new(&ctx);
+    /// Starts writing an MCAP file into `file` (zstd chunks, one compression thread), feeding
+    /// the live view too if there is one; with neither, messages are dropped.
+    pub fn start(file: Option<File>, live: Option<Arc<LiveServer>>) -> Result<Self, String> {
+        let (sink, state) = match file {
+            Some(file) => {
+                let (watched, state) = WatchedFile::new(file);
+                let options = McapWriteOptions::new()
+                    .compression(Some(McapCompression::Zstd))
+                    .compression_level(1)
+                    // zstd in the writer's own thread: the same episode gives the same bytes.
+                    .compression_threads(0);
+                let ctx = Context::new();
+                let handle = ctx
+                    .mcap_writer_with_options(options)
+                    .create(BufWriter::new(watched))
+                    .map_err(|e| e.to_string())?;
+                // Channels are made after the writer exists: a message logged on a context
+                // without a writer is dropped.
+                let ch = Channels::new(&ctx);
+                (Some(FileSink { ctx, handle, ch }), state)
+            }
+            None => (None, Arc::new(FileState::default())),
+        };
+        let live = live.map(|server| LiveSink {
+            server,
+            fields: Vec::new(),
+            buf: Vec::new(),
+        });
         let (queue, inbox) = sync_channel(QUEUE);
         let thread_state = state.clone();
         let thread = std::thread::Builder::new()
             .name("mcap-writer".to_string())
-            .spawn(move || write_all(ctx, handle, channels, inbox, thread_state))
+            .spawn(move || write_all(sink, live, inbox, thread_state))
             .map_err(|e| format!("cannot start the writer thread: {e}"))?;
         Ok(Self {
             queue: Some(queue),
@@ -130,6 +171,13 @@ impl Writer {
     pub fn send(&mut self, message: Outgoing) {
         self.batch.push(message);
         if self.batch.len() >= BATCH {
+            self.hand_over();
+        }
+    }
+
+    /// Sends what is batched to the writer thread now (before the episode waits, live).
+    pub fn flush(&mut self) {
+        if !self.batch.is_empty() {
             self.hand_over();
         }
     }
@@ -174,11 +222,26 @@ impl Drop for Writer {
     }
 }
 
+/// Logs one message to the file's channel and to the live view.
+fn emit<T: Encode>(
+    file: Option<&Channel<T>>,
+    live: Option<&mut LiveSink>,
+    topic: &str,
+    message: &T,
+    t: u64,
+) {
+    if let Some(channel) = file {
+        channel.log_with_time(message, t);
+    }
+    if let Some(live) = live {
+        live.publish(topic, message, t);
+    }
+}
+
 /// The writer thread: logs everything it is sent, then closes the file.
 fn write_all(
-    ctx: Arc<Context>,
-    handle: McapWriterHandle<BufWriter<WatchedFile>>,
-    mut ch: Channels,
+    mut file: Option<FileSink>,
+    mut live: Option<LiveSink>,
     inbox: Receiver<Vec<Outgoing>>,
     state: Arc<FileState>,
 ) -> Result<(), String> {
@@ -188,74 +251,99 @@ fn write_all(
             // Keep draining so the episode never waits on a writer that gave up.
             continue;
         }
+        let ch = file.as_ref().map(|f| &f.ch);
+        let live = live.as_mut();
         let result = match message {
-            Outgoing::Tf(t, m) => {
-                ch.tf.log_with_time(&m, t);
-                Ok(())
-            }
-            Outgoing::Joints(t, m) => {
-                ch.joints.log_with_time(&m, t);
-                Ok(())
-            }
+            Outgoing::Tf(t, m) => Ok(emit(ch.map(|c| &c.tf), live, topics::TF, &m, t)),
+            Outgoing::Joints(t, m) => Ok(emit(
+                ch.map(|c| &c.joints),
+                live,
+                topics::JOINT_STATES,
+                &m,
+                t,
+            )),
             Outgoing::Objects(t, m) => {
-                ch.objects.log_with_time(&m, t);
-                Ok(())
+                Ok(emit(ch.map(|c| &c.objects), live, topics::OBJECTS, &m, t))
             }
-            Outgoing::Table(t, m) => {
-                ch.table.log_with_time(&m, t);
-                Ok(())
-            }
-            Outgoing::Hand(t, m) => {
-                ch.hand.log_with_time(&m, t);
-                Ok(())
-            }
+            Outgoing::Table(t, m) => Ok(emit(ch.map(|c| &c.table), live, topics::TABLE, &m, t)),
+            Outgoing::Hand(t, m) => Ok(emit(ch.map(|c| &c.hand), live, topics::HAND, &m, t)),
+            Outgoing::FieldView(t, m) => Ok(emit(
+                ch.map(|c| &c.field_view),
+                live,
+                topics::FIELD_VIEW,
+                &m,
+                t,
+            )),
             Outgoing::OpenFields(ids) => {
-                ch.fields = ids
-                    .iter()
-                    .map(|&id| ctx.channel_builder(topics::field_topic(id)).build())
-                    .collect();
-                Ok(())
-            }
-            Outgoing::Field(i, t, m) => {
-                if let Some(c) = ch.fields.get(i) {
-                    c.log_with_time(&m, t);
+                if let Some(f) = file.as_mut() {
+                    f.ch.fields = ids
+                        .iter()
+                        .map(|&id| f.ctx.channel_builder(topics::field_topic(id)).build())
+                        .collect();
+                }
+                if let Some(live) = live {
+                    live.fields = ids.iter().map(|&id| topics::field_topic(id)).collect();
                 }
                 Ok(())
             }
-            Outgoing::Perception(t, m) => {
-                ch.perception.log_with_time(&m, t);
+            Outgoing::Field(i, t, m) => {
+                if let Some(c) = ch.and_then(|c| c.fields.get(i)) {
+                    c.log_with_time(&m, t);
+                }
+                if let Some(live) = live {
+                    if let Some(topic) = live.fields.get(i).cloned() {
+                        live.publish(&topic, &m, t);
+                    }
+                }
                 Ok(())
             }
+            Outgoing::Perception(t, m) => Ok(emit(
+                ch.map(|c| &c.perception),
+                live,
+                topics::PERCEPTION,
+                &m,
+                t,
+            )),
             Outgoing::Decision(t, m) => {
-                ch.decision.log_with_time(&m, t);
-                Ok(())
+                Ok(emit(ch.map(|c| &c.decision), live, topics::DECISION, &m, t))
             }
-            Outgoing::Event(t, m) => {
-                ch.events.log_with_time(&m, t);
-                Ok(())
-            }
-            Outgoing::Description(t, m) => {
-                ch.description.log_with_time(&m, t);
-                Ok(())
-            }
-            Outgoing::Attach(name, media_type, data, log_time) => handle
-                .attach(&McapAttachment {
-                    log_time,
-                    create_time: 0,
-                    name,
-                    media_type,
-                    data: Cow::Owned(data),
-                })
-                .map_err(|e| e.to_string()),
-            Outgoing::Metadata(name, entries) => handle
-                .write_metadata(&name, entries)
-                .map_err(|e| e.to_string()),
+            Outgoing::Event(t, m) => Ok(emit(ch.map(|c| &c.events), live, topics::EVENTS, &m, t)),
+            Outgoing::Description(t, m) => Ok(emit(
+                ch.map(|c| &c.description),
+                live,
+                topics::ROBOT_DESCRIPTION,
+                &m,
+                t,
+            )),
+            Outgoing::Attach(name, media_type, data, log_time) => match &file {
+                Some(f) => f
+                    .handle
+                    .attach(&McapAttachment {
+                        log_time,
+                        create_time: 0,
+                        name,
+                        media_type,
+                        data: Cow::Owned(data),
+                    })
+                    .map_err(|e| e.to_string()),
+                None => Ok(()),
+            },
+            Outgoing::Metadata(name, entries) => match &file {
+                Some(f) => f
+                    .handle
+                    .write_metadata(&name, entries)
+                    .map_err(|e| e.to_string()),
+                None => Ok(()),
+            },
         };
         if let Err(e) = result {
             first_error = Some(e);
         }
     }
-    let closed = handle.close().map_err(|e| e.to_string());
+    let Some(file) = file else {
+        return first_error.map_or(Ok(()), Err);
+    };
+    let closed = file.handle.close().map_err(|e| e.to_string());
     // No fsync: it would cost more than the recording; a flushed file is complete.
     let flushed = closed.and_then(|w| w.into_inner().map(drop).map_err(|e| e.error().to_string()));
     match first_error {

@@ -86,7 +86,9 @@ fn counts_match_the_summary_and_log_times_are_in_order() {
     assert_eq!(r.topics["/fields/nf4"].messages, cycles);
     assert_eq!(r.topics[topics::TF].messages, cycles);
     assert_eq!(r.topics[topics::JOINT_STATES].messages, cycles);
-    assert_eq!(r.topics[topics::TABLE].messages, 1);
+    // The table once a second, from the first cycle on.
+    let seconds = r.log_time_range.1 / 1_000_000_000;
+    assert_eq!(r.topics[topics::TABLE].messages, seconds + 1);
     assert_eq!(r.topics[topics::ROBOT_DESCRIPTION].messages, 1);
     assert!(r.log_time_range.1 > 5_000_000_000, "a 10 s episode");
     // At most 10 MB per 20 s of episode.
