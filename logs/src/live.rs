@@ -254,10 +254,11 @@ impl LiveServer {
         );
     }
 
-    /// Stops serving (clients are disconnected).
+    /// Stops serving (clients are disconnected). Never waits for a client: one that reads
+    /// nothing would hold the server's tasks, so they finish in the background.
     pub fn stop(&self) {
         if let Some(h) = self.handle.lock().unwrap_or_else(|p| p.into_inner()).take() {
-            h.stop().wait_blocking();
+            h.stop().detach_all();
         }
     }
 }
