@@ -1,8 +1,13 @@
 //! `evolve --record-champion`: one recorded closed-loop episode of every new best genome, so a
 //! run's progress can be watched in Foxglove. Recording never changes the run: the episode is
 //! run after the generation's checkpoint, and a recording that fails is a warning.
+//! `evolve --live`: the same episode streamed to a live view at real time, on a thread of its
+//! own while the run goes on (a newer champion's episode replaces one still streaming).
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::thread::JoinHandle;
 
 use anyhow::{Context, Result};
 use controller::DnfSettings;
@@ -81,5 +86,95 @@ impl ChampionRecorder {
                 None
             }
         }
+    }
+}
+
+/// Streams an episode of each new champion of a run to a live view.
+pub struct ChampionStreamer {
+    server: Arc<logs::LiveServer>,
+    scenario: Scenario,
+    dnf: DnfSettings,
+    settings: EmbodiedSettings,
+    seed: u64,
+    streaming: Option<(JoinHandle<()>, Arc<AtomicBool>)>,
+}
+
+impl ChampionStreamer {
+    /// Streams `scenario` (a file or built-in name) with the run's field settings and seed.
+    pub fn new(
+        scenario: &str,
+        server: Arc<logs::LiveServer>,
+        dnf: DnfSettings,
+        seed: u64,
+    ) -> Result<Self> {
+        let scenario =
+            Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
+        Ok(Self {
+            server,
+            scenario,
+            dnf,
+            settings: EmbodiedSettings::default(),
+            seed,
+            streaming: None,
+        })
+    }
+
+    /// Starts streaming the champion's episode if this generation found it; returns whether.
+    pub fn after_generation(&mut self, population: &Population) -> bool {
+        let Some(champion) = population.champion.as_ref() else {
+            return false;
+        };
+        if champion.generation != population.generation {
+            return false;
+        }
+        self.stop();
+        let inputs = logs::EpisodeInputs {
+            genome: champion.genome.clone(),
+            scenario: self.scenario.clone(),
+            dnf: self.dnf,
+            settings: self.settings.clone(),
+            seed: self.seed,
+        };
+        let cancel = Arc::new(AtomicBool::new(false));
+        let live = logs::Live {
+            server: self.server.clone(),
+            speed: Some(1.0),
+            cancel: Some(cancel.clone()),
+        };
+        let generation = champion.generation;
+        let thread = std::thread::Builder::new()
+            .name("live-champion".to_string())
+            .spawn(move || {
+                let run = logs::episode::run_live(&inputs, live, None);
+                if let Err(e) = run.result {
+                    eprintln!(
+                        "warning: the streamed episode of generation {generation}'s champion ended in an error: {e}"
+                    );
+                }
+            });
+        match thread {
+            Ok(thread) => {
+                self.streaming = Some((thread, cancel));
+                true
+            }
+            Err(e) => {
+                eprintln!("warning: cannot stream generation {generation}'s champion: {e}");
+                false
+            }
+        }
+    }
+
+    /// Stops the episode streaming now, if any.
+    fn stop(&mut self) {
+        if let Some((thread, cancel)) = self.streaming.take() {
+            cancel.store(true, Ordering::Relaxed);
+            let _ = thread.join();
+        }
+    }
+
+    /// The run is over: stops streaming and the server.
+    pub fn finish(&mut self) {
+        self.stop();
+        self.server.stop();
     }
 }

@@ -9,7 +9,7 @@ use scenarios::{Layout, LayoutRules, Scenario};
 use serde_json::{json, Value};
 use sim::fitness::{run_scenario, ScenarioResult};
 
-use super::options::{EpisodeOptions, SimulationOptions};
+use super::options::{hold_live, EpisodeOptions, LiveOptions, SimulationOptions};
 use super::scene::hand_script;
 use crate::genome_source::load_genome;
 
@@ -38,6 +38,8 @@ pub struct Args {
     /// Record the episode to a new MCAP file (open it in Foxglove; see `neatfield replay`).
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
+    #[command(flatten)]
+    pub live: LiveOptions,
     #[command(flatten)]
     pub simulation: SimulationOptions,
     #[command(flatten)]
@@ -72,32 +74,52 @@ pub fn run(args: Args) -> Result<()> {
         }
         (None, None) => bail!("give --scenario, or --layout with --script"),
     };
-    let (result, recording) = match &args.record {
-        None => (
+    let speed = args.live.speed()?;
+    let live = args.live.start()?;
+    let (result, recording) = if args.record.is_none() && live.is_none() {
+        (
             run_scenario(&genome.architecture(), &dnf, &scenario, &settings, seed)?,
             None,
-        ),
-        Some(path) => {
-            let inputs = logs::EpisodeInputs {
-                genome,
-                scenario: scenario.clone(),
-                dnf,
-                settings,
-                seed,
-            };
-            let recorded = logs::record_scenario(&inputs, path);
-            match recorded.result {
-                Ok(result) => (result, Some(recorded.recording)),
-                Err(e) => {
-                    // The file holds the episode up to the error; say so before failing.
-                    if let Ok(stats) = &recorded.recording {
-                        report_recording(stats);
-                    }
-                    return Err(e.into());
+        )
+    } else {
+        let inputs = logs::EpisodeInputs {
+            genome,
+            scenario: scenario.clone(),
+            dnf,
+            settings,
+            seed,
+        };
+        let recorded = match (&live, &args.record) {
+            (Some(server), path) => {
+                let live = logs::Live {
+                    server: server.clone(),
+                    speed,
+                    cancel: None,
+                };
+                logs::episode::run_live(&inputs, live, path.as_deref())
+            }
+            (None, Some(path)) => logs::record_scenario(&inputs, path),
+            (None, None) => unreachable!("an episode without a recording runs above"),
+        };
+        // Live only, there is no file to report.
+        let recording = args.record.as_ref().map(|_| recorded.recording);
+        match recorded.result {
+            Ok(result) => (result, recording),
+            Err(e) => {
+                // The file holds the episode up to the error; say so before failing.
+                if let Some(Ok(stats)) = &recording {
+                    report_recording(stats);
                 }
+                return Err(e.into());
             }
         }
     };
+    if let Some(server) = &live {
+        eprintln!(
+            "live view: the episode is over ({} viewer(s) connected)",
+            server.clients()
+        );
+    }
     if args.json {
         println!(
             "{}",
@@ -110,6 +132,9 @@ pub fn run(args: Args) -> Result<()> {
         Some(Ok(stats)) => report_recording(&stats),
         Some(Err(e)) => return Err(e.into()),
         None => {}
+    }
+    if let Some(server) = &live {
+        hold_live(server);
     }
     Ok(())
 }

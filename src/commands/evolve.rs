@@ -20,7 +20,7 @@ use sim::evolution_fitness::{
 };
 use sim::fitness::EmbodiedSettings;
 
-use super::champion_recording::ChampionRecorder;
+use super::champion_recording::{ChampionRecorder, ChampionStreamer};
 use super::options::{EpisodeOptions, SimulationOptions};
 
 /// The embodied settings of an embodied run, kept in its folder (see `embodied_settings`).
@@ -85,14 +85,21 @@ pub struct Args {
     /// (open them in Foxglove; recording does not change the run).
     #[arg(long)]
     pub record_champion: bool,
-    /// The scenario recorded with --record-champion: a file or a built-in name.
+    /// The scenario recorded with --record-champion, or streamed with --live: a file or a
+    /// built-in name.
+    #[arg(long, value_name = "FILE|NAME", default_value = "table1-s2l1")]
+    pub record_scenario: String,
+    /// Serve a live view (Foxglove WebSocket) on ADDR [default: 127.0.0.1:8765]: after each
+    /// generation that finds a new best genome, its episode on --record-scenario is run again
+    /// and streamed at real time while the run goes on (the run is not changed).
     #[arg(
         long,
-        value_name = "FILE|NAME",
-        default_value = "table1-s2l1",
-        requires = "record_champion"
+        value_name = "ADDR",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = logs::live::DEFAULT_ADDRESS
     )]
-    pub record_scenario: String,
+    pub live: Option<logs::LiveAddress>,
     /// Print only the final summary.
     #[arg(long)]
     pub quiet: bool,
@@ -503,6 +510,15 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         None
     };
+    let mut streamer = match args.live {
+        Some(address) => Some(ChampionStreamer::new(
+            &args.record_scenario,
+            super::options::start_live(address)?,
+            setup.info.settings,
+            setup.info.seed,
+        )?),
+        None => None,
+    };
     let interactive = std::io::stderr().is_terminal() && !args.quiet;
     let quiet = args.quiet;
     let heading = format!(
@@ -546,6 +562,9 @@ pub fn run(args: Args) -> Result<()> {
                 None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
                 None => {}
             }
+            if let Some(streamer) = streamer.as_mut() {
+                streamer.after_generation(population);
+            }
             if let Some(file) = recorder
                 .as_ref()
                 .and_then(|r| r.after_generation(population))
@@ -562,6 +581,9 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     if let Some(bar) = bar.get() {
         bar.finish_and_clear();
+    }
+    if let Some(streamer) = streamer.as_mut() {
+        streamer.finish();
     }
     let RunEnd {
         folder,

@@ -79,3 +79,60 @@ impl EpisodeOptions {
         }
     }
 }
+
+/// The live view: the episode's topics served to a Foxglove viewer while it runs.
+#[derive(Debug, Args)]
+pub struct LiveOptions {
+    /// Serve the live view over the Foxglove WebSocket protocol (in Foxglove: Open connection >
+    /// Foxglove WebSocket, ws://127.0.0.1:8765) on ADDR (HOST:PORT or PORT; 0: a free port)
+    /// [default: 127.0.0.1:8765; binds other interfaces only when given one].
+    #[arg(
+        long,
+        value_name = "ADDR",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = logs::live::DEFAULT_ADDRESS
+    )]
+    pub live: Option<logs::LiveAddress>,
+    /// With --live: simulated seconds per wall-clock second (0: as fast as it runs) [default: 1].
+    #[arg(long, value_name = "X", requires = "live")]
+    pub speed: Option<f64>,
+}
+
+impl LiveOptions {
+    /// The pace asked for: none for as fast as it runs.
+    pub fn speed(&self) -> Result<Option<f64>> {
+        match self.speed {
+            None => Ok(Some(1.0)),
+            Some(s) if s == 0.0 => Ok(None),
+            Some(s) if s.is_finite() && s > 0.0 => Ok(Some(s)),
+            Some(s) => anyhow::bail!("--speed must be a positive number or 0, not {s}"),
+        }
+    }
+
+    /// Starts the server if --live was given, saying where it listens (on stderr).
+    pub fn start(&self) -> Result<Option<std::sync::Arc<logs::LiveServer>>> {
+        self.live.map(start_live).transpose()
+    }
+}
+
+/// Starts a live view on `address`, saying where it listens (on stderr).
+pub fn start_live(address: logs::LiveAddress) -> Result<std::sync::Arc<logs::LiveServer>> {
+    let server = logs::LiveServer::start(address)?;
+    eprintln!(
+        "live view on {} (Foxglove: Open connection > Foxglove WebSocket)",
+        server.url()
+    );
+    Ok(server)
+}
+
+/// At the end of a live view: on a terminal, keeps serving the last scene until Enter.
+pub fn hold_live(server: &logs::LiveServer) {
+    use std::io::IsTerminal;
+    if std::io::stdin().is_terminal() {
+        eprintln!("the live view keeps the last scene; press Enter to stop serving");
+        let mut line = String::new();
+        let _ = std::io::stdin().read_line(&mut line);
+    }
+    server.stop();
+}

@@ -1,5 +1,6 @@
 //! `neatfield replay`: a recorded episode read back and printed (scenario, genome, duration,
-//! messages per topic, decisions, events, outcome), checked by running it again, or plotted.
+//! messages per topic, decisions, events, outcome), checked by running it again, plotted, or
+//! played to a live Foxglove viewer.
 
 use std::path::PathBuf;
 
@@ -24,11 +25,16 @@ pub struct Args {
     /// Draw the output field's activation over time (time x position) with the decisions marked.
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
+    /// --live: play the recording to a Foxglove viewer at real time (or --speed X).
+    #[command(flatten)]
+    pub live: super::options::LiveOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let recording = Recording::open(&args.file)?;
+    let speed = args.live.speed()?;
+    let live = args.live.start()?;
     let report = report_json(&recording)?;
     if args.json && !args.check {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -38,6 +44,14 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(png) = &args.plot {
         logs::plot::heat_map(&recording, png)?;
         eprintln!("plotted {}", png.display());
+    }
+    if let Some(server) = &live {
+        let sent = logs::live::play(&recording, server, speed)?;
+        eprintln!(
+            "live view: played {sent} messages ({} viewer(s) connected)",
+            server.clients()
+        );
+        super::options::hold_live(server);
     }
     if args.check {
         let check = check_recording(&recording)?;
