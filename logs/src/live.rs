@@ -51,7 +51,7 @@ impl FromStr for LiveAddress {
         if let Ok(addr) = s.parse::<SocketAddr>() {
             return Ok(Self(addr));
         }
-        if let Some(("localhost", port)) = s.rsplit_once(':').map(|(h, p)| (h, p)) {
+        if let Some(("localhost", port)) = s.rsplit_once(':') {
             if let Ok(port) = port.parse::<u16>() {
                 return Ok(Self(SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), port)));
             }

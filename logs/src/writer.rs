@@ -229,13 +229,14 @@ fn emit<T: Encode>(
     topic: &str,
     message: &T,
     t: u64,
-) {
+) -> Result<(), String> {
     if let Some(channel) = file {
         channel.log_with_time(message, t);
     }
     if let Some(live) = live {
         live.publish(topic, message, t);
     }
+    Ok(())
 }
 
 /// The writer thread: logs everything it is sent, then closes the file.
@@ -254,26 +255,16 @@ fn write_all(
         let ch = file.as_ref().map(|f| &f.ch);
         let live = live.as_mut();
         let result = match message {
-            Outgoing::Tf(t, m) => Ok(emit(ch.map(|c| &c.tf), live, topics::TF, &m, t)),
-            Outgoing::Joints(t, m) => Ok(emit(
-                ch.map(|c| &c.joints),
-                live,
-                topics::JOINT_STATES,
-                &m,
-                t,
-            )),
-            Outgoing::Objects(t, m) => {
-                Ok(emit(ch.map(|c| &c.objects), live, topics::OBJECTS, &m, t))
+            Outgoing::Tf(t, m) => emit(ch.map(|c| &c.tf), live, topics::TF, &m, t),
+            Outgoing::Joints(t, m) => {
+                emit(ch.map(|c| &c.joints), live, topics::JOINT_STATES, &m, t)
             }
-            Outgoing::Table(t, m) => Ok(emit(ch.map(|c| &c.table), live, topics::TABLE, &m, t)),
-            Outgoing::Hand(t, m) => Ok(emit(ch.map(|c| &c.hand), live, topics::HAND, &m, t)),
-            Outgoing::FieldView(t, m) => Ok(emit(
-                ch.map(|c| &c.field_view),
-                live,
-                topics::FIELD_VIEW,
-                &m,
-                t,
-            )),
+            Outgoing::Objects(t, m) => emit(ch.map(|c| &c.objects), live, topics::OBJECTS, &m, t),
+            Outgoing::Table(t, m) => emit(ch.map(|c| &c.table), live, topics::TABLE, &m, t),
+            Outgoing::Hand(t, m) => emit(ch.map(|c| &c.hand), live, topics::HAND, &m, t),
+            Outgoing::FieldView(t, m) => {
+                emit(ch.map(|c| &c.field_view), live, topics::FIELD_VIEW, &m, t)
+            }
             Outgoing::OpenFields(ids) => {
                 if let Some(f) = file.as_mut() {
                     f.ch.fields = ids
@@ -297,24 +288,20 @@ fn write_all(
                 }
                 Ok(())
             }
-            Outgoing::Perception(t, m) => Ok(emit(
-                ch.map(|c| &c.perception),
-                live,
-                topics::PERCEPTION,
-                &m,
-                t,
-            )),
-            Outgoing::Decision(t, m) => {
-                Ok(emit(ch.map(|c| &c.decision), live, topics::DECISION, &m, t))
+            Outgoing::Perception(t, m) => {
+                emit(ch.map(|c| &c.perception), live, topics::PERCEPTION, &m, t)
             }
-            Outgoing::Event(t, m) => Ok(emit(ch.map(|c| &c.events), live, topics::EVENTS, &m, t)),
-            Outgoing::Description(t, m) => Ok(emit(
+            Outgoing::Decision(t, m) => {
+                emit(ch.map(|c| &c.decision), live, topics::DECISION, &m, t)
+            }
+            Outgoing::Event(t, m) => emit(ch.map(|c| &c.events), live, topics::EVENTS, &m, t),
+            Outgoing::Description(t, m) => emit(
                 ch.map(|c| &c.description),
                 live,
                 topics::ROBOT_DESCRIPTION,
                 &m,
                 t,
-            )),
+            ),
             Outgoing::Attach(name, media_type, data, log_time) => match &file {
                 Some(f) => f
                     .handle

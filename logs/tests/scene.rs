@@ -122,7 +122,7 @@ fn watched() -> &'static (Recording, Vec<Instant>) {
 }
 
 /// The latest message of `topic` at or before `ns` (what a viewer shows at that instant).
-fn latest<'a, T>(messages: &'a [(u64, T)], ns: u64) -> Option<&'a (u64, T)> {
+fn latest<T>(messages: &[(u64, T)], ns: u64) -> Option<&(u64, T)> {
     let n = messages.partition_point(|(t, _)| *t <= ns);
     n.checked_sub(1).map(|i| &messages[i])
 }

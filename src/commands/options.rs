@@ -104,7 +104,7 @@ impl LiveOptions {
     pub fn speed(&self) -> Result<Option<f64>> {
         match self.speed {
             None => Ok(Some(1.0)),
-            Some(s) if s == 0.0 => Ok(None),
+            Some(0.0) => Ok(None),
             Some(s) if s.is_finite() && s > 0.0 => Ok(Some(s)),
             Some(s) => anyhow::bail!("--speed must be a positive number or 0, not {s}"),
         }
