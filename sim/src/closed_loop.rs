@@ -122,7 +122,7 @@ pub struct Episode {
 }
 
 /// The outcome of an episode: the oracle's record and the scene's report.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeOutcome {
     /// What the oracle judges.
     pub record: EpisodeRecord,

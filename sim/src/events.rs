@@ -1,9 +1,9 @@
 //! What happens in a scene, as timed events (the episode report and logs are built from them).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One thing that happened, at simulated time `t`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneEvent {
     /// Simulated time, s.
     pub t: f64,
@@ -13,7 +13,7 @@ pub struct SceneEvent {
 }
 
 /// The kinds of scene event.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
 pub enum SceneEventKind {
     /// The robot was given a skill.

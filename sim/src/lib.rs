@@ -9,6 +9,7 @@
 //! - [`perception`], [`closed_loop`]: the camera and the DNF-driven episodes;
 //! - [`fitness`], [`evolution_fitness`]: embodied fitness from a set of judged episodes, and
 //!   the evaluator that evolves against it behind the abstract pre-filter;
+//! - [`runner`]: who runs a set of episodes (this process, or workers elsewhere);
 //! - [`benchmark`]: the reference episode the speed figures are measured on.
 
 #![warn(missing_docs)]
@@ -23,6 +24,7 @@ pub mod frames;
 pub mod furniture;
 pub mod perception;
 pub mod robot_script;
+pub mod runner;
 pub mod scene;
 pub mod scripted;
 pub mod settings;

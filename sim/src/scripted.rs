@@ -36,7 +36,7 @@ impl Default for ScriptedOptions {
 }
 
 /// What happened in a scripted episode (the `neatfield scene --json` output).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneReport {
     /// Grasps by the robot and by the hand.
     pub grasps: usize,

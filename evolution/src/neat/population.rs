@@ -93,6 +93,13 @@ pub trait Evaluator: Sync {
         let _ = fitness;
         true
     }
+
+    /// Why some evaluations could not be done at all (an evaluator whose work runs elsewhere
+    /// and was lost): the generation loop then stops with this message before it records or
+    /// checkpoints the generation, whose fitnesses are not real. The default never fails.
+    fn failure(&self) -> Option<String> {
+        None
+    }
 }
 
 impl<F: Fn(&Genome, u64) -> Fitness + Sync> Evaluator for F {

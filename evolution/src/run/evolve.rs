@@ -24,6 +24,9 @@ pub fn evolve(
             population.evaluate(evaluator);
             population.speciate(config);
             population.confirm_champion(evaluator, config);
+            if let Some(message) = evaluator.failure() {
+                return Err(RunError::Evaluation(message));
+            }
             let (record, species) =
                 records::record(population, config, start.elapsed().as_secs_f64());
             if let Some(folder) = folder {

@@ -52,6 +52,10 @@ pub enum RunError {
     /// A new run was asked for in a folder that already holds one.
     #[error("{0} already holds a run (it has a checkpoint); resume it with --resume, or choose another --out")]
     Exists(PathBuf),
+    /// The evaluator could not evaluate a generation (its workers lost); nothing of the
+    /// generation was written.
+    #[error("evaluation failed: {0}")]
+    Evaluation(String),
 }
 
 /// What a run is, beyond its configuration.

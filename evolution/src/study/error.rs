@@ -42,6 +42,9 @@ pub enum StudyError {
     /// The folder is neither a run folder nor holds any.
     #[error("{0} is not a run folder (no run.json) and holds no run folders")]
     NoRuns(PathBuf),
+    /// A run's evaluations could not be done (its workers lost).
+    #[error("evaluation failed: {0}")]
+    Evaluation(String),
 }
 
 impl From<RunError> for StudyError {
@@ -62,6 +65,7 @@ impl From<RunError> for StudyError {
                 what: "new run folder",
                 message: "it already holds a run".to_string(),
             },
+            RunError::Evaluation(message) => StudyError::Evaluation(message),
         }
     }
 }
