@@ -39,6 +39,8 @@ enum Command {
     Regress(commands::regress::Args),
     /// Read a recorded episode (MCAP) back: print it, check it by running it again, or plot it.
     Replay(commands::replay::Args),
+    /// Evaluate the jobs of coordinators (`--nats` on evolve, regress, experiment) from NATS.
+    Worker(commands::worker::Args),
 }
 
 /// A reader that stops early (`neatfield inspect g.json | head`) ends the program quietly, as it
@@ -70,6 +72,7 @@ fn main() {
         Command::Episode(args) => commands::episode::run(args),
         Command::Regress(args) => commands::regress::run(args),
         Command::Replay(args) => commands::replay::run(args),
+        Command::Worker(args) => commands::worker::run(args),
     };
     if let Err(error) = result {
         eprintln!("error: {error:#}");

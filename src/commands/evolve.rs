@@ -21,7 +21,7 @@ use sim::evolution_fitness::{
 use sim::fitness::EmbodiedSettings;
 
 use super::champion_recording::ChampionRecorder;
-use super::options::{EpisodeOptions, SimulationOptions};
+use super::options::{ClusterOptions, EpisodeOptions, SimulationOptions};
 
 /// The embodied settings of an embodied run, kept in its folder (see `embodied_settings`).
 const EMBODIED_SETTINGS_FILE: &str = "embodied.toml";
@@ -98,6 +98,18 @@ pub struct Args {
     pub quiet: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    #[command(flatten)]
+    pub cluster: ClusterOptions,
+}
+
+/// Genomes per job of an abstract run through the cluster: a generation of 200 makes 25 jobs
+/// of a second or two each.
+pub const ABSTRACT_BATCH: usize = 8;
+
+/// The id of the run in `folder` on a cluster: the same whenever the run is resumed.
+pub fn cluster_run_id(folder: &RunFolder, seed: u64) -> String {
+    let path = std::fs::canonicalize(folder.dir()).unwrap_or_else(|_| folder.dir().to_path_buf());
+    cluster::coordinator::run_id(format!("evolve {} {seed}", path.display()).as_bytes())
 }
 
 /// What genomes are scored by.
@@ -229,13 +241,14 @@ pub struct RunEnd {
     pub embodied: bool,
 }
 
-/// Runs (or continues) the run of `setup` to its end on `threads` worker threads (0: all cores).
-/// `on_start` hears the protocol name and the thread count once everything is ready;
+/// Runs (or continues) the run of `setup` to its end on `threads` worker threads (0: all cores),
+/// or with `cluster`, its evaluations on the cluster's workers. `on_start` hears the protocol name and the thread count once everything is ready;
 /// `on_generation` hears each generation's record, a one-line report of it and the population
 /// (after its checkpoint).
 pub fn run_in_folder(
     setup: RunSetup,
     threads: usize,
+    cluster: Option<&cluster::Coordinator>,
     on_start: impl FnOnce(&str, usize),
     mut on_generation: impl FnMut(&GenerationRecord, &str, &Population) + Send,
 ) -> Result<RunEnd> {
@@ -276,19 +289,21 @@ pub fn run_in_folder(
         }
         other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
     };
-    let abstract_evaluator = |genome: &Genome, seed: u64| match scenarios::evaluate(
-        &genome.architecture(),
-        &protocol,
-        &settings,
-        seed,
-    ) {
-        Ok(e) => Fitness::new(e.scores(), e.total),
-        // Genomes of a run are valid by construction; a failure scores nothing rather than stopping the run.
-        Err(_) => Fitness::new(vec![0.0; protocol.objective_names().len()], 0.0),
+    let abstract_evaluator = |genome: &Genome, seed: u64| -> Fitness {
+        cluster::work::abstract_fitness(genome, &protocol, &settings, seed)
     };
-    let evaluator: &dyn Evaluator = match &embodied {
-        Some(e) => e,
-        None => &abstract_evaluator,
+    let cluster_evaluator = cluster
+        .map(|c| cluster::ClusterEvaluator::new(c, protocol.clone(), settings, ABSTRACT_BATCH));
+    if let Some(c) = cluster {
+        c.set_generation(population.generation as u64);
+        if embodied.is_some() {
+            bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
+        }
+    }
+    let evaluator: &dyn Evaluator = match (&embodied, &cluster_evaluator) {
+        (Some(e), _) => e,
+        (None, Some(c)) => c,
+        (None, None) => &abstract_evaluator,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -347,6 +362,9 @@ pub fn run_in_folder(
                             evidence.successes, evidence.trials
                         ));
                     }
+                }
+                if let Some(c) = cluster {
+                    c.set_generation(record.generation as u64 + 1);
                 }
                 on_generation(record, &line, population);
             },
@@ -449,9 +467,13 @@ pub fn run(args: Args) -> Result<()> {
     );
     // Made once the run is ready, so that an error before it leaves no bar on the screen.
     let bar: std::sync::OnceLock<ProgressBar> = std::sync::OnceLock::new();
+    let coordinator = args
+        .cluster
+        .coordinator(cluster_run_id(&setup.folder, setup.info.seed), quiet)?;
     let end = run_in_folder(
         setup,
         args.threads.unwrap_or(0),
+        coordinator.as_ref(),
         |protocol, threads| {
             if interactive {
                 let b = ProgressBar::new(generations as u64);
@@ -493,6 +515,15 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     if let Some(bar) = bar.get() {
         bar.finish_and_clear();
+    }
+    if let Some(c) = coordinator {
+        let dropped = c.finish()?;
+        if !quiet && dropped.duplicates + dropped.stale > 0 {
+            eprintln!(
+                "cluster: {} repeated and {} stale result(s) dropped",
+                dropped.duplicates, dropped.stale
+            );
+        }
     }
     let RunEnd {
         folder,

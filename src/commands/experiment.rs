@@ -13,7 +13,7 @@ use anyhow::{bail, Context, Result};
 use evolution::study::{load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
 
 use super::evolve::{timestamp, FitnessKind};
-use super::options::SimulationOptions;
+use super::options::{ClusterOptions, SimulationOptions};
 use super::plot;
 use plan::Step;
 use progress::Progress;
@@ -76,6 +76,8 @@ pub struct Args {
     pub summarize: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    #[command(flatten)]
+    pub cluster: ClusterOptions,
 }
 
 /// Runs the command.
@@ -149,6 +151,7 @@ pub fn run(args: Args) -> Result<()> {
         &config,
         args.jobs as usize,
         args.threads.unwrap_or(0),
+        &args.cluster,
         &progress,
     );
     progress.clear();

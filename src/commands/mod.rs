@@ -15,3 +15,4 @@ pub mod regress;
 pub mod replay;
 pub mod scene;
 pub mod simulate;
+pub mod worker;

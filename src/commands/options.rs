@@ -79,3 +79,84 @@ impl EpisodeOptions {
         }
     }
 }
+
+/// Evaluation through NATS JetStream workers (`neatfield worker`): the command coordinates.
+#[derive(Args)]
+pub struct ClusterOptions {
+    /// Evaluate on NATS JetStream workers through the server at URL (nats://host:4222, or
+    /// tls://...; a user:password@ or token@ in it if the server asks): the command publishes
+    /// the jobs and goes on as a local run would. Credentials are never printed or written.
+    #[arg(long, value_name = "URL")]
+    pub nats: Option<String>,
+    /// With --nats: threads on which this command runs jobs itself too.
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "nats")]
+    pub local_threads: usize,
+    /// With --nats: end with an error after this many seconds without any result
+    /// [default: wait for ever].
+    #[arg(long, value_name = "SECONDS", requires = "nats")]
+    pub nats_timeout: Option<f64>,
+    /// With --nats: the prefix of the streams, subjects and consumers (so that two projects can
+    /// share a server); workers must use the same.
+    #[arg(long, value_name = "NAME", default_value = "neatfield")]
+    pub nats_prefix: String,
+    /// With --nats: a NATS credentials file.
+    #[arg(long, value_name = "FILE", requires = "nats")]
+    pub nats_creds: Option<PathBuf>,
+}
+
+impl std::fmt::Debug for ClusterOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ClusterOptions")
+            .field("nats", &self.nats.as_deref().map(cluster::connect::redact))
+            .field("local_threads", &self.local_threads)
+            .field("nats_timeout", &self.nats_timeout)
+            .field("nats_prefix", &self.nats_prefix)
+            .field("nats_creds", &self.nats_creds.as_ref().map(|_| "<file>"))
+            .finish()
+    }
+}
+
+impl ClusterOptions {
+    /// The server options, with --nats.
+    pub fn nats_options(&self) -> Result<Option<cluster::NatsOptions>> {
+        let Some(url) = &self.nats else {
+            return Ok(None);
+        };
+        let timeout = match self.nats_timeout {
+            None => None,
+            Some(s) if s > 0.0 && s.is_finite() => Some(std::time::Duration::from_secs_f64(s)),
+            Some(s) => {
+                anyhow::bail!("--nats-timeout must be a positive number of seconds, not {s}")
+            }
+        };
+        Ok(Some(cluster::NatsOptions {
+            url: url.clone(),
+            creds: self.nats_creds.clone(),
+            prefix: self.nats_prefix.clone(),
+            timeout,
+        }))
+    }
+
+    /// A coordinator for run `run` (an id that tells it apart from other runs), with --nats.
+    pub fn coordinator(&self, run: String, quiet: bool) -> Result<Option<cluster::Coordinator>> {
+        let Some(nats) = self.nats_options()? else {
+            return Ok(None);
+        };
+        let shown = nats.shown_url();
+        let coordinator = cluster::Coordinator::connect(cluster::CoordinatorOptions {
+            nats,
+            run,
+            local_threads: self.local_threads,
+            quiet,
+        })?;
+        if !quiet {
+            eprintln!(
+                "coordinating run {} (attempt {}) through {shown}, {} local thread(s)",
+                coordinator.run_id(),
+                coordinator.attempt(),
+                self.local_threads
+            );
+        }
+        Ok(Some(coordinator))
+    }
+}

@@ -9,11 +9,12 @@ use rayon::prelude::*;
 use scenarios::oracle::{render_table1, table1};
 use scenarios::{LayoutRules, Scenario};
 use serde_json::json;
-use sim::fitness::{run_scenario, ScenarioResult};
+use sim::fitness::ScenarioResult;
+use sim::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
 use sim::SceneError;
 
 use super::episode::episode_json;
-use super::options::{EpisodeOptions, SimulationOptions};
+use super::options::{ClusterOptions, EpisodeOptions, SimulationOptions};
 use crate::genome_source::load_genome;
 
 /// Options of `neatfield regress`.
@@ -41,6 +42,8 @@ pub struct Args {
     pub simulation: SimulationOptions,
     #[command(flatten)]
     pub episodes: EpisodeOptions,
+    #[command(flatten)]
+    pub cluster: ClusterOptions,
 }
 
 /// Runs the command.
@@ -68,20 +71,55 @@ pub fn run(args: Args) -> Result<()> {
         settings: settings.clone(),
         seed: args.seed + i as u64,
     };
-    let runs: Vec<(Result<ScenarioResult, SceneError>, Option<String>)> = scenarios
-        .par_iter()
-        .enumerate()
-        .map(|(i, s)| match &args.record_all {
-            Some(dir) => {
+    if args.record_all.is_some() && args.cluster.nats.is_some() {
+        bail!("--record-all records every episode here: it cannot be used with --nats");
+    }
+    let runs: Vec<(Result<ScenarioResult, SceneError>, Option<String>)> = match &args.record_all {
+        Some(dir) => scenarios
+            .par_iter()
+            .enumerate()
+            .map(|(i, s)| {
                 let run = logs::record_scenario(&inputs(i, s), &recording_path(dir, s));
                 (run.result, run.recording.err().map(|e| e.to_string()))
+            })
+            .collect(),
+        None => {
+            // The run id tells this regression apart from others sharing the cluster.
+            let id = serde_json::to_vec(&(
+                "regress",
+                genome.to_json_value(),
+                args.seed,
+                args.layouts,
+                &dnf,
+                &settings,
+            ))?;
+            let coordinator = args
+                .cluster
+                .coordinator(cluster::coordinator::run_id(&id), args.json)?;
+            let runner: &dyn EpisodeRunner = match &coordinator {
+                Some(c) => c,
+                None => &LocalRunner,
+            };
+            let jobs: Vec<EpisodeJob> = scenarios
+                .iter()
+                .enumerate()
+                .map(|(i, s)| EpisodeJob {
+                    spec: &spec,
+                    dnf: &dnf,
+                    scenario: s,
+                    settings: &settings,
+                    seed: args.seed + i as u64,
+                })
+                .collect();
+            let results = runner
+                .run_episodes(&jobs)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            if let Some(c) = coordinator {
+                c.finish()?;
             }
-            None => (
-                run_scenario(&spec, &dnf, s, &settings, args.seed + i as u64),
-                None,
-            ),
-        })
-        .collect();
+            results.into_iter().map(|r| (r, None)).collect()
+        }
+    };
     let mut recording_errors: Vec<String> = Vec::new();
     let mut results = Vec::with_capacity(runs.len());
     for (result, error) in runs {

@@ -9,7 +9,8 @@ use evolution::config::EvolutionConfig;
 use evolution::neat::population::Population;
 use evolution::run::folder::RunFolder;
 
-use super::super::evolve::{run_in_folder, RunSetup};
+use super::super::evolve::{cluster_run_id, run_in_folder, RunSetup};
+use super::super::options::ClusterOptions;
 use super::plan::{Planned, Step};
 use super::progress::Progress;
 use super::setup::Experiment;
@@ -38,6 +39,7 @@ fn run_one(
     experiment: &Experiment,
     config: &EvolutionConfig,
     threads: usize,
+    cluster: &ClusterOptions,
     progress: &Progress,
 ) -> Result<()> {
     let setup = match plan.step {
@@ -54,6 +56,8 @@ fn run_one(
         Step::Resume(_) => RunSetup::resume(&plan.dir)?,
         Step::Done { .. } => return Ok(()),
     };
+    // Each run has its own coordinator (run id and attempt), on the same workers.
+    let coordinator = cluster.coordinator(cluster_run_id(&setup.folder, setup.info.seed), true)?;
     let bar = progress.start(
         &plan.name,
         setup.config.population.generations,
@@ -62,9 +66,16 @@ fn run_one(
     let result = run_in_folder(
         setup,
         threads,
+        coordinator.as_ref(),
         |_, _| {},
         |record, line, _| progress.generation(&bar, record, line),
     );
+    let result = result.and_then(|end| {
+        if let Some(c) = coordinator {
+            c.finish()?;
+        }
+        Ok(end)
+    });
     let end = match result {
         Ok(end) => end,
         Err(e) => {
@@ -106,6 +117,7 @@ pub fn run_all(
     config: &EvolutionConfig,
     jobs: usize,
     threads: usize,
+    cluster: &ClusterOptions,
     progress: &Progress,
 ) -> Result<()> {
     let pending: Vec<&Planned> = plans
@@ -124,7 +136,7 @@ pub fn run_all(
                     let Some(plan) = pending.get(next.fetch_add(1, Ordering::Relaxed)) else {
                         break;
                     };
-                    if let Err(e) = run_one(plan, experiment, config, share, progress) {
+                    if let Err(e) = run_one(plan, experiment, config, share, cluster, progress) {
                         stop.store(true, Ordering::Relaxed);
                         if let Ok(mut errors) = errors.lock() {
                             errors.push(format!("{}: {e:#}", plan.name));

@@ -1,0 +1,64 @@
+//! What a job computes: the same functions a local run calls.
+
+use controller::DnfSettings;
+use evolution::neat::population::Fitness;
+use evolution::Genome;
+use scenarios::{Protocol, Scenario};
+use sim::fitness::run_scenario;
+
+use crate::wire::{Outcome, Payload};
+
+/// The abstract fitness of a genome: the protocol's objectives and their total. Genomes of a
+/// run are valid by construction; one whose evaluation cannot run scores nothing rather than
+/// stopping the run. A local abstract run scores with this function too.
+pub fn abstract_fitness(
+    genome: &Genome,
+    protocol: &Protocol,
+    dnf: &DnfSettings,
+    seed: u64,
+) -> Fitness {
+    match scenarios::evaluate(&genome.architecture(), protocol, dnf, seed) {
+        Ok(e) => Fitness::new(e.scores(), e.total),
+        Err(_) => Fitness::new(vec![0.0; protocol.objective_names().len()], 0.0),
+    }
+}
+
+/// Computes a job's payload.
+pub fn execute(payload: &Payload) -> Outcome {
+    match payload {
+        Payload::Abstract {
+            protocol,
+            dnf,
+            genomes,
+            seeds,
+        } => {
+            if genomes.len() != seeds.len() {
+                return Outcome::Failed(format!(
+                    "{} genomes but {} seeds",
+                    genomes.len(),
+                    seeds.len()
+                ));
+            }
+            Outcome::Fitness(
+                genomes
+                    .iter()
+                    .zip(seeds)
+                    .map(|(g, &s)| abstract_fitness(g, protocol, dnf, s))
+                    .collect(),
+            )
+        }
+        Payload::Episode {
+            spec,
+            dnf,
+            scenario,
+            settings,
+            seed,
+        } => {
+            let scenario: Scenario = scenario.clone().into();
+            match run_scenario(spec, dnf, &scenario, settings, *seed) {
+                Ok(result) => Outcome::Episode(Box::new(result.outcome)),
+                Err(e) => Outcome::Failed(e.to_string()),
+            }
+        }
+    }
+}
