@@ -46,6 +46,10 @@ pub enum SceneError {
     /// The robot could not be built.
     #[error("robot: {0}")]
     Robot(#[from] robot::RobotError),
+    /// An episode failed on another machine (a cluster worker): its message as the worker
+    /// reported it, the cause having stayed there.
+    #[error("{0}")]
+    Remote(String),
     /// A robot script item is malformed or names no frame.
     #[error("robot script item {index} `{item}`: {message}")]
     RobotScript {
