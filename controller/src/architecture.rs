@@ -346,17 +346,32 @@ impl Architecture {
 
     #[inline(always)]
     fn run_loop(&mut self, steps: usize, convergence: Option<(Real, usize)>) -> usize {
+        // The reference grid gets a copy with every length a constant, so the short per-field
+        // loops are fully unrolled; any other size runs the same code with runtime lengths.
+        if self.n == 60 {
+            self.run_sized::<60>(steps, convergence)
+        } else {
+            self.run_sized::<0>(steps, convergence)
+        }
+    }
+
+    #[inline(always)]
+    fn run_sized<const N: usize>(
+        &mut self,
+        steps: usize,
+        convergence: Option<(Real, usize)>,
+    ) -> usize {
         match convergence {
             None => {
                 for _ in 0..steps {
-                    self.step_inner::<false>();
+                    self.step_inner::<false, N>();
                 }
                 steps
             }
             Some((tolerance, patience)) => {
                 let mut calm = 0;
                 for taken in 1..=steps {
-                    let du = self.step_inner::<true>();
+                    let du = self.step_inner::<true, N>();
                     calm = if du < tolerance { calm + 1 } else { 0 };
                     if calm >= patience {
                         return taken;
@@ -369,16 +384,25 @@ impl Architecture {
 
     /// One synchronous Euler step. Every kernel and noise term used here was computed from the
     /// previous step's outputs; on the first step they are all zero. Returns max |du| if `TRACK`.
+    /// `N` is the field size if it is known at compile time, 0 if not.
     #[inline(always)]
-    fn step_inner<const TRACK: bool>(&mut self) -> Real {
-        let (n, npad) = (self.n, self.npad);
+    fn step_inner<const TRACK: bool, const N: usize>(&mut self) -> Real {
+        let (n, npad, ext_len) = if N == 0 {
+            (self.n, self.npad, self.ext_len)
+        } else {
+            debug_assert_eq!((N, padded_len(N)), (self.n, self.npad));
+            let npad = padded_len(N);
+            (N, npad, convolution::extension_len(N, npad))
+        };
         let fields = self.ids.len();
         let noisy = self.steps > 0 && self.settings.noise && self.noise_scale != 0.0;
         if noisy {
             self.noise
                 .fill_scaled(&mut self.noise_buf, self.noise_scale);
         }
+        let shift = self.settings.sigmoid_shift as Real;
         let mut max_du: Real = 0.0;
+        // Each field in one pass: Euler update, output, its sum and its periodic extension.
         for f in 0..fields {
             let (rate, h) = (self.rate[f], self.rest[f]);
             let range = f * npad..(f + 1) * npad;
@@ -405,25 +429,17 @@ impl Architecture {
                     }
                 }
             }
-        }
-        let shift = self.settings.sigmoid_shift as Real;
-        for f in 0..fields {
-            let range = f * npad..(f + 1) * npad;
-            sigmoid::apply(
-                &self.u[range.clone()],
-                self.beta[f],
-                shift,
-                &mut self.output[range.clone()],
-            );
-            let out = &self.output[range][..n];
+            let out = &mut self.output[range];
+            sigmoid::apply(u, self.beta[f], shift, out);
+            let out = &out[..n];
             self.globals[f] = lane_sum(out);
-            convolution::extend_periodic(out, &mut self.ext[f * self.ext_len..][..self.ext_len]);
+            convolution::extend_periodic(out, &mut self.ext[f * ext_len..][..ext_len]);
         }
         self.input.fill(0.0);
         match self.spectral.as_mut() {
             None => {
                 for t in &self.terms {
-                    let ext = &self.ext[t.source * self.ext_len..][..self.ext_len];
+                    let ext = &self.ext[t.source * ext_len..][..ext_len];
                     let out = &mut self.input[t.target * npad..][..npad];
                     convolution::convolve_direct(t.kernel.taps(), t.kernel.r0(), ext, n, out);
                 }

@@ -9,7 +9,7 @@ use crate::real::{Real, BLOCK};
 
 /// Length of a periodic extension buffer for a field of `n` samples and `npad` padded lanes:
 /// one whole period before the field (any r1 <= n/2 reaches into it) and enough after for r0 + npad.
-pub fn extension_len(n: usize, npad: usize) -> usize {
+pub const fn extension_len(n: usize, npad: usize) -> usize {
     n + n / 2 + npad + 1
 }
 
@@ -25,6 +25,10 @@ pub fn extend_periodic(f: &[Real], ext: &mut [Real]) {
 
 /// out[i] += sum_x w(x) f[(i - x) mod n] for i in 0..out.len(), with `taps[k]` = w(k - r0) and
 /// `ext` the periodic extension of f (see [`extend_periodic`]); `out.len()` is a multiple of [`BLOCK`].
+///
+/// Every lane sums its products in tap order (k = 0, 1, ...) from zero and then adds the sum to
+/// `out`, without FMA. Two blocks are accumulated at once where they fit (eight independent
+/// vector sums, enough to keep both adders busy: one block's four are bound by the add latency).
 #[inline(always)]
 pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &mut [Real]) {
     debug_assert_eq!(
@@ -33,21 +37,39 @@ pub fn convolve_direct(taps: &[Real], r0: usize, ext: &[Real], n: usize, out: &m
         "output length must be a whole number of blocks"
     );
     let start = n + r0;
-    for (b, chunk) in out.chunks_exact_mut(BLOCK).enumerate() {
-        // Accumulate a block in registers; the sum over taps runs in the same order for every lane.
-        let mut acc = [0.0 as Real; BLOCK];
-        let base = start + b * BLOCK;
-        for (k, &w) in taps.iter().enumerate() {
-            let e: &[Real; BLOCK] = ext[base - k..base - k + BLOCK]
-                .try_into()
-                .expect("block length");
-            for j in 0..BLOCK {
-                acc[j] += w * e[j];
-            }
+    let mut pairs = out.chunks_exact_mut(2 * BLOCK);
+    let mut base = start;
+    for chunk in &mut pairs {
+        accumulate::<{ 2 * BLOCK }>(taps, ext, base, chunk.try_into().expect("two blocks"));
+        base += 2 * BLOCK;
+    }
+    for chunk in pairs.into_remainder().chunks_exact_mut(BLOCK) {
+        accumulate::<BLOCK>(taps, ext, base, chunk.try_into().expect("one block"));
+        base += BLOCK;
+    }
+}
+
+/// out[j] += sum_k taps[k] * ext[base - k + j] for the W lanes j, the sum in tap order.
+#[inline(always)]
+fn accumulate<const W: usize>(taps: &[Real], ext: &[Real], base: usize, out: &mut [Real; W]) {
+    let len = taps.len();
+    if len == 0 {
+        for o in out.iter_mut() {
+            *o += 0.0;
         }
-        for j in 0..BLOCK {
-            chunk[j] += acc[j];
+        return;
+    }
+    // The window every tap reads from: tap k reads window[len - 1 - k..][..W].
+    let window = &ext[base + 1 - len..base + W];
+    let mut acc = [0.0 as Real; W];
+    for (k, &w) in taps.iter().enumerate() {
+        let e: &[Real; W] = window[len - 1 - k..][..W].try_into().expect("W lanes");
+        for j in 0..W {
+            acc[j] += w * e[j];
         }
+    }
+    for j in 0..W {
+        out[j] += acc[j];
     }
 }
 

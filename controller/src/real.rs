@@ -19,6 +19,6 @@ pub const LANES: usize = 32 / std::mem::size_of::<Real>();
 pub const BLOCK: usize = 4 * LANES;
 
 /// Rounds a field size up to a whole number of blocks, so hot loops need no remainder.
-pub fn padded_len(n: usize) -> usize {
+pub const fn padded_len(n: usize) -> usize {
     n.div_ceil(BLOCK) * BLOCK
 }
