@@ -1,6 +1,9 @@
 //! Times the pieces of a step compiled with AVX2 (as the simulation runs them), each the minimum
 //! over many short repeats so a shared, busy machine still gives stable figures:
 //! `cargo run -p controller --release --example parts [step]`.
+// The genome's values are written as stored (f32 widened to f64, 17 digits), bit for bit.
+#![allow(clippy::excessive_precision)]
+
 use std::hint::black_box;
 use std::time::Instant;
 

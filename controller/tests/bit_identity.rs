@@ -2,6 +2,9 @@
 //! compared with the values the reference build (025148f) produced. Any change to the arithmetic
 //! of a step (order of additions, a different normal generator, a skipped tap) changes a hash.
 
+// The genome's values are written as stored (f32 widened to f64, 17 digits), bit for bit.
+#![allow(clippy::excessive_precision)]
+
 use controller::{
     Architecture, ArchitectureSpec, ConvolutionMethod, CouplingSpec, DnfSettings, FieldSpec,
     KernelSpec, Stimulus,
@@ -141,7 +144,7 @@ fn schedule(spec: &ArchitectureSpec, settings: DnfSettings, seed: u64, track: bo
     let mut arch = Architecture::new(spec, settings, seed).expect("architecture");
     let n = settings.size as f64;
     let mut hash = Hash::new();
-    let mut run = |arch: &mut Architecture, hash: &mut Hash, steps: usize| {
+    let run = |arch: &mut Architecture, hash: &mut Hash, steps: usize| {
         if track {
             let taken = arch.run_until_converged(steps, 1e-2, 25);
             hash.word(taken as u64);
