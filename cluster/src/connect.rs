@@ -78,22 +78,19 @@ impl NatsOptions {
     }
 }
 
-/// `url` with anything between `://` and `@` (a user and password, a token) replaced by `***`,
-/// for each server of a comma-separated list.
+/// `url` with anything between its first `://` and its last `@` (users, passwords, tokens)
+/// replaced by `***`. A password may hold commas, so the servers of a list are not told apart:
+/// all their credentials go, with the hosts between them.
 pub fn redact(url: &str) -> String {
-    url.split(',')
-        .map(|one| {
-            let (scheme, rest) = match one.find("://") {
-                Some(i) => (&one[..i + 3], &one[i + 3..]),
-                None => ("", one),
-            };
-            match rest.rfind('@') {
-                Some(at) => format!("{scheme}***{}", &rest[at..]),
-                None => one.to_string(),
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(",")
+    let Some(at) = url.rfind('@') else {
+        return url.to_string();
+    };
+    let first_at = url.find('@').unwrap_or(at);
+    let start = match url.find("://") {
+        Some(i) if i < first_at => i + 3,
+        _ => 0,
+    };
+    format!("{}***{}", &url[..start], &url[at..])
 }
 
 /// How long a worker may hold a job without word before the server gives it to another: a
@@ -193,6 +190,12 @@ mod tests {
         assert_eq!(redact("nats://127.0.0.1:4222"), "nats://127.0.0.1:4222");
         assert_eq!(redact("nats://u:secret@host:4222"), "nats://***@host:4222");
         assert_eq!(redact("tls://tok3n@host"), "tls://***@host");
-        assert_eq!(redact("a:b@h1,nats://c@h2"), "***@h1,nats://***@h2");
+        assert_eq!(redact("a:b@h1,nats://c@h2"), "***@h2");
+        assert_eq!(redact("nats://u:pa,ss@host"), "nats://***@host");
+        assert_eq!(
+            redact("nats://u:p@h1,nats://v:q@h2"),
+            "nats://***@h2",
+            "every credential goes"
+        );
     }
 }

@@ -300,6 +300,16 @@ impl Coordinator {
                 let result = match serde_json::from_slice::<JobResult>(&message.payload) {
                     Ok(r) => r,
                     Err(e) => {
+                        // A result of this run that cannot be read leaves its job unanswered.
+                        if let Ok(Named { id }) = serde_json::from_slice::<Named>(&message.payload)
+                        {
+                            if id.run == self.run && id.attempt == self.attempt {
+                                return Err(ClusterError::UnreadableResult {
+                                    job: id.to_string(),
+                                    message: e.to_string(),
+                                });
+                            }
+                        }
                         inner.dropped.malformed += 1;
                         eprintln!(
                             "dropped a malformed result on {} ({} bytes): {e}",
@@ -516,4 +526,10 @@ impl Evaluator for ClusterEvaluator<'_> {
     fn failure(&self) -> Option<String> {
         self.failure.lock().ok().and_then(|f| f.clone())
     }
+}
+
+/// The job id of a result whose other parts may not decode.
+#[derive(serde::Deserialize)]
+struct Named {
+    id: crate::wire::JobId,
 }

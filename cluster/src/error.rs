@@ -30,6 +30,15 @@ pub enum ClusterError {
         /// Workers heard from recently.
         workers: usize,
     },
+    /// A worker's result for one of this run's jobs could not be read: the job would otherwise
+    /// wait for ever, as its worker has already handed it in.
+    #[error("the result of job {job} could not be read: {message}")]
+    UnreadableResult {
+        /// The job.
+        job: String,
+        /// What the decoder said.
+        message: String,
+    },
     /// A job or result could not be encoded.
     #[error("cannot encode a job: {0}")]
     Encode(String),

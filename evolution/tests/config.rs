@@ -111,6 +111,28 @@ fn a_file_is_read_over_its_preset() {
 }
 
 #[test]
+fn a_kernel_in_a_file_replaces_the_presets_whole() {
+    // A Mexican hat takes none of the preset's Gaussian keys.
+    let text = "[add_field.self_kernel]\ntype = \"mexican_hat\"\na_exc = 5.0\nsigma_exc = 2.0\na_inh = 2.0\nsigma_inh = 4.0\na_glob = -0.01\n";
+    for preset in [Preset::Paper, Preset::Embodied] {
+        let config = EvolutionConfig::from_toml_over(preset, text, "mine.toml")
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            matches!(
+                config.add_field.self_kernel,
+                controller::KernelSpec::MexicanHat { a_inh, .. } if a_inh == 2.0
+            ),
+            "{:?}",
+            config.add_field.self_kernel
+        );
+        assert_eq!(
+            config.add_field.input_kernel,
+            EvolutionConfig::preset(preset).add_field.input_kernel
+        );
+    }
+}
+
+#[test]
 fn default_is_valid_and_has_the_papers_values() {
     let c = EvolutionConfig::default();
     c.validate().unwrap();

@@ -388,6 +388,17 @@ pub fn run_in_folder(
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    // Refused before a run folder is made or a server is touched.
+    let embodied_nats = |fitness: &str| fitness == "embodied" && args.cluster.nats.is_some();
+    if args.resume.is_none()
+        && embodied_nats(if args.fitness == FitnessKind::Embodied {
+            "embodied"
+        } else {
+            "abstract"
+        })
+    {
+        bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
+    }
     let setup = match &args.resume {
         Some(dir) => RunSetup::resume(dir)?,
         None => {
@@ -483,6 +494,9 @@ pub fn run(args: Args) -> Result<()> {
     );
     // Made once the run is ready, so that an error before it leaves no bar on the screen.
     let bar: std::sync::OnceLock<ProgressBar> = std::sync::OnceLock::new();
+    if embodied_nats(&setup.info.fitness) {
+        bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
+    }
     let coordinator = args
         .cluster
         .coordinator(cluster_run_id(&setup.folder, setup.info.seed), quiet)?;

@@ -80,6 +80,10 @@ impl EpisodeOptions {
     }
 }
 
+/// The slowest and fastest live replay speeds (simulated seconds per second).
+const MIN_SPEED: f64 = 0.001;
+const MAX_SPEED: f64 = 1000.0;
+
 /// The live view: the episode's topics served to a Foxglove viewer while it runs.
 #[derive(Debug, Args)]
 pub struct LiveOptions {
@@ -105,8 +109,11 @@ impl LiveOptions {
         match self.speed {
             None => Ok(Some(1.0)),
             Some(0.0) => Ok(None),
-            Some(s) if s.is_finite() && s > 0.0 => Ok(Some(s)),
-            Some(s) => anyhow::bail!("--speed must be a positive number or 0, not {s}"),
+            // Bounded so that the pacing's delays stay within what a Duration holds.
+            Some(s) if (MIN_SPEED..=MAX_SPEED).contains(&s) => Ok(Some(s)),
+            Some(s) => anyhow::bail!(
+                "--speed must be 0 (as fast as it runs) or between {MIN_SPEED} and {MAX_SPEED}, not {s}"
+            ),
         }
     }
 

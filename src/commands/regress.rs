@@ -84,9 +84,15 @@ pub fn run(args: Args) -> Result<()> {
             })
             .collect(),
         None => {
-            // The run id tells this regression apart from others sharing the cluster.
+            // The run id tells this regression apart from others sharing the cluster, also from
+            // the same regression started twice (a regression is never resumed).
+            let started = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos());
             let id = serde_json::to_vec(&(
                 "regress",
+                std::process::id(),
+                started,
                 genome.to_json_value(),
                 args.seed,
                 args.layouts,

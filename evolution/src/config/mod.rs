@@ -55,11 +55,16 @@ impl Preset {
     }
 }
 
-/// `over`'s keys replace `base`'s, table by table.
+/// `over`'s keys replace `base`'s, table by table. A table with a `type` (a kernel) is one
+/// value and replaces the one below whole: a Mexican hat takes none of a Gaussian's keys.
 fn layer(base: &mut toml::Table, over: toml::Table) {
     for (key, value) in over {
         match (base.get_mut(&key), value) {
-            (Some(toml::Value::Table(below)), toml::Value::Table(above)) => layer(below, above),
+            (Some(toml::Value::Table(below)), toml::Value::Table(above))
+                if !above.contains_key("type") =>
+            {
+                layer(below, above)
+            }
             (_, value) => {
                 base.insert(key, value);
             }

@@ -129,10 +129,11 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
         .as_deref()
         .or(stored.as_ref().map(|s| s.fitness.as_str()))
         == Some("embodied");
-    // A stored experiment's configuration holds every key, so it is read over the paper's.
+    // A stored experiment's configuration holds every key, so it is read over the paper's (an
+    // unset key such as parent_floor stays unset); a user's file over its fitness's preset.
     let config = load_config(
         base,
-        preset(embodied && stored.is_none()),
+        preset(embodied && (args.config.is_some() || stored.is_none())),
         args.population,
         args.generations,
         args.confirm,
