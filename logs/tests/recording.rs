@@ -5,35 +5,20 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use evolution::Genome;
 use foxglove::messages::FrameTransforms;
 use logs::episode::run_plain;
 use logs::inputs::outcome_json;
 use logs::topics::{self, attachments};
 use logs::{check_recording, record_scenario, EpisodeInputs, ReadError, RecordError, Recording};
-use scenarios::Scenario;
-use sim::fitness::EmbodiedSettings;
 
-/// A fresh folder for this test binary's files (under target/tmp, emptied at each run).
+mod common;
+
 fn scratch() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("logs-recording");
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("scratch folder");
-        dir
-    })
+    common::scratch("logs-recording")
 }
 
 fn inputs() -> EpisodeInputs {
-    let text = scenarios::genomes::builtin("paper-fig5").expect("built-in genome");
-    EpisodeInputs {
-        genome: Genome::from_json_str(text, "paper-fig5").expect("genome"),
-        scenario: Scenario::resolve("table1-s0l1").expect("scenario"),
-        dnf: controller::DnfSettings::default(),
-        settings: EmbodiedSettings::default(),
-        seed: 3,
-    }
+    common::fig5_inputs("table1-s0l1", 3)
 }
 
 /// One recorded episode shared by the tests, with its read-back.

@@ -3,41 +3,27 @@
 //! itself watched beside the recorder; the field topics hold the controller's activations.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
-use evolution::Genome;
 use foxglove::messages::{SceneEntity, SceneUpdate};
 use logs::recorder::{FIELD_VIEW_HZ, KEYFRAME_NS};
 use logs::scene_view::{self, FIELD_G_SCALE_M, FIELD_QUANTUM_M, FIELD_U_SCALE_M};
 use logs::time::{nanos, timestamp};
 use logs::topics;
 use logs::{EpisodeInputs, Recorder, Recording};
-use scenarios::Scenario;
 use sim::closed_loop::{Episode, EpisodeObserver};
-use sim::fitness::EmbodiedSettings;
 use sim::{FrameState, Scene};
 
+mod common;
+
 fn scratch() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("logs-scene");
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("scratch folder");
-        dir
-    })
+    common::scratch("logs-scene")
 }
 
 /// The example: table1-s2l1, where the hand leaves the table at about 11.5 s.
 fn inputs() -> EpisodeInputs {
-    let text = scenarios::genomes::builtin("paper-fig5").expect("built-in genome");
-    EpisodeInputs {
-        genome: Genome::from_json_str(text, "paper-fig5").expect("genome"),
-        scenario: Scenario::resolve("table1-s2l1").expect("scenario"),
-        dnf: controller::DnfSettings::default(),
-        settings: EmbodiedSettings::default(),
-        seed: 1,
-    }
+    common::fig5_inputs("table1-s2l1", 1)
 }
 
 /// The scene and the fields after one control cycle, as the recorder saw them.
