@@ -11,38 +11,70 @@ use std::thread::JoinHandle;
 
 use anyhow::{Context, Result};
 use controller::DnfSettings;
-use evolution::neat::population::Population;
+use evolution::neat::population::{Champion, Population};
 use scenarios::Scenario;
 use sim::fitness::EmbodiedSettings;
 
 /// Folder of the champions' recordings inside a run folder.
 pub const CHAMPIONS_DIR: &str = "champions";
 
-/// Records an episode of each new champion of a run.
-pub struct ChampionRecorder {
+/// The episode a run's new champions are shown on: a scenario with the run's field settings
+/// and its seed as the episode's seed.
+struct ChampionEpisode {
     scenario: Scenario,
-    dir: PathBuf,
     dnf: DnfSettings,
     settings: EmbodiedSettings,
     seed: u64,
+}
+
+impl ChampionEpisode {
+    /// `scenario` is a file or a built-in name.
+    fn new(scenario: &str, dnf: DnfSettings, seed: u64) -> Result<Self> {
+        let scenario =
+            Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
+        Ok(Self {
+            scenario,
+            dnf,
+            settings: EmbodiedSettings::default(),
+            seed,
+        })
+    }
+
+    /// The champion this generation found (a new best genome), if it found one.
+    fn new_champion(population: &Population) -> Option<&Champion> {
+        population
+            .champion
+            .as_ref()
+            .filter(|c| c.generation == population.generation)
+    }
+
+    /// The episode of `champion`.
+    fn inputs(&self, champion: &Champion) -> logs::EpisodeInputs {
+        logs::EpisodeInputs {
+            genome: champion.genome.clone(),
+            scenario: self.scenario.clone(),
+            dnf: self.dnf,
+            settings: self.settings.clone(),
+            seed: self.seed,
+        }
+    }
+}
+
+/// Records an episode of each new champion of a run.
+pub struct ChampionRecorder {
+    episode: ChampionEpisode,
+    dir: PathBuf,
 }
 
 impl ChampionRecorder {
     /// Records `scenario` (a file or built-in name) into `run_dir/champions/`, with the run's
     /// field settings and its seed as the episode's seed.
     pub fn new(scenario: &str, run_dir: &Path, dnf: DnfSettings, seed: u64) -> Result<Self> {
-        let scenario =
-            Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
+        let episode = ChampionEpisode::new(scenario, dnf, seed)?;
         let dir = run_dir.join(CHAMPIONS_DIR);
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create {}", dir.display()))?;
-        Ok(Self {
-            scenario,
-            dir,
-            dnf,
-            settings: EmbodiedSettings::default(),
-            seed,
-        })
+        Ok(Self { episode, dir })
     }
 
     /// The file of the champion found in `generation`.
@@ -54,22 +86,12 @@ impl ChampionRecorder {
     /// it has no recording yet (a resumed run does not record a champion twice). Returns the
     /// file written.
     pub fn after_generation(&self, population: &Population) -> Option<PathBuf> {
-        let champion = population.champion.as_ref()?;
-        if champion.generation != population.generation {
-            return None;
-        }
+        let champion = ChampionEpisode::new_champion(population)?;
         let path = self.file(champion.generation);
         if path.exists() {
             return None;
         }
-        let inputs = logs::EpisodeInputs {
-            genome: champion.genome.clone(),
-            scenario: self.scenario.clone(),
-            dnf: self.dnf,
-            settings: self.settings.clone(),
-            seed: self.seed,
-        };
-        let recorded = logs::record_scenario(&inputs, &path);
+        let recorded = logs::record_scenario(&self.episode.inputs(champion), &path);
         if let Err(e) = &recorded.result {
             eprintln!(
                 "warning: the episode of generation {}'s champion ended in an error: {e}",
@@ -92,10 +114,7 @@ impl ChampionRecorder {
 /// Streams an episode of each new champion of a run to a live view.
 pub struct ChampionStreamer {
     server: Arc<logs::LiveServer>,
-    scenario: Scenario,
-    dnf: DnfSettings,
-    settings: EmbodiedSettings,
-    seed: u64,
+    episode: ChampionEpisode,
     streaming: Option<(JoinHandle<()>, Arc<AtomicBool>)>,
 }
 
@@ -107,34 +126,20 @@ impl ChampionStreamer {
         dnf: DnfSettings,
         seed: u64,
     ) -> Result<Self> {
-        let scenario =
-            Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
         Ok(Self {
             server,
-            scenario,
-            dnf,
-            settings: EmbodiedSettings::default(),
-            seed,
+            episode: ChampionEpisode::new(scenario, dnf, seed)?,
             streaming: None,
         })
     }
 
     /// Starts streaming the champion's episode if this generation found it; returns whether.
     pub fn after_generation(&mut self, population: &Population) -> bool {
-        let Some(champion) = population.champion.as_ref() else {
+        let Some(champion) = ChampionEpisode::new_champion(population) else {
             return false;
         };
-        if champion.generation != population.generation {
-            return false;
-        }
         self.stop();
-        let inputs = logs::EpisodeInputs {
-            genome: champion.genome.clone(),
-            scenario: self.scenario.clone(),
-            dnf: self.dnf,
-            settings: self.settings.clone(),
-            seed: self.seed,
-        };
+        let inputs = self.episode.inputs(champion);
         let cancel = Arc::new(AtomicBool::new(false));
         let live = logs::Live {
             server: self.server.clone(),
