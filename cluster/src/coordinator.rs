@@ -252,8 +252,7 @@ impl Coordinator {
                 settings_digest: payload.settings_digest(),
                 payload,
             };
-            let bytes =
-                serde_json::to_vec(&job).map_err(|e| ClusterError::Encode(e.to_string()))?;
+            let bytes = crate::wire::encode(&job).map_err(ClusterError::Encode)?;
             let message = jetstream::message::PublishMessage::build()
                 .payload(bytes.into())
                 .message_id(job.id.to_string());
@@ -297,12 +296,11 @@ impl Coordinator {
                     }
                 };
                 let _ = message.ack().await;
-                let result = match serde_json::from_slice::<JobResult>(&message.payload) {
+                let result = match crate::wire::decode::<JobResult>(&message.payload) {
                     Ok(r) => r,
                     Err(e) => {
                         // A result of this run that cannot be read leaves its job unanswered.
-                        if let Ok(Named { id }) = serde_json::from_slice::<Named>(&message.payload)
-                        {
+                        if let Ok(Named { id }) = crate::wire::decode::<Named>(&message.payload) {
                             if id.run == self.run && id.attempt == self.attempt {
                                 return Err(ClusterError::UnreadableResult {
                                     job: id.to_string(),

@@ -1,6 +1,9 @@
 //! The messages, as JSON: a job (one unit of the evaluator seam: a batch of abstract
 //! evaluations, or one closed-loop episode), its result, and a worker's heartbeat. Floats are
 //! written with enough digits to read back bit for bit (serde_json's `float_roundtrip`).
+//! Jobs and results travel zstd-compressed: an episode's outcome holds the oracle's record of
+//! every control cycle, over a megabyte of JSON (a NATS server's default payload limit), and
+//! compresses about twentyfold. Plain JSON is read too.
 
 use std::fmt;
 
@@ -9,6 +12,7 @@ use evolution::neat::population::Fitness;
 use evolution::Genome;
 use human_model::Script;
 use scenarios::{Layout, Protocol, Scenario};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sim::closed_loop::EpisodeOutcome;
 use sim::fitness::EmbodiedSettings;
@@ -219,4 +223,31 @@ pub fn digest(bytes: &[u8]) -> String {
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
     format!("{h:016x}")
+}
+
+/// The first bytes of a zstd frame.
+const ZSTD_MAGIC: [u8; 4] = [0x28, 0xb5, 0x2f, 0xfd];
+
+/// zstd's level for messages: fast, and most of the gain.
+const ZSTD_LEVEL: i32 = 3;
+
+/// The most a message may expand to: far above any real job or result, it keeps a malformed
+/// or hostile message from exhausting memory.
+pub const MAX_DECODED_BYTES: usize = 256 << 20;
+
+/// A message as sent: the value's JSON, zstd-compressed.
+pub fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, String> {
+    let json = serde_json::to_vec(value).map_err(|e| e.to_string())?;
+    zstd::bulk::compress(&json, ZSTD_LEVEL).map_err(|e| e.to_string())
+}
+
+/// A message read back: zstd-compressed JSON, or plain JSON.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
+    if bytes.starts_with(&ZSTD_MAGIC) {
+        let json = zstd::bulk::decompress(bytes, MAX_DECODED_BYTES)
+            .map_err(|e| format!("not a readable zstd frame: {e}"))?;
+        serde_json::from_slice(&json).map_err(|e| e.to_string())
+    } else {
+        serde_json::from_slice(bytes).map_err(|e| e.to_string())
+    }
 }

@@ -221,9 +221,7 @@ async fn handle(
 ) {
     let who = &options.name;
     let subject = message.subject.to_string();
-    let job = serde_json::from_slice::<Job>(&message.payload)
-        .map_err(|e| e.to_string())
-        .and_then(|job| {
+    let job = crate::wire::decode::<Job>(&message.payload).and_then(|job| {
             check_token("run id", &job.id.run).map_err(|e| e.to_string())?;
             check_token("attempt", &job.id.attempt).map_err(|e| e.to_string())?;
             Ok(job)
@@ -263,7 +261,7 @@ async fn handle(
             build: options.build.clone(),
             outcome: Outcome::Refused(reason),
         };
-        if let Ok(bytes) = serde_json::to_vec(&result) {
+        if let Ok(bytes) = crate::wire::encode(&result) {
             if let Ok(ack) = js.publish(results, bytes.into()).await {
                 let _ = ack.await;
             }
@@ -304,7 +302,7 @@ async fn handle(
         build: options.build.clone(),
         outcome,
     };
-    let bytes = match serde_json::to_vec(&result) {
+    let bytes = match crate::wire::encode(&result) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("worker {who}: cannot encode the result of {id}: {e}");

@@ -1,9 +1,11 @@
 //! Evolving against episodes: an evaluator for the NEAT engine that gives every genome the
 //! abstract seven-objective evaluation first and runs the embodied episodes only for genomes
 //! that pass a pre-filter (and, with a share, are among the best of their generation); the
-//! others keep a fitness below any embodied one.
+//! others keep a fitness below any embodied one. Both stages can run elsewhere: the episodes
+//! through an [`EpisodeRunner`], the abstract evaluations through another [`Evaluator`].
 
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use controller::DnfSettings;
 use evolution::neat::evidence::Evidence;
@@ -12,8 +14,12 @@ use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
 
-use crate::fitness::{embodied_fitness, mix, EmbodiedSettings, RandomDraw};
+use crate::fitness::{mix, EmbodiedSettings, RandomDraw, ScenarioResult};
+use crate::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
 use rayon::prelude::*;
+
+/// The default runner: episodes on this process's threads.
+static LOCAL_RUNNER: LocalRunner = LocalRunner;
 
 /// How many genomes a stretch of evolution scored, and how many needed episodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -54,7 +60,7 @@ pub fn check_share(share: f64) -> Result<(), crate::SceneError> {
 }
 
 /// The embodied evaluator: abstract pre-filter, then closed-loop episodes.
-pub struct EmbodiedEvaluator {
+pub struct EmbodiedEvaluator<'a> {
     protocol: Protocol,
     dnf: DnfSettings,
     settings: EmbodiedSettings,
@@ -69,9 +75,28 @@ pub struct EmbodiedEvaluator {
     embodied: AtomicUsize,
     beyond_share: AtomicUsize,
     episodes: AtomicUsize,
+    /// Who runs the episodes.
+    runner: &'a dyn EpisodeRunner,
+    /// Who runs the abstract stage (None: this process).
+    remote_abstract: Option<&'a dyn Evaluator>,
+    /// Why a runner could not run a generation's work, once it failed.
+    failure: Mutex<Option<String>>,
 }
 
-impl EmbodiedEvaluator {
+/// One genome's episodes, run stage by stage.
+struct EpisodePlan<'s> {
+    spec: &'s controller::ArchitectureSpec,
+    seed: u64,
+    /// Its random layouts (fixed, or drawn from its seed).
+    rest: std::borrow::Cow<'s, [Scenario]>,
+    results: Vec<ScenarioResult>,
+    /// Still right after every stage so far (and none failed to run).
+    going: bool,
+    /// An episode of it could not be set up.
+    failed: bool,
+}
+
+impl<'a> EmbodiedEvaluator<'a> {
     /// An evaluator over the episodes of `settings`; a genome runs them only if every abstract
     /// objective is at least `prefilter`.
     pub fn new(
@@ -114,7 +139,29 @@ impl EmbodiedEvaluator {
             embodied: AtomicUsize::new(0),
             beyond_share: AtomicUsize::new(0),
             episodes: AtomicUsize::new(0),
+            runner: &LOCAL_RUNNER,
+            remote_abstract: None,
+            failure: Mutex::new(None),
         })
+    }
+
+    /// Runs the episodes on `runner` and, if given, the abstract stage on `abstract_stage`
+    /// (which must score as [`scenarios::evaluate`] does): a cluster of workers. Results are
+    /// the same as with the local default.
+    pub fn with_runner(
+        mut self,
+        runner: &'a dyn EpisodeRunner,
+        abstract_stage: Option<&'a dyn Evaluator>,
+    ) -> Self {
+        self.runner = runner;
+        self.remote_abstract = abstract_stage;
+        self
+    }
+
+    fn fail(&self, message: String) {
+        if let Ok(mut f) = self.failure.lock() {
+            f.get_or_insert(message);
+        }
     }
 
     /// Lets at most `share` of each generation's genomes run episodes: elites with an embodied
@@ -155,67 +202,124 @@ impl EmbodiedEvaluator {
         names
     }
 
-    /// Runs the episodes in stages: the named scenarios, then the random layouts (fixed or
-    /// drawn from `seed`) in stages of `episodes.stage_size`, each only if every episode before
-    /// it was right: a genome already wrong needs no more evidence. Returns `prior` with the
-    /// episodes run added: an episode passes when every response in it was right, every frame
-    /// handled and nothing failed; its graded score is its fitness total.
+    /// Whether an episode was right: every response right, every frame handled, nothing failed.
+    fn right(r: &ScenarioResult) -> bool {
+        r.judgement.wrong == 0
+            && r.outcome.report.failure.is_none()
+            && r.judgement.task_complete(&r.outcome.record.kinds)
+    }
+
+    /// Runs the episodes of `genomes` (spec, seed) in stages: the named scenarios, then the
+    /// random layouts (fixed or drawn from each seed) in stages of `episodes.stage_size`, a
+    /// genome going on to the next stage only if every episode before it was right: a genome
+    /// already wrong needs no more evidence. Each stage of every genome still going is one
+    /// batch for the runner. Episode seeds are the genome's seed plus the episode's index,
+    /// whatever the stage size. Per genome: its results, or None if an episode could not be
+    /// set up.
     fn episodes(
         &self,
-        spec: &controller::ArchitectureSpec,
-        seed: u64,
-        prior: Evidence,
-    ) -> Result<Evidence, crate::SceneError> {
-        let drawn;
-        let rest = match &self.fixed_random {
-            Some(fixed) => fixed.as_slice(),
-            None => {
-                drawn = self
-                    .settings
-                    .episodes
-                    .random_for(seed, &self.settings.scene)?;
-                drawn.as_slice()
-            }
-        };
+        genomes: &[(&controller::ArchitectureSpec, u64)],
+    ) -> Result<Vec<Option<Vec<ScenarioResult>>>, String> {
+        let mut plans = Vec::with_capacity(genomes.len());
+        for &(spec, seed) in genomes {
+            let rest = match &self.fixed_random {
+                Some(fixed) => std::borrow::Cow::Borrowed(fixed.as_slice()),
+                None => match self.settings.episodes.random_for(seed, &self.settings.scene) {
+                    Ok(drawn) => std::borrow::Cow::Owned(drawn),
+                    Err(_) => {
+                        plans.push(EpisodePlan {
+                            spec,
+                            seed,
+                            rest: std::borrow::Cow::Borrowed(&[][..]),
+                            results: Vec::new(),
+                            going: false,
+                            failed: true,
+                        });
+                        continue;
+                    }
+                },
+            };
+            plans.push(EpisodePlan {
+                spec,
+                seed,
+                rest,
+                results: Vec::new(),
+                going: true,
+                failed: false,
+            });
+        }
         let named = self.named.len();
-        let right = |r: &crate::fitness::ScenarioResult| {
-            r.judgement.wrong == 0
-                && r.outcome.report.failure.is_none()
-                && r.judgement.task_complete(&r.outcome.record.kinds)
-        };
+        let random = self.settings.episodes.random;
         let stage_size = match self.settings.episodes.stage_size {
-            0 => rest.len().max(1),
+            0 => random.max(1),
             n => n,
         };
-        // (offset of the stage's first episode, its scenarios): episode seeds are the same
-        // whatever the stage size.
-        let stages = std::iter::once((0, self.named.as_slice())).chain(
-            rest.chunks(stage_size)
-                .enumerate()
-                .map(|(k, chunk)| (named + k * stage_size, chunk)),
-        );
-        let mut results = Vec::new();
-        for (offset, stage) in stages {
-            if stage.is_empty() {
+        // Stage 0 is the named scenarios, stage k > 0 the random layouts from (k-1) * size.
+        let stages = 1 + random.div_ceil(stage_size);
+        for stage in 0..stages {
+            let (offset, range) = if stage == 0 {
+                (0, 0..named)
+            } else {
+                let from = (stage - 1) * stage_size;
+                (named + from, from..(from + stage_size).min(random))
+            };
+            if range.is_empty() {
                 continue;
             }
-            let (_, stage_results) = embodied_fitness(
-                spec,
-                &self.dnf,
-                stage,
-                &self.settings,
-                seed.wrapping_add(offset as u64),
-            )?;
-            self.episodes.fetch_add(stage.len(), Ordering::Relaxed);
-            let stage_right = stage_results.iter().all(right);
-            results.extend(stage_results);
-            if !stage_right {
+            let mut owners = Vec::new();
+            let mut jobs = Vec::new();
+            for (p, plan) in plans.iter().enumerate().filter(|(_, p)| p.going) {
+                let scenarios = if stage == 0 {
+                    &self.named[..]
+                } else {
+                    &plan.rest[range.clone()]
+                };
+                for (i, scenario) in scenarios.iter().enumerate() {
+                    owners.push(p);
+                    jobs.push(EpisodeJob {
+                        spec: plan.spec,
+                        dnf: &self.dnf,
+                        scenario,
+                        settings: &self.settings,
+                        seed: plan.seed.wrapping_add((offset + i) as u64),
+                    });
+                }
+            }
+            if jobs.is_empty() {
                 break;
             }
+            let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
+            if outcomes.len() != jobs.len() {
+                return Err(format!(
+                    "the episode runner gave {} results for {} episodes",
+                    outcomes.len(),
+                    jobs.len()
+                ));
+            }
+            let mut stage_results: Vec<Vec<ScenarioResult>> = vec![Vec::new(); plans.len()];
+            for (p, outcome) in owners.into_iter().zip(outcomes) {
+                match outcome {
+                    Ok(result) => stage_results[p].push(result),
+                    Err(_) => plans[p].failed = true,
+                }
+            }
+            for (plan, results) in plans.iter_mut().zip(stage_results) {
+                if !plan.going {
+                    continue;
+                }
+                if plan.failed {
+                    plan.going = false;
+                    continue;
+                }
+                self.episodes.fetch_add(results.len(), Ordering::Relaxed);
+                plan.going = results.iter().all(Self::right);
+                plan.results.extend(results);
+            }
         }
-        let score_sum = results.iter().map(|r| r.fitness.total).sum::<f64>();
-        let successes = results.iter().filter(|r| right(r)).count();
-        Ok(prior.add(results.len() as u64, successes as u64, score_sum))
+        Ok(plans
+            .into_iter()
+            .map(|p| (!p.failed).then_some(p.results))
+            .collect())
     }
 
     /// Whether a record makes the genome `confidence` likely to fail fewer than
@@ -245,53 +349,52 @@ impl EmbodiedEvaluator {
         fitness
     }
 
-    /// A genome that passed the pre-filter: its episodes on top of its abstract result, pooled
-    /// with what `prior` (its fitness as an elite of the generation before) already knew of it
-    /// when the episode set pools evidence.
+    /// A genome that passed the pre-filter: its episodes (`results`, None if one could not be
+    /// set up) on top of its abstract result, pooled with what `prior` (its fitness as an
+    /// elite of the generation before) already knew of it when the episode set pools evidence:
+    /// an episode passes when it was right; its graded score is its fitness total.
     fn with_episodes(
         &self,
-        spec: &controller::ArchitectureSpec,
         first: Fitness,
-        seed: u64,
+        results: Option<Vec<ScenarioResult>>,
         prior: Option<&Fitness>,
     ) -> Fitness {
-        self.embodied.fetch_add(1, Ordering::Relaxed);
+        // An episode that cannot even be set up scores as a pre-filter failure.
+        let Some(results) = results else {
+            return self.without_episodes(Some(first));
+        };
         let known = prior
             .filter(|_| self.settings.episodes.pool_evidence)
             .and_then(|p| p.evidence)
             .unwrap_or_default();
-        match self.episodes(spec, seed, known) {
-            Ok(evidence) => {
-                let score = evidence.mean_score();
-                // 1 only when every episode ever seen of the genome was right, or its record
-                // is credible, so that the run's stop rule (every objective >= 0.90) asks for
-                // a record a confirmation can settle.
-                let right = if evidence.flawless() || self.credible(&evidence) {
-                    1.0
-                } else {
-                    IMPERFECT_RECORD_CEILING * evidence.successes as f64
-                        / evidence.trials.max(1) as f64
-                };
-                let mut objectives = first.objectives;
-                objectives.extend([score, right]);
-                // Selection weighs whole episodes done right as much as the graded score: one
-                // wrong response among many episodes barely moves the mean of the graded
-                // components, and a genome wrong somewhere is not yet a controller. The
-                // estimate of an episode's chance to be right grows with the evidence, so a
-                // genome right in every episode of many generations outranks a lucky newcomer.
-                Fitness {
-                    objectives,
-                    total: EPISODE_FITNESS_FLOOR + 0.5 * (score + evidence.success_estimate()),
-                    evidence: self.settings.episodes.pool_evidence.then_some(evidence),
-                }
-            }
-            // An episode that cannot even be set up scores as a pre-filter failure.
-            Err(_) => self.without_episodes(Some(first)),
+        let score_sum = results.iter().map(|r| r.fitness.total).sum::<f64>();
+        let successes = results.iter().filter(|r| Self::right(r)).count();
+        let evidence = known.add(results.len() as u64, successes as u64, score_sum);
+        let score = evidence.mean_score();
+        // 1 only when every episode ever seen of the genome was right, or its record is
+        // credible, so that the run's stop rule (every objective >= 0.90) asks for a record a
+        // confirmation can settle.
+        let right = if evidence.flawless() || self.credible(&evidence) {
+            1.0
+        } else {
+            IMPERFECT_RECORD_CEILING * evidence.successes as f64 / evidence.trials.max(1) as f64
+        };
+        let mut objectives = first.objectives;
+        objectives.extend([score, right]);
+        // Selection weighs whole episodes done right as much as the graded score: one wrong
+        // response among many episodes barely moves the mean of the graded components, and a
+        // genome wrong somewhere is not yet a controller. The estimate of an episode's chance
+        // to be right grows with the evidence, so a genome right in every episode of many
+        // generations outranks a lucky newcomer.
+        Fitness {
+            objectives,
+            total: EPISODE_FITNESS_FLOOR + 0.5 * (score + evidence.success_estimate()),
+            evidence: self.settings.episodes.pool_evidence.then_some(evidence),
         }
     }
 }
 
-impl Evaluator for EmbodiedEvaluator {
+impl Evaluator for EmbodiedEvaluator<'_> {
     fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
         // One genome alone is always within its share.
         let mut one = self.evaluate_all_with_priors(&[(genome, seed)], &[None]);
@@ -323,14 +426,27 @@ impl Evaluator for EmbodiedEvaluator {
                 self.settings.episodes.pool_evidence && p.is_some_and(|p| p.evidence.is_some())
             })
             .collect();
-        let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> = jobs
-            .par_iter()
-            .map(|&(genome, seed)| {
-                let spec = genome.architecture();
-                let first = self.abstract_stage(&spec, seed);
-                (spec, first)
-            })
-            .collect();
+        let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> =
+            match self.remote_abstract {
+                None => jobs
+                    .par_iter()
+                    .map(|&(genome, seed)| {
+                        let spec = genome.architecture();
+                        let first = self.abstract_stage(&spec, seed);
+                        (spec, first)
+                    })
+                    .collect(),
+                Some(remote) => {
+                    let scores = remote.evaluate_all(jobs);
+                    if let Some(message) = remote.failure() {
+                        self.fail(message);
+                    }
+                    jobs.iter()
+                        .zip(scores)
+                        .map(|(&(genome, _), f)| (genome.architecture(), Some(f)))
+                        .collect()
+                }
+            };
         let mut passed: Vec<usize> = (0..jobs.len())
             .filter(|&i| {
                 first[i]
@@ -366,17 +482,33 @@ impl Evaluator for EmbodiedEvaluator {
                     .fetch_add(passed.len() - taken, Ordering::Relaxed);
             }
         }
+        let embodied: Vec<usize> = (0..jobs.len()).filter(|&i| chosen[i]).collect();
+        self.embodied.fetch_add(embodied.len(), Ordering::Relaxed);
+        let plans: Vec<(&controller::ArchitectureSpec, u64)> =
+            embodied.iter().map(|&i| (&first[i].0, jobs[i].1)).collect();
+        let mut results = match self.episodes(&plans) {
+            Ok(r) => r,
+            Err(message) => {
+                // Never recorded: the generation loop stops on the failure first.
+                self.fail(message);
+                vec![None; plans.len()]
+            }
+        }
+        .into_iter();
         first
-            .into_par_iter()
-            .zip(jobs.par_iter())
-            .zip(chosen.into_par_iter())
-            .zip(priors.par_iter())
-            .map(
-                |((((spec, first), &(_, seed)), chosen), &prior)| match first {
-                    Some(first) if chosen => self.with_episodes(&spec, first, seed, prior),
-                    first => self.without_episodes(first),
-                },
-            )
+            .into_iter()
+            .zip(chosen)
+            .zip(priors)
+            .map(|(((_, first), chosen), &prior)| match first {
+                Some(first) if chosen => {
+                    self.with_episodes(first, results.next().flatten(), prior)
+                }
+                first => self.without_episodes(first),
+            })
             .collect()
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.failure.lock().ok().and_then(|f| f.clone())
     }
 }

@@ -22,7 +22,7 @@ fn small_set(draw: RandomDraw) -> EmbodiedSettings {
     settings
 }
 
-fn evaluator(settings: EmbodiedSettings) -> EmbodiedEvaluator {
+fn evaluator(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
     let protocol = Protocol::resolve("paper").expect("paper protocol");
     EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.75)
         .expect("evaluator")

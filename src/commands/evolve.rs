@@ -280,6 +280,8 @@ pub fn run_in_folder(
     }
     protocol.settle_early.enabled |= info.settle_early;
     let settings = info.settings;
+    let cluster_evaluator = cluster
+        .map(|c| cluster::ClusterEvaluator::new(c, protocol.clone(), settings, ABSTRACT_BATCH));
     let embodied = match info.fitness.as_str() {
         "abstract" => None,
         "embodied" => {
@@ -289,9 +291,15 @@ pub fn run_in_folder(
                 embodied_settings(&folder, resumed)?,
                 info.prefilter.unwrap_or(0.75),
             )?;
-            Some(match info.embodied_share {
+            let evaluator = match info.embodied_share {
                 Some(share) => evaluator.with_max_share(share)?,
                 None => evaluator,
+            };
+            Some(match (cluster, &cluster_evaluator) {
+                (Some(c), Some(remote)) => {
+                    evaluator.with_runner(c, Some(remote as &dyn Evaluator))
+                }
+                _ => evaluator,
             })
         }
         other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
@@ -299,13 +307,8 @@ pub fn run_in_folder(
     let abstract_evaluator = |genome: &Genome, seed: u64| -> Fitness {
         cluster::work::abstract_fitness(genome, &protocol, &settings, seed)
     };
-    let cluster_evaluator = cluster
-        .map(|c| cluster::ClusterEvaluator::new(c, protocol.clone(), settings, ABSTRACT_BATCH));
     if let Some(c) = cluster {
         c.set_generation(population.generation as u64);
-        if embodied.is_some() {
-            bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
-        }
     }
     let evaluator: &dyn Evaluator = match (&embodied, &cluster_evaluator) {
         (Some(e), _) => e,
@@ -388,17 +391,6 @@ pub fn run_in_folder(
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
-    // Refused before a run folder is made or a server is touched.
-    let embodied_nats = |fitness: &str| fitness == "embodied" && args.cluster.nats.is_some();
-    if args.resume.is_none()
-        && embodied_nats(if args.fitness == FitnessKind::Embodied {
-            "embodied"
-        } else {
-            "abstract"
-        })
-    {
-        bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
-    }
     let setup = match &args.resume {
         Some(dir) => RunSetup::resume(dir)?,
         None => {
@@ -494,9 +486,6 @@ pub fn run(args: Args) -> Result<()> {
     );
     // Made once the run is ready, so that an error before it leaves no bar on the screen.
     let bar: std::sync::OnceLock<ProgressBar> = std::sync::OnceLock::new();
-    if embodied_nats(&setup.info.fitness) {
-        bail!("--nats runs abstract evaluations only: an embodied run cannot use it yet");
-    }
     let coordinator = args
         .cluster
         .coordinator(cluster_run_id(&setup.folder, setup.info.seed), quiet)?;
