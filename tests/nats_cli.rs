@@ -319,3 +319,270 @@ fn a_worker_of_another_build_is_refused_and_the_run_goes_on() {
         .count();
     assert_eq!(shown, 1, "{stderr}\nworker: {}", bad.log());
 }
+
+/// The files of an embodied run folder that must be identical, wall times left out.
+fn embodied_files(dir: &Path) -> Vec<(String, Value)> {
+    let mut files = run_files(dir);
+    let text = std::fs::read_to_string(dir.join("embodied.jsonl")).expect("embodied.jsonl");
+    for (i, line) in text.lines().enumerate() {
+        let value: Value = serde_json::from_str(line).expect("embodied record");
+        files.push((format!("embodied.jsonl:{}", i + 1), value));
+    }
+    files
+}
+
+#[test]
+fn embodied_evolve_through_two_workers_is_identical_to_a_local_run() {
+    let _one = serial();
+    let dir = temp("embodied");
+    // Two Table 1 scenarios (their outcomes are over a megabyte of JSON, the server's default
+    // message limit) and random layouts in stages, every genome past the pre-filter.
+    let settings = dir.join("episodes.toml");
+    std::fs::write(
+        &settings,
+        "[episodes]\nscenarios = [\"table1-s1l0\", \"table1-s2l1\"]\nrandom = 4\nstage_size = 2\n",
+    )
+    .expect("write");
+    let run = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "evolve",
+            "--fitness",
+            "embodied",
+            "--seed",
+            "2",
+            "--population",
+            "30",
+            "--generations",
+            "3",
+            "--prefilter",
+            "0",
+            "--confirm",
+            "2",
+            "--quiet",
+            "--embodied",
+            settings.to_str().expect("path"),
+            "--out",
+            out.to_str().expect("path"),
+        ];
+        args.extend_from_slice(extra);
+        let output = neatfield(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+        assert!(output.status.success(), "{stderr}");
+        (embodied_files(out), stderr)
+    };
+    let (local, _) = run(&dir.join("local"), &[]);
+    let episodes: u64 = local
+        .iter()
+        .filter(|(name, _)| name.starts_with("embodied.jsonl"))
+        .filter_map(|(_, v)| v["episodes"].as_u64())
+        .sum();
+    assert!(episodes > 0, "the run must run episodes to test them");
+    let server = TestServer::start();
+    let _a = Worker::start(server.url(), "wa", &[], &dir.join("a.log"));
+    let _b = Worker::start(server.url(), "wb", &[], &dir.join("b.log"));
+    let (remote, stderr) = run(
+        &dir.join("remote"),
+        &["--nats", server.url(), "--nats-timeout", "120"],
+    );
+    assert_eq!(local.len(), remote.len(), "{stderr}");
+    for ((name, a), (_, b)) in local.iter().zip(&remote) {
+        assert!(a == b, "{name} differs\n{stderr}");
+    }
+}
+
+#[test]
+fn credentials_in_the_url_work_and_are_never_shown() {
+    let _one = serial();
+    let (local, _) = regress(&[]);
+    let secret = "hunter2secret";
+    let server = TestServer::start_with(&["--user", "neat", "--pass", secret]);
+    let dir = temp("credentials");
+    let url = server
+        .url()
+        .replace("nats://", &format!("nats://neat:{secret}@"));
+    let worker = Worker::start(&url, "wauth", &[], &dir.join("w.log"));
+    let (remote, out) = regress(&["--nats", &url, "--nats-timeout", "120"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(local, remote, "{stderr}");
+    assert!(
+        worker.log().contains("connected to nats://***@127.0.0.1"),
+        "{}",
+        worker.log()
+    );
+    for (who, text) in [
+        ("coordinator", stderr.to_string()),
+        ("worker", worker.log()),
+    ] {
+        assert!(
+            !text.contains(secret),
+            "the {who} showed the password: {text}"
+        );
+    }
+    // A wrong password: a clear error, the password masked, a non-zero exit.
+    let wrong = format!("nats://neat:not{secret}@127.0.0.1:{}", server.port());
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "2",
+        "--nats",
+        &wrong,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("cannot connect") || stderr.contains("connect"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains(secret), "{stderr}");
+}
+
+/// A certificate authority and a server certificate for 127.0.0.1 signed by it, made with
+/// `openssl` in `dir`: (ca.pem, server.pem, server.key).
+fn certificates(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    let openssl = |args: &[&str]| {
+        let out = Command::new("openssl")
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .expect("openssl is not installed: apt-get install -y openssl");
+        assert!(
+            out.status.success(),
+            "openssl {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    openssl(&[
+        "req",
+        "-x509",
+        "-newkey",
+        "rsa:2048",
+        "-nodes",
+        "-keyout",
+        "ca.key",
+        "-out",
+        "ca.pem",
+        "-days",
+        "2",
+        "-subj",
+        "/CN=neatfield test CA",
+        "-addext",
+        "basicConstraints=critical,CA:TRUE",
+        "-addext",
+        "keyUsage=critical,keyCertSign,cRLSign",
+    ]);
+    openssl(&[
+        "req",
+        "-newkey",
+        "rsa:2048",
+        "-nodes",
+        "-keyout",
+        "server.key",
+        "-out",
+        "server.csr",
+        "-subj",
+        "/CN=127.0.0.1",
+    ]);
+    std::fs::write(
+        dir.join("server.ext"),
+        "subjectAltName=IP:127.0.0.1\nbasicConstraints=CA:FALSE\n\
+         keyUsage=digitalSignature,keyEncipherment\nextendedKeyUsage=serverAuth\n",
+    )
+    .expect("write");
+    openssl(&[
+        "x509",
+        "-req",
+        "-in",
+        "server.csr",
+        "-CA",
+        "ca.pem",
+        "-CAkey",
+        "ca.key",
+        "-CAcreateserial",
+        "-out",
+        "server.pem",
+        "-days",
+        "2",
+        "-extfile",
+        "server.ext",
+    ]);
+    (
+        dir.join("ca.pem"),
+        dir.join("server.pem"),
+        dir.join("server.key"),
+    )
+}
+
+#[test]
+fn a_tls_server_is_reached_with_its_authority_and_refused_without() {
+    let _one = serial();
+    let (local, _) = regress(&[]);
+    let dir = temp("tls");
+    let (ca, cert, key) = certificates(&dir);
+    let server = TestServer::start_with(&[
+        "--tls",
+        "--tlscert",
+        cert.to_str().expect("path"),
+        "--tlskey",
+        key.to_str().expect("path"),
+    ]);
+    let url = format!("tls://127.0.0.1:{}", server.port());
+    let ca = ca.to_str().expect("path");
+    let _worker = Worker::start(&url, "wtls", &["--nats-ca", ca], &dir.join("w.log"));
+    let (remote, out) = regress(&["--nats", &url, "--nats-ca", ca, "--nats-timeout", "120"]);
+    assert_eq!(local, remote, "{}", String::from_utf8_lossy(&out.stderr));
+    // Without the authority the server's certificate is not trusted: an error, not a hang.
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "2",
+        "--nats",
+        &url,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    assert!(stderr.contains("tls://127.0.0.1"), "{stderr}");
+}
+
+#[test]
+fn the_coordinator_alone_runs_its_jobs_with_local_threads() {
+    let _one = serial();
+    let (local, _) = regress(&[]);
+    let server = TestServer::start();
+    let (remote, out) = regress(&[
+        "--nats",
+        server.url(),
+        "--local-threads",
+        "2",
+        "--nats-timeout",
+        "120",
+    ]);
+    assert_eq!(local, remote, "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn with_no_worker_the_coordinator_says_so_and_its_timeout_ends_it() {
+    let _one = serial();
+    let server = TestServer::start();
+    let out = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "3",
+        "--nats",
+        server.url(),
+        "--nats-timeout",
+        "7",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("waiting for workers: 0 connected,") && stderr.contains("jobs queued"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--nats-timeout"), "{stderr}");
+}

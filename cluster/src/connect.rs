@@ -16,6 +16,9 @@ pub struct NatsOptions {
     pub url: String,
     /// A NATS credentials file (JWT and seed), if the server asks for one.
     pub creds: Option<PathBuf>,
+    /// A PEM file of root certificates to trust for TLS, beside the system's (a server whose
+    /// certificate a private authority signed).
+    pub ca: Option<PathBuf>,
     /// The prefix of the streams, subjects and consumers.
     pub prefix: String,
     /// How long to wait with no result before giving up (None: for ever).
@@ -27,6 +30,7 @@ impl fmt::Debug for NatsOptions {
         f.debug_struct("NatsOptions")
             .field("url", &redact(&self.url))
             .field("creds", &self.creds.as_ref().map(|_| "<file>"))
+            .field("ca", &self.ca)
             .field("prefix", &self.prefix)
             .field("timeout", &self.timeout)
             .finish()
@@ -39,6 +43,7 @@ impl NatsOptions {
         Self {
             url: url.to_string(),
             creds: None,
+            ca: None,
             prefix: "neatfield".to_string(),
             timeout: None,
         }
@@ -60,6 +65,7 @@ impl NatsOptions {
             url: self.shown_url(),
             message,
         };
+        let (servers, login) = split_login(&self.url);
         let options = match &self.creds {
             Some(path) => async_nats::ConnectOptions::with_credentials_file(path.clone())
                 .await
@@ -69,13 +75,100 @@ impl NatsOptions {
                 })?,
             None => async_nats::ConnectOptions::new(),
         };
+        // The client takes no credentials from a URL: they are given to it apart.
+        let options = match login {
+            Some(_) if self.creds.is_some() => {
+                return Err(failed(
+                    "give either credentials in the URL or --nats-creds, not both".to_string(),
+                ))
+            }
+            Some(Login::UserPassword(user, pass)) => options.user_and_password(user, pass),
+            Some(Login::Token(token)) => options.token(token),
+            None => options,
+        };
+        let options = match &self.ca {
+            Some(path) => {
+                if !path.is_file() {
+                    return Err(failed(format!(
+                        "the root certificates {} are not a readable file",
+                        path.display()
+                    )));
+                }
+                options.add_root_certificates(path.clone())
+            }
+            None => options,
+        };
         options
             .name(name)
             .connection_timeout(Duration::from_secs(10))
-            .connect(self.url.as_str())
+            .connect(servers.as_str())
             .await
             .map_err(|e| failed(redact(&e.to_string())))
     }
+}
+
+/// Credentials given in a server URL.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Login {
+    /// `user:password@`.
+    UserPassword(String, String),
+    /// `token@`.
+    Token(String),
+}
+
+/// Splits a server list (`nats://u:p@h1:4222,nats://h2:4222`, schemes optional) into the list
+/// without user info and the first URL's credentials (percent-decoded).
+fn split_login(urls: &str) -> (String, Option<Login>) {
+    let mut login = None;
+    let servers: Vec<String> = urls
+        .split(',')
+        .map(|url| {
+            let url = url.trim();
+            let (scheme, rest) = match url.find("://") {
+                Some(i) => (&url[..i + 3], &url[i + 3..]),
+                None => ("", url),
+            };
+            let authority_end = rest.find('/').unwrap_or(rest.len());
+            let Some(at) = rest[..authority_end].rfind('@') else {
+                return url.to_string();
+            };
+            let info = &rest[..at];
+            if login.is_none() {
+                login = Some(match info.split_once(':') {
+                    Some((user, pass)) => {
+                        Login::UserPassword(percent_decode(user), percent_decode(pass))
+                    }
+                    None => Login::Token(percent_decode(info)),
+                });
+            }
+            format!("{scheme}{}", &rest[at + 1..])
+        })
+        .collect();
+    (servers.join(","), login)
+}
+
+/// `%XX` escapes of a URL's user info decoded (anything else kept as it is).
+fn percent_decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = bytes
+            .get(i + 1..i + 3)
+            .and_then(|h| std::str::from_utf8(h).ok())
+            .and_then(|h| u8::from_str_radix(h, 16).ok());
+        match (bytes[i], hex) {
+            (b'%', Some(b)) => {
+                out.push(b);
+                i += 3;
+            }
+            (b, _) => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// `url` with anything between its first `://` and its last `@` (users, passwords, tokens)
@@ -183,7 +276,36 @@ pub fn runtime(threads: usize) -> Result<tokio::runtime::Runtime, ClusterError> 
 
 #[cfg(test)]
 mod tests {
-    use super::redact;
+    use super::{redact, split_login, Login};
+
+    #[test]
+    fn credentials_leave_the_url_for_the_client() {
+        assert_eq!(
+            split_login("nats://127.0.0.1:4222"),
+            ("nats://127.0.0.1:4222".to_string(), None)
+        );
+        assert_eq!(
+            split_login("nats://neat:p%40ss@h:4222"),
+            (
+                "nats://h:4222".to_string(),
+                Some(Login::UserPassword("neat".into(), "p@ss".into()))
+            )
+        );
+        assert_eq!(
+            split_login("tls://tok3n@h1,nats://u:v@h2"),
+            (
+                "tls://h1,nats://h2".to_string(),
+                Some(Login::Token("tok3n".into()))
+            )
+        );
+        assert_eq!(
+            split_login("u:pa:ss@h"),
+            (
+                "h".to_string(),
+                Some(Login::UserPassword("u".into(), "pa:ss".into()))
+            )
+        );
+    }
 
     #[test]
     fn credentials_never_show() {

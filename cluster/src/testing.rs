@@ -17,6 +17,11 @@ impl TestServer {
     /// folder in the system's temporary folder. Panics with a clear message if `nats-server`
     /// is not installed (`apt-get install -y nats-server`).
     pub fn start() -> TestServer {
+        Self::start_with(&[])
+    }
+
+    /// [`TestServer::start`] with more options for the server (authentication, TLS).
+    pub fn start_with(extra: &[&str]) -> TestServer {
         let dir = std::env::temp_dir().join(format!(
             "neatfield-nats-{}-{}",
             std::process::id(),
@@ -31,6 +36,7 @@ impl TestServer {
             .arg(&dir)
             .arg("-sd")
             .arg(dir.join("js"))
+            .args(extra)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -45,6 +51,11 @@ impl TestServer {
         &self.url
     }
 
+    /// Its port.
+    pub fn port(&self) -> &str {
+        self.url.rsplit(':').next().unwrap_or_default()
+    }
+
     /// Its temporary folder (the store is in `js/`).
     pub fn dir(&self) -> &Path {
         &self.dir
@@ -57,7 +68,7 @@ fn wait_for_url(ports: &Path) -> String {
         if let Ok(text) = std::fs::read_to_string(ports) {
             if let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) {
                 if let Some(url) = value["nats"][0].as_str() {
-                    let address = url.trim_start_matches("nats://");
+                    let address = url.split_once("://").map_or(url, |(_, a)| a);
                     if std::net::TcpStream::connect(address).is_ok() {
                         return url.to_string();
                     }

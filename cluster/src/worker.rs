@@ -222,10 +222,10 @@ async fn handle(
     let who = &options.name;
     let subject = message.subject.to_string();
     let job = crate::wire::decode::<Job>(&message.payload).and_then(|job| {
-            check_token("run id", &job.id.run).map_err(|e| e.to_string())?;
-            check_token("attempt", &job.id.attempt).map_err(|e| e.to_string())?;
-            Ok(job)
-        });
+        check_token("run id", &job.id.run).map_err(|e| e.to_string())?;
+        check_token("attempt", &job.id.attempt).map_err(|e| e.to_string())?;
+        Ok(job)
+    });
     let job = match job {
         Ok(job) => job,
         Err(error) => {

@@ -224,7 +224,11 @@ impl<'a> EmbodiedEvaluator<'a> {
         for &(spec, seed) in genomes {
             let rest = match &self.fixed_random {
                 Some(fixed) => std::borrow::Cow::Borrowed(fixed.as_slice()),
-                None => match self.settings.episodes.random_for(seed, &self.settings.scene) {
+                None => match self
+                    .settings
+                    .episodes
+                    .random_for(seed, &self.settings.scene)
+                {
                     Ok(drawn) => std::borrow::Cow::Owned(drawn),
                     Err(_) => {
                         plans.push(EpisodePlan {
@@ -426,27 +430,27 @@ impl Evaluator for EmbodiedEvaluator<'_> {
                 self.settings.episodes.pool_evidence && p.is_some_and(|p| p.evidence.is_some())
             })
             .collect();
-        let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> =
-            match self.remote_abstract {
-                None => jobs
-                    .par_iter()
-                    .map(|&(genome, seed)| {
-                        let spec = genome.architecture();
-                        let first = self.abstract_stage(&spec, seed);
-                        (spec, first)
-                    })
-                    .collect(),
-                Some(remote) => {
-                    let scores = remote.evaluate_all(jobs);
-                    if let Some(message) = remote.failure() {
-                        self.fail(message);
-                    }
-                    jobs.iter()
-                        .zip(scores)
-                        .map(|(&(genome, _), f)| (genome.architecture(), Some(f)))
-                        .collect()
+        let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> = match self.remote_abstract
+        {
+            None => jobs
+                .par_iter()
+                .map(|&(genome, seed)| {
+                    let spec = genome.architecture();
+                    let first = self.abstract_stage(&spec, seed);
+                    (spec, first)
+                })
+                .collect(),
+            Some(remote) => {
+                let scores = remote.evaluate_all(jobs);
+                if let Some(message) = remote.failure() {
+                    self.fail(message);
                 }
-            };
+                jobs.iter()
+                    .zip(scores)
+                    .map(|(&(genome, _), f)| (genome.architecture(), Some(f)))
+                    .collect()
+            }
+        };
         let mut passed: Vec<usize> = (0..jobs.len())
             .filter(|&i| {
                 first[i]
@@ -500,9 +504,7 @@ impl Evaluator for EmbodiedEvaluator<'_> {
             .zip(chosen)
             .zip(priors)
             .map(|(((_, first), chosen), &prior)| match first {
-                Some(first) if chosen => {
-                    self.with_episodes(first, results.next().flatten(), prior)
-                }
+                Some(first) if chosen => self.with_episodes(first, results.next().flatten(), prior),
                 first => self.without_episodes(first),
             })
             .collect()

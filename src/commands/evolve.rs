@@ -296,9 +296,7 @@ pub fn run_in_folder(
                 None => evaluator,
             };
             Some(match (cluster, &cluster_evaluator) {
-                (Some(c), Some(remote)) => {
-                    evaluator.with_runner(c, Some(remote as &dyn Evaluator))
-                }
+                (Some(c), Some(remote)) => evaluator.with_runner(c, Some(remote as &dyn Evaluator)),
                 _ => evaluator,
             })
         }

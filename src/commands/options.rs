@@ -166,6 +166,9 @@ pub struct ClusterOptions {
     /// With --nats: a NATS credentials file.
     #[arg(long, value_name = "FILE", requires = "nats")]
     pub nats_creds: Option<PathBuf>,
+    /// With --nats: root certificates (PEM) to trust for a tls:// server, beside the system's.
+    #[arg(long, value_name = "FILE", requires = "nats")]
+    pub nats_ca: Option<PathBuf>,
 }
 
 impl std::fmt::Debug for ClusterOptions {
@@ -176,6 +179,7 @@ impl std::fmt::Debug for ClusterOptions {
             .field("nats_timeout", &self.nats_timeout)
             .field("nats_prefix", &self.nats_prefix)
             .field("nats_creds", &self.nats_creds.as_ref().map(|_| "<file>"))
+            .field("nats_ca", &self.nats_ca)
             .finish()
     }
 }
@@ -196,6 +200,7 @@ impl ClusterOptions {
         Ok(Some(cluster::NatsOptions {
             url: url.clone(),
             creds: self.nats_creds.clone(),
+            ca: self.nats_ca.clone(),
             prefix: self.nats_prefix.clone(),
             timeout,
         }))

@@ -26,6 +26,9 @@ pub struct Args {
     /// A NATS credentials file.
     #[arg(long, value_name = "FILE")]
     pub nats_creds: Option<PathBuf>,
+    /// Root certificates (PEM) to trust for a tls:// server, beside the system's.
+    #[arg(long, value_name = "FILE")]
+    pub nats_ca: Option<PathBuf>,
     /// Seconds between status lines.
     #[arg(long, value_name = "SECONDS", default_value_t = 5.0)]
     pub status_every: f64,
@@ -54,6 +57,7 @@ pub fn run(args: Args) -> Result<()> {
         nats: NatsOptions {
             url: args.nats,
             creds: args.nats_creds,
+            ca: args.nats_ca,
             prefix: args.nats_prefix,
             timeout: None,
         },
