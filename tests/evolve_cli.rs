@@ -531,3 +531,51 @@ fn an_episode_file_that_sets_the_confirmations_is_refused_with_where_they_went()
     assert!(!dir.join("checkpoint.json").exists());
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn an_embodied_run_records_its_champions_in_its_own_episode_settings() {
+    let dir = scratch("record-champion-embodied");
+    let file = scratch("record-champion-embodied-settings").with_extension("toml");
+    // Episodes end after 4 s of simulated time instead of the default 60 s.
+    std::fs::write(
+        &file,
+        "[control]\nmax_time_s = 4.0\n[episodes]\nscenarios = [\"table1-s1l0\"]\nrandom = 0\n",
+    )
+    .expect("write");
+    let out = small_run(
+        &dir,
+        &[
+            "--fitness",
+            "embodied",
+            "--population",
+            "20",
+            "--embodied",
+            file.to_str().expect("path"),
+            "--confirm",
+            "0",
+            "--record-champion",
+            "--record-scenario",
+            "table1-s1l0",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let recording = dir.join("champions").join("gen-0000.mcap");
+    let out = neatfield(&["replay", recording.to_str().expect("path"), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let replay: serde_json::Value = serde_json::from_slice(&out.stdout).expect("replay JSON");
+    let duration = replay["duration_s"].as_f64().expect("duration_s");
+    assert!(
+        duration <= 4.1,
+        "recorded {duration} s, not the run's 4 s episodes"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&file);
+}

@@ -18,8 +18,8 @@ use sim::fitness::EmbodiedSettings;
 /// Folder of the champions' recordings inside a run folder.
 pub const CHAMPIONS_DIR: &str = "champions";
 
-/// The episode a run's new champions are shown on: a scenario with the run's field settings
-/// and its seed as the episode's seed.
+/// The episode a run's new champions are shown on: a scenario with the run's field and episode
+/// settings and its seed as the episode's seed.
 struct ChampionEpisode {
     scenario: Scenario,
     dnf: DnfSettings,
@@ -29,13 +29,18 @@ struct ChampionEpisode {
 
 impl ChampionEpisode {
     /// `scenario` is a file or a built-in name.
-    fn new(scenario: &str, dnf: DnfSettings, seed: u64) -> Result<Self> {
+    fn new(
+        scenario: &str,
+        dnf: DnfSettings,
+        settings: EmbodiedSettings,
+        seed: u64,
+    ) -> Result<Self> {
         let scenario =
             Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
         Ok(Self {
             scenario,
             dnf,
-            settings: EmbodiedSettings::default(),
+            settings,
             seed,
         })
     }
@@ -69,8 +74,14 @@ pub struct ChampionRecorder {
 impl ChampionRecorder {
     /// Records `scenario` (a file or built-in name) into `run_dir/champions/`, with the run's
     /// field settings and its seed as the episode's seed.
-    pub fn new(scenario: &str, run_dir: &Path, dnf: DnfSettings, seed: u64) -> Result<Self> {
-        let episode = ChampionEpisode::new(scenario, dnf, seed)?;
+    pub fn new(
+        scenario: &str,
+        run_dir: &Path,
+        dnf: DnfSettings,
+        settings: EmbodiedSettings,
+        seed: u64,
+    ) -> Result<Self> {
+        let episode = ChampionEpisode::new(scenario, dnf, settings, seed)?;
         let dir = run_dir.join(CHAMPIONS_DIR);
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create {}", dir.display()))?;
@@ -124,11 +135,12 @@ impl ChampionStreamer {
         scenario: &str,
         server: Arc<logs::LiveServer>,
         dnf: DnfSettings,
+        settings: EmbodiedSettings,
         seed: u64,
     ) -> Result<Self> {
         Ok(Self {
             server,
-            episode: ChampionEpisode::new(scenario, dnf, seed)?,
+            episode: ChampionEpisode::new(scenario, dnf, settings, seed)?,
             streaming: None,
         })
     }

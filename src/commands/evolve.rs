@@ -450,11 +450,23 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     };
+    // A new champion is shown in the episodes of the run's own settings.
+    let shown_settings = match setup.info.fitness.as_str() {
+        "embodied" if setup.folder.path(EMBODIED_SETTINGS_FILE).exists() => {
+            let path = setup.folder.path(EMBODIED_SETTINGS_FILE);
+            let text = std::fs::read_to_string(&path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            toml::from_str(&text)
+                .with_context(|| format!("{}: not valid embodied settings", path.display()))?
+        }
+        _ => EmbodiedSettings::default(),
+    };
     let recorder = if args.record_champion {
         Some(ChampionRecorder::new(
             &args.record_scenario,
             setup.folder.dir(),
             setup.info.settings,
+            shown_settings.clone(),
             setup.info.seed,
         )?)
     } else {
@@ -465,6 +477,7 @@ pub fn run(args: Args) -> Result<()> {
             &args.record_scenario,
             super::options::start_live(address)?,
             setup.info.settings,
+            shown_settings,
             setup.info.seed,
         )?),
         None => None,
