@@ -3,7 +3,6 @@
 
 use nalgebra::{Translation3, UnitQuaternion};
 use rapier3d::prelude::PhysicsWorld;
-use robot::physics::SimJoint;
 use robot::{JointKind, Pose, RobotModel};
 
 use foxglove::messages::{FrameTransform, JointState, Quaternion, Timestamp, Vector3};
@@ -35,25 +34,9 @@ pub fn joint_values(robot: &robot::Robot, world: &PhysicsWorld) -> Vec<JointValu
         .map(|(joint, &position)| JointValue {
             name: joint.name.clone(),
             position,
-            velocity: velocity(world, joint),
+            velocity: sim.joint_speed(world, joint),
         })
         .collect()
-}
-
-/// One joint's simulated speed (its one degree of freedom).
-fn velocity(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
-    world
-        .multibody_joints
-        .get(joint.handle)
-        .and_then(|(multibody, id)| {
-            let link = multibody.link(id)?;
-            multibody
-                .joint_velocity(link)
-                .iter()
-                .next()
-                .map(|v| *v as f64)
-        })
-        .unwrap_or(0.0)
 }
 
 /// The transform of one joint's child link in its parent link at joint position `q`.

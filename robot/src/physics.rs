@@ -1,14 +1,71 @@
-//! The robot in a rapier3d world: the URDF inserted as one multibody with a fixed base, position
-//! motors on every joint whose force is capped at the URDF effort, and the RG2 fingers coupled.
+//! The robot in a rapier3d world, in one of two fidelities ([`ArmDynamics`]):
+//!
+//! - **multibody** (the default): the URDF inserted as one multibody with a fixed base, position
+//!   motors on every joint whose force is capped at the URDF effort, and the RG2 fingers coupled;
+//! - **kinematic**: the arm's links (and the RG2's body, the palm) are kinematic bodies placed
+//!   every step by forward kinematics of the commanded joint positions, as a stiff
+//!   position-controlled arm follows its trajectory, while the two fingers stay dynamic bodies
+//!   jointed to the palm by prismatic impulse joints with the same force-capped motors, so the
+//!   pads still close on a bar with the grip force and contacts decide what they hold.
 
 use std::path::Path;
 
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+use serde::{Deserialize, Serialize};
 
-use crate::description::{ARM_JOINTS, FINGER_JOINTS};
+use crate::chain::Chain;
+use crate::description::{ARM_JOINTS, BASE_LINK, FINGER_JOINTS, FINGER_LINKS};
 use crate::error::RobotError;
 use crate::model::{JointKind, RobotModel};
+
+/// How the arm is simulated: the fidelity of the robot in episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ArmDynamics {
+    /// One rapier multibody with effort-limited joint motors (the reference fidelity).
+    #[default]
+    Multibody,
+    /// Kinematic links that follow the commanded joint trajectory exactly, with dynamic fingers
+    /// on a kinematic palm (about 4x faster; see docs/physics.md).
+    Kinematic,
+}
+
+impl ArmDynamics {
+    /// Every fidelity, by its settings name.
+    pub const ALL: [ArmDynamics; 2] = [ArmDynamics::Multibody, ArmDynamics::Kinematic];
+
+    /// The name in settings files (`scene.robot.dynamics`) and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmDynamics::Multibody => "multibody",
+            ArmDynamics::Kinematic => "kinematic",
+        }
+    }
+}
+
+impl std::fmt::Display for ArmDynamics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The collision group of the robot's colliders in the kinematic fidelity: they meet everything
+/// but each other (the multibody disables its self-contacts; separate bodies need a group).
+const KINEMATIC_ROBOT_GROUP: Group = Group::GROUP_32;
+
+/// How much heavier the fingers are in the kinematic fidelity than in the URDF. rapier's soft
+/// contacts are as stiff as the effective mass of the pair is large: a pad of the multibody
+/// presses with the arm's inertia behind it (its pads do not sink into a bar), a free 0.25 kg pad
+/// on a kinematic palm sank 2 mm into the large frame's bar at 40 N and chattered there, so the
+/// grasp never settled. The fingers' mass loads nothing else: the palm they hang on is kinematic.
+pub const KINEMATIC_FINGER_MASS_FACTOR: f32 = 8.0;
+
+/// The coordinate of a revolute multibody joint's angle in its coordinates (AngX).
+const REVOLUTE_COORDINATE: usize = 3;
+
+/// The coordinate of a prismatic multibody joint's position in its coordinates (LinX).
+const PRISMATIC_COORDINATE: usize = 0;
 
 /// Each finger's travel from closed, m: half the RG2's largest opening (0.110 m).
 const FINGER_TRAVEL_M: f64 = 0.055;
@@ -41,13 +98,25 @@ impl Default for MotorGains {
     }
 }
 
-/// One moving joint as inserted: its URDF name, multibody handle, DoF axis and effort cap.
+/// What drives one joint in the world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JointHandle {
+    /// A multibody joint (of the link the joint moves), in the multibody fidelity.
+    Multibody(MultibodyJointHandle),
+    /// A prismatic impulse joint between the kinematic palm and a finger (kinematic fidelity).
+    Impulse(ImpulseJointHandle),
+    /// An arm joint of the kinematic fidelity: no joint in the world, its links are placed by
+    /// forward kinematics of the commanded positions (the index is the joint's, A1 = 0).
+    Kinematic(usize),
+}
+
+/// One moving joint as inserted: its URDF name, handle, DoF axis and effort cap.
 #[derive(Debug, Clone)]
 pub struct SimJoint {
     /// The URDF joint name.
     pub name: String,
-    /// The multibody joint handle (of the link the joint moves).
-    pub handle: MultibodyJointHandle,
+    /// What drives the joint.
+    pub handle: JointHandle,
     /// The rapier axis of the joint's one degree of freedom (AngX for revolute, LinX for prismatic).
     pub axis: JointAxis,
     /// The motor force cap, the URDF effort (Nm or N).
@@ -63,12 +132,72 @@ pub struct SimRobot {
     pub fingers: Vec<SimJoint>,
     /// Link bodies by URDF link name (empty frames such as the flange and TCP are merged away).
     pub links: Vec<(String, RigidBodyHandle)>,
+    /// The kinematic fidelity's state; `None` for the multibody.
+    kinematic: Option<KinematicArm>,
+}
+
+/// The kinematic fidelity: where the links go for given joint positions, and the commanded motion.
+#[derive(Debug, Clone)]
+struct KinematicArm {
+    /// The base (link 0) pose in the world.
+    base: crate::Pose,
+    /// Each kinematic body with the chain from the base link to its link.
+    links: Vec<(RigidBodyHandle, Chain)>,
+    /// The palm (the body the fingers are jointed to).
+    palm: RigidBodyHandle,
+    /// The finger bodies, left then right (the children of the finger joints).
+    finger_bodies: [RigidBodyHandle; 2],
+    /// The commanded joint positions, rad (A1..A7): where the links are after the next step.
+    q: [f64; 7],
+    /// The commanded joint velocities, rad/s.
+    v: [f64; 7],
+}
+
+impl KinematicArm {
+    /// The pose of each kinematic body at `q` (world frame, rapier's types).
+    fn poses(&self, q: &[f64; 7]) -> Vec<(RigidBodyHandle, Pose)> {
+        self.links
+            .iter()
+            .map(|(handle, chain)| {
+                // Every chain is the arm's first `dof` joints; the positions are finite.
+                let local = chain
+                    .forward(&q[..chain.dof()])
+                    .unwrap_or_else(|_| crate::Pose::identity());
+                (*handle, pose_to_rapier(&(self.base * local)))
+            })
+            .collect()
+    }
 }
 
 /// Inserts the model into `world` with its base at `base` (a pose in the world), base fixed,
 /// self-contacts off, bodies that never sleep (a sleeping multibody ignores new motor targets),
 /// motors on every moving joint and the right finger coupled to the left.
 pub fn insert_robot(
+    model: &RobotModel,
+    world: &mut PhysicsWorld,
+    base: Pose,
+    gains: MotorGains,
+) -> Result<SimRobot, RobotError> {
+    insert_robot_as(model, world, base, gains, ArmDynamics::Multibody)
+}
+
+/// Inserts the model into `world` with its base at `base` in the fidelity `dynamics`: the
+/// multibody of [`insert_robot`], or kinematic links with dynamic fingers on a kinematic palm.
+pub fn insert_robot_as(
+    model: &RobotModel,
+    world: &mut PhysicsWorld,
+    base: Pose,
+    gains: MotorGains,
+    dynamics: ArmDynamics,
+) -> Result<SimRobot, RobotError> {
+    match dynamics {
+        ArmDynamics::Multibody => insert_multibody(model, world, base, gains),
+        ArmDynamics::Kinematic => insert_kinematic(model, world, base, gains),
+    }
+}
+
+/// The multibody fidelity.
+fn insert_multibody(
     model: &RobotModel,
     world: &mut PhysicsWorld,
     base: Pose,
@@ -130,38 +259,209 @@ pub fn insert_robot(
         }
         inserted.push(SimJoint {
             name: joint.name.clone(),
-            handle,
+            handle: JointHandle::Multibody(handle),
             axis,
             effort,
         });
     }
-    let take = |names: &[&str], inserted: &[SimJoint]| -> Result<Vec<SimJoint>, RobotError> {
-        names
-            .iter()
-            .map(|name| {
-                inserted
-                    .iter()
-                    .find(|j| j.name == *name)
-                    .cloned()
-                    .ok_or_else(|| RobotError::UnknownJoint {
-                        file: model.source().to_string(),
-                        joint: name.to_string(),
-                    })
-            })
-            .collect()
-    };
     let robot = SimRobot {
-        arm: take(&ARM_JOINTS, &inserted)?,
-        fingers: take(&FINGER_JOINTS, &inserted)?,
+        arm: take_joints(model, &ARM_JOINTS, &inserted)?,
+        fingers: take_joints(model, &FINGER_JOINTS, &inserted)?,
         links,
+        kinematic: None,
     };
     // Until the first forward kinematics a fixed-root multibody still reports a free root and
     // shifted DoF ids (robot.md pitfall P2), so settle it before coupling DoFs.
-    if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.arm[0].handle) {
+    if let Some((multibody, _)) = robot
+        .arm
+        .first()
+        .and_then(|j| j.multibody())
+        .and_then(|h| world.multibody_joints.get_mut(h))
+    {
         multibody.forward_kinematics(&world.bodies, true);
     }
     couple_fingers(world, &robot);
     Ok(robot)
+}
+
+/// The joints named `names`, in that order, from those inserted.
+fn take_joints(
+    model: &RobotModel,
+    names: &[&str],
+    inserted: &[SimJoint],
+) -> Result<Vec<SimJoint>, RobotError> {
+    names
+        .iter()
+        .map(|name| {
+            inserted
+                .iter()
+                .find(|j| j.name == *name)
+                .cloned()
+                .ok_or_else(|| RobotError::UnknownJoint {
+                    file: model.source().to_string(),
+                    joint: name.to_string(),
+                })
+        })
+        .collect()
+}
+
+/// The kinematic fidelity: the URDF's bodies and colliders as the multibody has them, the arm's
+/// links and the palm made kinematic (the base link stays fixed), every joint dropped but the
+/// fingers', which become prismatic impulse joints with force-based motors capped at the finger
+/// effort (then at the grip force). The robot's colliders meet everything but each other, and
+/// also report contacts with other kinematic bodies (the hand), which the multibody's dynamic
+/// links did by themselves; two kinematic bodies exert no force on each other.
+fn insert_kinematic(
+    model: &RobotModel,
+    world: &mut PhysicsWorld,
+    base: Pose,
+    gains: MotorGains,
+) -> Result<SimRobot, RobotError> {
+    let options = UrdfLoaderOptions {
+        make_roots_fixed: true,
+        shift: base,
+        collider_blueprint: ColliderBuilder::default()
+            .density(0.0)
+            .friction(LINK_FRICTION)
+            .collision_groups(InteractionGroups::new(
+                KINEMATIC_ROBOT_GROUP,
+                Group::ALL.difference(KINEMATIC_ROBOT_GROUP),
+                InteractionTestMode::And,
+            ))
+            .active_collision_types(
+                ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_KINEMATIC,
+            ),
+        rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+        ..Default::default()
+    };
+    let mut urdf_robot = UrdfRobot::from_robot(model.urdf(), options, Path::new("."));
+    let urdf = model.urdf();
+    let unknown_link = |name: &str| RobotError::UnknownLink {
+        file: model.source().to_string(),
+        link: name.to_string(),
+    };
+    let link_names: Vec<String> = urdf_robot
+        .links
+        .iter()
+        .map(|l| urdf.links[l.urdf_link_index].name.clone())
+        .collect();
+    let finger_ids = FINGER_LINKS.map(|name| link_names.iter().position(|n| n == name));
+    let [Some(left), Some(right)] = finger_ids else {
+        let missing = FINGER_LINKS
+            .iter()
+            .zip(finger_ids)
+            .find(|(_, id)| id.is_none())
+            .map_or(FINGER_LINKS[0], |(name, _)| *name);
+        return Err(unknown_link(missing));
+    };
+    // Every link that moves with the arm (not the fixed base, not a finger) follows the commands.
+    for (id, link) in urdf_robot.links.iter_mut().enumerate() {
+        if id != left && id != right && !link.body.is_fixed() {
+            link.body
+                .set_body_type(RigidBodyType::KinematicPositionBased, false);
+        }
+    }
+    // The fingers' joints only, with their motors; the arm's joints are the kinematics below.
+    let finger_effort = |name: &str| -> Result<f32, RobotError> {
+        let joint = model.require_joint(name)?;
+        Ok(joint.limits.map_or(f32::MAX, |l| l.effort as f32))
+    };
+    let mut finger_joints: Vec<(String, f32)> = Vec::new();
+    urdf_robot.joints.retain(|j| {
+        FINGER_JOINTS.contains(&urdf.joints[j.source_urdf_joint_index()].name.as_str())
+    });
+    for joint in urdf_robot.joints.iter_mut() {
+        let name = urdf.joints[joint.source_urdf_joint_index()].name.clone();
+        let effort = finger_effort(&name)?;
+        let data = &mut joint.joint;
+        data.set_motor_model(JointAxis::LinX, MotorModel::ForceBased);
+        data.set_motor_position(
+            JointAxis::LinX,
+            0.0,
+            gains.finger_stiffness,
+            gains.finger_damping,
+        );
+        data.set_motor_max_force(JointAxis::LinX, effort);
+        finger_joints.push((name, effort));
+    }
+    let handles = urdf_robot.insert_using_impulse_joints(
+        &mut world.bodies,
+        &mut world.colliders,
+        &mut world.impulse_joints,
+    );
+    let links: Vec<(String, RigidBodyHandle)> = link_names
+        .iter()
+        .cloned()
+        .zip(handles.links.iter().map(|h| h.body))
+        .collect();
+    let mut inserted: Vec<SimJoint> = ARM_JOINTS
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let joint = model.require_joint(name)?;
+            Ok(SimJoint {
+                name: name.to_string(),
+                handle: JointHandle::Kinematic(i),
+                axis: JointAxis::AngX,
+                effort: joint.limits.map_or(f32::MAX, |l| l.effort as f32),
+            })
+        })
+        .collect::<Result<_, RobotError>>()?;
+    let mut palm = None;
+    for ((name, effort), handle) in finger_joints.iter().zip(&handles.joints) {
+        palm = Some(handle.link1);
+        inserted.push(SimJoint {
+            name: name.clone(),
+            handle: JointHandle::Impulse(handle.joint),
+            axis: JointAxis::LinX,
+            effort: *effort,
+        });
+    }
+    let fingers = take_joints(model, &FINGER_JOINTS, &inserted)?;
+    let finger_bodies = [left, right].map(|id| handles.links[id].body);
+    for &finger in &finger_bodies {
+        // The URDF's inertial is the body's additional mass (its colliders have no density);
+        // the total is only computed at the next step.
+        let Some(body) = world.bodies.get_mut(finger) else {
+            continue;
+        };
+        let urdf_props = body
+            .mass_properties()
+            .additional_local_mprops
+            .as_deref()
+            .and_then(|p| match p {
+                RigidBodyAdditionalMassProps::MassProps(props) => Some(*props),
+                _ => None,
+            });
+        if let Some(mut props) = urdf_props {
+            props.set_mass(props.mass() * KINEMATIC_FINGER_MASS_FACTOR, true);
+            body.set_additional_mass_properties(props, true);
+        }
+    }
+    let palm = palm.ok_or_else(|| RobotError::UnknownJoint {
+        file: model.source().to_string(),
+        joint: FINGER_JOINTS[0].to_string(),
+    })?;
+    let mut chains = Vec::new();
+    for (name, handle) in &links {
+        if world.bodies[*handle].is_kinematic() {
+            chains.push((*handle, model.chain(BASE_LINK, name)?));
+        }
+    }
+    let base = pose_from_rapier(&base);
+    Ok(SimRobot {
+        arm: take_joints(model, &ARM_JOINTS, &inserted)?,
+        fingers,
+        links,
+        kinematic: Some(KinematicArm {
+            base,
+            links: chains,
+            palm,
+            finger_bodies,
+            q: [0.0; 7],
+            v: [0.0; 7],
+        }),
+    })
 }
 
 /// Makes the right finger follow the left (rapier3d-urdf ignores `<mimic>`); without it one
@@ -170,12 +470,18 @@ fn couple_fingers(world: &mut PhysicsWorld, robot: &SimRobot) {
     let ids: Vec<Option<usize>> = robot
         .fingers
         .iter()
-        .map(|f| world.multibody_joints.get(f.handle).map(|(_, link)| link))
+        .map(|f| {
+            f.multibody()
+                .and_then(|h| world.multibody_joints.get(h))
+                .map(|(_, link)| link)
+        })
         .collect();
-    if let ([Some(left), Some(right)], Some((multibody, _))) = (
-        ids.as_slice(),
-        world.multibody_joints.get_mut(robot.fingers[0].handle),
-    ) {
+    let Some(first) = robot.fingers[0].multibody() else {
+        return;
+    };
+    if let ([Some(left), Some(right)], Some((multibody, _))) =
+        (ids.as_slice(), world.multibody_joints.get_mut(first))
+    {
         multibody.add_dof_coupling(MultibodyDofCoupling {
             link1: *left,
             dof1: 0,
@@ -189,10 +495,33 @@ fn couple_fingers(world: &mut PhysicsWorld, robot: &SimRobot) {
     }
 }
 
+impl SimJoint {
+    /// The multibody joint, in the multibody fidelity.
+    pub fn multibody(&self) -> Option<MultibodyJointHandle> {
+        match self.handle {
+            JointHandle::Multibody(h) => Some(h),
+            _ => None,
+        }
+    }
+}
+
 impl SimRobot {
+    /// The fidelity the robot was inserted in.
+    pub fn dynamics(&self) -> ArmDynamics {
+        match self.kinematic {
+            None => ArmDynamics::Multibody,
+            Some(_) => ArmDynamics::Kinematic,
+        }
+    }
+
     /// Sets the arm's motor targets (rad, A1..A7). Targets are used as given: keep successive
-    /// targets within the joint velocity limits (see [`crate::motion`]), rapier does not.
-    pub fn set_arm_targets(&self, world: &mut PhysicsWorld, q: &[f64; 7]) {
+    /// targets within the joint velocity limits (see [`crate::motion`]), rapier does not. In the
+    /// kinematic fidelity the links are at `q` after the next step.
+    pub fn set_arm_targets(&mut self, world: &mut PhysicsWorld, q: &[f64; 7]) {
+        if self.kinematic.is_some() {
+            self.set_arm_motion(world, q, &[0.0; 7]);
+            return;
+        }
         for (joint, &target) in self.arm.iter().zip(q) {
             set_target(world, joint, target as f32);
         }
@@ -206,8 +535,12 @@ impl SimRobot {
         }
     }
 
-    /// The arm's joint positions (rad, A1..A7) as simulated.
+    /// The arm's joint positions (rad, A1..A7) as simulated (in the kinematic fidelity, the
+    /// commanded positions the links were placed at).
     pub fn arm_positions(&self, world: &PhysicsWorld) -> [f64; 7] {
+        if let Some(k) = &self.kinematic {
+            return k.q;
+        }
         let mut q = [0.0; 7];
         for (value, joint) in q.iter_mut().zip(&self.arm) {
             *value = position(world, joint);
@@ -217,6 +550,12 @@ impl SimRobot {
 
     /// The finger positions (m, left and right) as simulated; their sum is the opening.
     pub fn finger_positions(&self, world: &PhysicsWorld) -> [f64; 2] {
+        if let Some(k) = &self.kinematic {
+            return [0, 1].map(|i| {
+                finger_state(world, &self.fingers[i], k.palm, k.finger_bodies[i])
+                    .map_or(f64::NAN, |s| s.0)
+            });
+        }
         [
             position(world, &self.fingers[0]),
             position(world, &self.fingers[1]),
@@ -227,30 +566,91 @@ impl SimRobot {
     pub fn link(&self, name: &str) -> Option<RigidBodyHandle> {
         self.links.iter().find(|(n, _)| n == name).map(|(_, h)| *h)
     }
-}
 
-/// Sets one joint's motor target, keeping its gains and force cap.
-fn set_target(world: &mut PhysicsWorld, joint: &SimJoint, target: f32) {
-    if let Some((multibody, link)) = world.multibody_joints.get_mut(joint.handle) {
-        if let Some(link) = multibody.link_mut(link) {
-            let data = &mut link.joint.data;
-            let motor = data.motor(joint.axis).copied();
-            if let Some(motor) = motor {
-                data.set_motor_position(joint.axis, target, motor.stiffness, motor.damping);
-            }
+    /// One joint's simulated speed (rad/s or m/s; the commanded speed of a kinematic arm joint).
+    pub fn joint_speed(&self, world: &PhysicsWorld, joint: &SimJoint) -> f64 {
+        match (joint.handle, &self.kinematic) {
+            (JointHandle::Multibody(handle), _) => world
+                .multibody_joints
+                .get(handle)
+                .and_then(|(multibody, id)| {
+                    let link = multibody.link(id)?;
+                    multibody
+                        .joint_velocity(link)
+                        .iter()
+                        .next()
+                        .map(|v| *v as f64)
+                })
+                .unwrap_or(0.0),
+            (JointHandle::Kinematic(i), Some(k)) => k.v.get(i).copied().unwrap_or(0.0),
+            (JointHandle::Impulse(_), Some(k)) => self
+                .fingers
+                .iter()
+                .position(|f| f.name == joint.name)
+                .and_then(|i| finger_state(world, joint, k.palm, k.finger_bodies[i]))
+                .map_or(0.0, |s| s.1),
+            _ => 0.0,
         }
     }
 }
 
-/// One joint's simulated position (the coordinate of its one DoF).
+/// A finger's position along its joint axis (m from closed) and its speed (m/s) relative to the
+/// palm, from the bodies' poses and velocities (kinematic fidelity).
+fn finger_state(
+    world: &PhysicsWorld,
+    joint: &SimJoint,
+    palm: RigidBodyHandle,
+    finger: RigidBodyHandle,
+) -> Option<(f64, f64)> {
+    let JointHandle::Impulse(handle) = joint.handle else {
+        return None;
+    };
+    let data = &world.impulse_joints.get(handle)?.data;
+    let (palm, finger) = (world.bodies.get(palm)?, world.bodies.get(finger)?);
+    let frame1 = *palm.position() * data.local_frame1;
+    let frame2 = *finger.position() * data.local_frame2;
+    let along = frame1.inv_mul(&frame2).translation.x;
+    let axis = frame1.rotation * Vector::X;
+    let point = frame2.translation;
+    let rate = (finger.velocity_at_point(point) - palm.velocity_at_point(point)).dot(axis);
+    Some((along as f64, rate as f64))
+}
+
+/// Sets one joint's motor target, keeping its gains and force cap.
+fn set_target(world: &mut PhysicsWorld, joint: &SimJoint, target: f32) {
+    match joint.handle {
+        JointHandle::Multibody(handle) => {
+            if let Some((multibody, link)) = world.multibody_joints.get_mut(handle) {
+                if let Some(link) = multibody.link_mut(link) {
+                    let data = &mut link.joint.data;
+                    let motor = data.motor(joint.axis).copied();
+                    if let Some(motor) = motor {
+                        data.set_motor_position(joint.axis, target, motor.stiffness, motor.damping);
+                    }
+                }
+            }
+        }
+        JointHandle::Impulse(handle) => {
+            if let Some(impulse) = world.impulse_joints.get_mut(handle, true) {
+                let data = &mut impulse.data;
+                if let Some(motor) = data.motor(joint.axis).copied() {
+                    data.set_motor_position(joint.axis, target, motor.stiffness, motor.damping);
+                }
+            }
+        }
+        JointHandle::Kinematic(_) => {}
+    }
+}
+
+/// One joint's simulated position (the coordinate of its one DoF) in the multibody.
 fn position(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
     let index = match joint.axis {
-        JointAxis::AngX => 3,
-        _ => 0,
+        JointAxis::AngX => REVOLUTE_COORDINATE,
+        _ => PRISMATIC_COORDINATE,
     };
-    world
-        .multibody_joints
-        .get(joint.handle)
+    joint
+        .multibody()
+        .and_then(|h| world.multibody_joints.get(h))
         .and_then(|(multibody, link)| multibody.link(link))
         .map_or(f64::NAN, |link| link.joint().coords()[index] as f64)
 }
@@ -258,8 +658,15 @@ fn position(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
 impl SimRobot {
     /// Puts the arm at `q` (rad) and the gripper at `opening` (m) at once, motors targeting
     /// them: the start of an episode (robot.md 3.4: settle the multibody, then displace it).
-    pub fn set_posture(&self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
-        let Some((multibody, _)) = world.multibody_joints.get_mut(self.arm[0].handle) else {
+    pub fn set_posture(&mut self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
+        if self.kinematic.is_some() {
+            self.set_kinematic_posture(world, q, opening);
+            return;
+        }
+        let Some(root) = self.arm[0].multibody() else {
+            return;
+        };
+        let Some((multibody, _)) = world.multibody_joints.get_mut(root) else {
             return;
         };
         multibody.forward_kinematics(&world.bodies, true);
@@ -271,16 +678,16 @@ impl SimRobot {
             .zip(q.iter().copied())
             .chain(self.fingers.iter().map(|f| (f, each)));
         for (joint, goal) in goals {
-            let Some(link) = world
-                .multibody_joints
-                .get(joint.handle)
+            let Some(link) = joint
+                .multibody()
+                .and_then(|h| world.multibody_joints.get(h))
                 .and_then(|(m, id)| m.link(id))
             else {
                 continue;
             };
             let index = match joint.axis {
-                JointAxis::AngX => 3,
-                _ => 0,
+                JointAxis::AngX => REVOLUTE_COORDINATE,
+                _ => PRISMATIC_COORDINATE,
             };
             let now = link.joint().coords()[index] as f64;
             let dof = link.assembly_id();
@@ -288,7 +695,7 @@ impl SimRobot {
                 *slot = (goal - now) as f32;
             }
         }
-        if let Some((multibody, _)) = world.multibody_joints.get_mut(self.arm[0].handle) {
+        if let Some((multibody, _)) = world.multibody_joints.get_mut(root) {
             multibody.apply_displacements(&displacement);
             multibody.forward_kinematics(&world.bodies, true);
             multibody.update_rigid_bodies(&mut world.bodies, true);
@@ -298,11 +705,66 @@ impl SimRobot {
         self.set_opening_target(world, opening);
     }
 
+    /// The kinematic fidelity's posture: every link moved to `q` at rest, each finger put
+    /// `opening / 2` out along its joint from the palm, at rest.
+    fn set_kinematic_posture(&mut self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
+        let Some(k) = self.kinematic.as_mut() else {
+            return;
+        };
+        for (slot, &value) in k.q.iter_mut().zip(q) {
+            *slot = value;
+        }
+        k.v = [0.0; 7];
+        for (handle, pose) in k.poses(&k.q) {
+            if let Some(body) = world.bodies.get_mut(handle) {
+                body.set_position(pose, true);
+                body.set_next_kinematic_position(pose);
+            }
+        }
+        let each = (0.5 * opening).clamp(0.0, FINGER_TRAVEL_M) as f32;
+        let palm = *world.bodies[k.palm].position();
+        for (joint, &finger) in self.fingers.iter().zip(&k.finger_bodies) {
+            let JointHandle::Impulse(handle) = joint.handle else {
+                continue;
+            };
+            let Some(impulse) = world.impulse_joints.get(handle) else {
+                continue;
+            };
+            let data = &impulse.data;
+            let slide = Pose::from_translation(Vector::X * each);
+            let pose = palm * data.local_frame1 * slide * data.local_frame2.inverse();
+            if let Some(body) = world.bodies.get_mut(finger) {
+                body.set_position(pose, true);
+                body.set_linvel(Vector::ZERO, true);
+                body.set_angvel(Vector::ZERO, true);
+            }
+        }
+        self.set_opening_target(world, opening);
+    }
+
     /// Sets the arm's motor targets: positions (rad) and the velocities they move at (rad/s),
-    /// so the motors track a moving target without lagging behind it.
-    pub fn set_arm_motion(&self, world: &mut PhysicsWorld, q: &[f64], v: &[f64]) {
+    /// so the motors track a moving target without lagging behind it. In the kinematic fidelity
+    /// the links are placed at `q` by the next step (their velocities follow from the move).
+    pub fn set_arm_motion(&mut self, world: &mut PhysicsWorld, q: &[f64], v: &[f64]) {
+        if let Some(k) = self.kinematic.as_mut() {
+            for (slot, &value) in k.q.iter_mut().zip(q) {
+                *slot = value;
+            }
+            for (slot, &value) in k.v.iter_mut().zip(v) {
+                *slot = value;
+            }
+            for (handle, pose) in k.poses(&k.q) {
+                if let Some(body) = world.bodies.get_mut(handle) {
+                    body.set_next_kinematic_position(pose);
+                }
+            }
+            return;
+        }
         for ((joint, &target), &speed) in self.arm.iter().zip(q).zip(v) {
-            if let Some((multibody, link)) = world.multibody_joints.get_mut(joint.handle) {
+            let Some(handle) = joint.multibody() else {
+                continue;
+            };
+            if let Some((multibody, link)) = world.multibody_joints.get_mut(handle) {
                 if let Some(link) = multibody.link_mut(link) {
                     let data = &mut link.joint.data;
                     if let Some(motor) = data.motor(joint.axis).copied() {
@@ -322,35 +784,42 @@ impl SimRobot {
     /// Caps the finger motors' force: the grip force once the pads are on an object.
     pub fn set_grip_force(&self, world: &mut PhysicsWorld, force: f64) {
         for joint in &self.fingers {
-            if let Some((multibody, link)) = world.multibody_joints.get_mut(joint.handle) {
-                if let Some(link) = multibody.link_mut(link) {
-                    link.joint
-                        .data
-                        .set_motor_max_force(joint.axis, force.min(joint.effort as f64) as f32);
+            let cap = force.min(joint.effort as f64) as f32;
+            match joint.handle {
+                JointHandle::Multibody(handle) => {
+                    if let Some((multibody, link)) = world.multibody_joints.get_mut(handle) {
+                        if let Some(link) = multibody.link_mut(link) {
+                            link.joint.data.set_motor_max_force(joint.axis, cap);
+                        }
+                    }
                 }
+                JointHandle::Impulse(handle) => {
+                    if let Some(impulse) = world.impulse_joints.get_mut(handle, false) {
+                        impulse.data.set_motor_max_force(joint.axis, cap);
+                    }
+                }
+                JointHandle::Kinematic(_) => {}
             }
         }
     }
 
     /// The finger speeds (m/s, left and right) as simulated.
     pub fn finger_speeds(&self, world: &PhysicsWorld) -> [f64; 2] {
-        let speed = |joint: &SimJoint| {
-            world
-                .multibody_joints
-                .get(joint.handle)
-                .and_then(|(multibody, id)| {
-                    multibody.link(id).map(|link| {
-                        multibody
-                            .joint_velocity(link)
-                            .iter()
-                            .next()
-                            .copied()
-                            .unwrap_or(0.0) as f64
-                    })
-                })
-                .unwrap_or(0.0)
-        };
-        [speed(&self.fingers[0]), speed(&self.fingers[1])]
+        [
+            self.joint_speed(world, &self.fingers[0]),
+            self.joint_speed(world, &self.fingers[1]),
+        ]
+    }
+
+    /// The poses the kinematic fidelity gives its kinematic bodies at joint positions `q`
+    /// (world frame): every arm link and the palm. Empty for the multibody.
+    pub fn kinematic_link_poses(&self, q: &[f64; 7]) -> Vec<(RigidBodyHandle, crate::Pose)> {
+        self.kinematic.as_ref().map_or_else(Vec::new, |k| {
+            k.poses(q)
+                .into_iter()
+                .map(|(h, p)| (h, pose_from_rapier(&p)))
+                .collect()
+        })
     }
 }
 

@@ -8,7 +8,7 @@ use crate::description::{FINGER_LINKS, GRIPPER_MAX_OPENING};
 use crate::error::{RobotError, SkillError};
 use crate::ik::{self, IkOptions};
 use crate::model::RobotModel;
-use crate::physics::{insert_robot, pose_to_rapier, MotorGains, SimRobot};
+use crate::physics::{insert_robot_as, pose_to_rapier, ArmDynamics, MotorGains, SimRobot};
 use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
 use crate::{Chain, Pose};
@@ -16,6 +16,17 @@ use crate::{Chain, Pose};
 /// How much wider than the pads' present opening the fingers may be told to open and still
 /// count as closed on a welded grasp, m (the finger motors give about this much under the grip).
 const WELD_OPENING_GIVE_M: f64 = 0.001;
+
+/// The natural frequency of a welded grasp in the kinematic fidelity, Hz, and its damping ratio.
+/// The multibody arm gives way when the partner pulls the frame it holds (its motors are
+/// effort-limited), and then follows the frame; a kinematic palm cannot give way, so a rigid weld
+/// would pin the frame between the palm and the hand's joint and the carry would never start.
+/// This spring stands in for the arm's compliance: about 3,000 N/m on the 3 kg large frame, so
+/// the frame leads the gripper by the few centimetres the following arm lags behind the hand.
+const KINEMATIC_WELD_FREQUENCY_HZ: f32 = 5.0;
+
+/// The damping ratio of that spring (critically damped: the frame does not swing on it).
+const KINEMATIC_WELD_DAMPING_RATIO: f32 = 1.0;
 
 /// The RG2's finger speed, m/s, if the URDF's finger joint has no velocity limit (the URDF's value).
 const RG2_FINGER_SPEED_M_S: f64 = 0.127;
@@ -146,7 +157,8 @@ pub struct Robot {
 
 impl Robot {
     /// Inserts the robot with its base at `base` (world frame), in its home posture with the
-    /// gripper open; `dt` is the physics step the skills are advanced at.
+    /// gripper open, in the fidelity `dynamics`; `dt` is the physics step the skills are
+    /// advanced at.
     pub fn new(
         model: &RobotModel,
         world: &mut PhysicsWorld,
@@ -154,6 +166,7 @@ impl Robot {
         gains: MotorGains,
         settings: SkillSettings,
         dt: f64,
+        dynamics: ArmDynamics,
     ) -> Result<Self, RobotError> {
         let problems = settings.problems();
         if !problems.is_empty() {
@@ -166,7 +179,7 @@ impl Robot {
             .zip(IIWA14_ACCELERATIONS)
             .map(|(l, a)| AxisLimits::new(l, a))
             .collect();
-        let sim = insert_robot(model, world, pose_to_rapier(&base), gains)?;
+        let mut sim = insert_robot_as(model, world, pose_to_rapier(&base), gains, dynamics)?;
         let home: Vec<f64> = settings.home.to_vec();
         // The RG2's width changes at the URDF's finger velocity.
         let opening_rate = model
@@ -183,7 +196,7 @@ impl Robot {
         let palm = sim
             .link(crate::description::GRIPPER_LINK)
             .or_else(|| sim.link(crate::description::ARM_LINKS[7]));
-        let robot = Self {
+        let mut robot = Self {
             chain,
             limits,
             base,
@@ -388,10 +401,16 @@ impl Robot {
                 };
                 // Joined at the current relative pose, so nothing jumps.
                 let relative = p.position().inv_mul(b.position());
-                let joint = FixedJointBuilder::new()
+                let mut joint = FixedJointBuilder::new()
                     .local_frame1(relative)
                     .local_frame2(Pose3::IDENTITY)
                     .contacts_enabled(false);
+                if self.sim.dynamics() == ArmDynamics::Kinematic {
+                    joint = joint.softness(SpringCoefficients::new(
+                        KINEMATIC_WELD_FREQUENCY_HZ,
+                        KINEMATIC_WELD_DAMPING_RATIO,
+                    ));
+                }
                 self.weld = Some(world.insert_impulse_joint(palm, body, joint));
             }
             (None, Some(joint)) => {
@@ -404,7 +423,7 @@ impl Robot {
     }
 
     /// Sets the motors to the commanded motion and opening.
-    fn apply(&self, world: &mut PhysicsWorld) {
+    fn apply(&mut self, world: &mut PhysicsWorld) {
         self.sim
             .set_arm_motion(world, &self.motion.q, &self.motion.v);
         self.sim.set_opening_target(world, self.opening_command);

@@ -34,4 +34,4 @@ pub use events::{SceneEvent, SceneEventKind};
 pub use robot_script::RobotScript;
 pub use scene::{FrameState, Scene};
 pub use scripted::{run_scripted, SceneReport, ScriptedOptions};
-pub use settings::SceneSettings;
+pub use settings::{ArmDynamics, SceneSettings};

@@ -105,6 +105,7 @@ impl Scene {
             MotorGains::default(),
             settings.skills.clone(),
             settings.physics.dt_s,
+            settings.robot.dynamics,
         )?;
         let frames = insert_frames(&mut world, layout, &settings);
         let rest = settings.hand_rest();

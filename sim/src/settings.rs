@@ -5,6 +5,7 @@
 
 use human_model::HandSettings;
 use nalgebra::{Point3, Vector3};
+pub use robot::physics::ArmDynamics;
 use robot::SkillSettings;
 use serde::{Deserialize, Serialize};
 
@@ -266,6 +267,10 @@ pub struct RobotPlacement {
     pub base: [f64; 3],
     /// Pedestal radius, m (a cylinder from the floor to the base).
     pub pedestal_radius: f64,
+    /// How the arm is simulated: "multibody" (effort-limited joint motors on a rapier
+    /// multibody, the reference) or "kinematic" (links that follow the commanded joints
+    /// exactly, dynamic fingers on a kinematic palm; faster, see docs/physics.md).
+    pub dynamics: ArmDynamics,
 }
 
 impl Default for RobotPlacement {
@@ -273,6 +278,7 @@ impl Default for RobotPlacement {
         Self {
             base: [0.0, 0.0, 0.67],
             pedestal_radius: 0.15,
+            dynamics: ArmDynamics::Multibody,
         }
     }
 }

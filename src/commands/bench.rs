@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use rayon::prelude::*;
 use scenarios::Protocol;
 
-use super::options::SimulationOptions;
+use super::options::{DynamicsOptions, SimulationOptions};
 use crate::genome_source::load_genome;
 
 /// Options of `neatfield bench`.
@@ -34,15 +34,19 @@ pub struct Args {
     pub episodes: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    /// With --scene or --episodes: the robot's fidelity [default: --scene measures both,
+    /// --episodes the multibody].
+    #[command(flatten)]
+    pub dynamics: DynamicsOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     if args.scene {
-        return scene(args.runs);
+        return scene(args.runs, &args.dynamics);
     }
     if args.episodes {
-        return episodes(&args.simulation);
+        return episodes(&args.simulation, &args.dynamics);
     }
     let mut protocol = Protocol::resolve(&args.protocol)?;
     protocol.settle_early.enabled |= args.settle_early;
@@ -81,30 +85,40 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The scene's speed on the reference episode.
-fn scene(runs: usize) -> Result<()> {
-    let settings = sim::SceneSettings::default();
-    let speed = sim::benchmark::measure_benchmark_episode(&settings, runs)?;
+/// The scene's speed on the reference episode, in each fidelity asked for (both by default).
+fn scene(runs: usize, dynamics: &DynamicsOptions) -> Result<()> {
+    let fidelities: Vec<sim::ArmDynamics> = match dynamics.dynamics {
+        Some(d) => vec![d.into()],
+        None => sim::ArmDynamics::ALL.to_vec(),
+    };
+    let defaults = sim::SceneSettings::default();
     println!(
         "reference episode ({} s: arm, RG2, three frames, hand; {:.0} Hz x {} substeps), fastest of {runs}:",
         sim::benchmark::BENCHMARK_SECONDS,
-        1.0 / settings.physics.dt_s,
-        settings.physics.solver_iterations
+        1.0 / defaults.physics.dt_s,
+        defaults.physics.solver_iterations
     );
-    println!(
-        "  {:.0} physics steps/s, {:.1} us/step, {:.1}x real time on one thread",
-        speed.steps_per_second,
-        1e6 * speed.seconds_per_step,
-        speed.real_time_factor
-    );
+    for fidelity in fidelities {
+        let mut settings = defaults.clone();
+        settings.robot.dynamics = fidelity;
+        let speed = sim::benchmark::measure_benchmark_episode(&settings, runs)
+            .with_context(|| format!("the {fidelity} robot"))?;
+        println!(
+            "  {fidelity:<9} {:.0} physics steps/s, {:.1} us/step, {:.1}x real time on one thread",
+            speed.steps_per_second,
+            1e6 * speed.seconds_per_step,
+            speed.real_time_factor
+        );
+    }
     Ok(())
 }
 
 /// Closed-loop episodes per second: the deployed genome on the embodied fitness's episodes.
-fn episodes(simulation: &SimulationOptions) -> Result<()> {
+fn episodes(simulation: &SimulationOptions, dynamics: &DynamicsOptions) -> Result<()> {
     let spec = load_genome("paper-fig5")?.architecture();
     let dnf = simulation.settings()?;
-    let settings = sim::fitness::EmbodiedSettings::default();
+    let mut settings = sim::fitness::EmbodiedSettings::default();
+    dynamics.apply(&mut settings.scene);
     let scenarios = settings.episodes.resolve(&settings.scene)?;
     let start = Instant::now();
     let mut simulated = 0.0;
@@ -118,9 +132,10 @@ fn episodes(simulation: &SimulationOptions) -> Result<()> {
     let parallel = start.elapsed().as_secs_f64();
     let n = scenarios.len() as f64;
     println!(
-        "{} episodes of the deployed genome ({:.1} simulated s on average):",
+        "{} episodes of the deployed genome ({:.1} simulated s on average, {} robot):",
         scenarios.len(),
-        simulated / n
+        simulated / n,
+        settings.scene.robot.dynamics
     );
     println!(
         "  1 thread {:.2} episodes/s ({:.3} s per episode, {:.0}x real time); {} threads {:.2} episodes/s",

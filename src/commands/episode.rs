@@ -9,7 +9,7 @@ use scenarios::{Layout, LayoutRules, Scenario};
 use serde_json::{json, Value};
 use sim::fitness::{run_scenario, ScenarioResult};
 
-use super::options::{hold_live, EpisodeOptions, LiveOptions, SimulationOptions};
+use super::options::{hold_live, DynamicsOptions, EpisodeOptions, LiveOptions, SimulationOptions};
 use super::scene::hand_script;
 use crate::genome_source::load_genome;
 
@@ -44,13 +44,16 @@ pub struct Args {
     pub simulation: SimulationOptions,
     #[command(flatten)]
     pub episodes: EpisodeOptions,
+    #[command(flatten)]
+    pub dynamics: DynamicsOptions,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let dnf = args.simulation.settings()?;
-    let settings = args.episodes.settings()?;
+    let mut settings = args.episodes.settings()?;
+    args.dynamics.apply(&mut settings.scene);
     // A regression layout runs with the seed regress gave it unless --seed says otherwise.
     let seed = args
         .seed

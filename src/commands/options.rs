@@ -80,6 +80,41 @@ impl EpisodeOptions {
     }
 }
 
+/// The robot's fidelity on the command line (`scene.robot.dynamics`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Dynamics {
+    /// A rapier multibody with effort-limited joint motors (the reference, the default).
+    Multibody,
+    /// Kinematic links that follow the commanded joints exactly, dynamic fingers (faster).
+    Kinematic,
+}
+
+impl From<Dynamics> for sim::ArmDynamics {
+    fn from(d: Dynamics) -> Self {
+        match d {
+            Dynamics::Multibody => sim::ArmDynamics::Multibody,
+            Dynamics::Kinematic => sim::ArmDynamics::Kinematic,
+        }
+    }
+}
+
+/// The robot's fidelity, overriding `scene.robot.dynamics` of the settings.
+#[derive(Debug, Args)]
+pub struct DynamicsOptions {
+    /// How the arm is simulated [default: scene.robot.dynamics of --embodied, else multibody].
+    #[arg(long, value_enum, value_name = "MODEL")]
+    pub dynamics: Option<Dynamics>,
+}
+
+impl DynamicsOptions {
+    /// Applies the option, if given, to the scene settings.
+    pub fn apply(&self, scene: &mut sim::SceneSettings) {
+        if let Some(d) = self.dynamics {
+            scene.robot.dynamics = d.into();
+        }
+    }
+}
+
 /// The slowest and fastest live replay speeds (simulated seconds per second).
 const MIN_SPEED: f64 = 0.001;
 const MAX_SPEED: f64 = 1000.0;

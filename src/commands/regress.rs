@@ -14,7 +14,7 @@ use sim::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
 use sim::SceneError;
 
 use super::episode::episode_json;
-use super::options::{ClusterOptions, EpisodeOptions, SimulationOptions};
+use super::options::{ClusterOptions, DynamicsOptions, EpisodeOptions, SimulationOptions};
 use crate::genome_source::load_genome;
 
 /// Options of `neatfield regress`.
@@ -43,6 +43,8 @@ pub struct Args {
     #[command(flatten)]
     pub episodes: EpisodeOptions,
     #[command(flatten)]
+    pub dynamics: DynamicsOptions,
+    #[command(flatten)]
     pub cluster: ClusterOptions,
 }
 
@@ -54,7 +56,8 @@ pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let spec = genome.architecture();
     let dnf = args.simulation.settings()?;
-    let settings = args.episodes.settings()?;
+    let mut settings = args.episodes.settings()?;
+    args.dynamics.apply(&mut settings.scene);
     let scenarios: Vec<Scenario> = (0..args.layouts as u64)
         .map(|i| Scenario::random(args.seed + i, &LayoutRules::default(), &settings.scene.hand))
         .collect::<Result<_, _>>()?;
