@@ -96,3 +96,46 @@ fn bad_scene_input_gets_a_message_not_a_panic() {
         );
     }
 }
+
+#[test]
+fn the_robot_fidelity_is_chosen_on_the_command_line_and_bench_scene_reports_both() {
+    let out = neatfield(&["bench", "--scene", "--runs", "1"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    for fidelity in ["multibody", "kinematic"] {
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.trim_start().starts_with(fidelity) && l.contains("x real time")),
+            "no {fidelity} figure: {stdout}"
+        );
+    }
+    let one = neatfield(&["bench", "--scene", "--runs", "1", "--dynamics", "kinematic"]);
+    let stdout = String::from_utf8_lossy(&one.stdout);
+    assert!(one.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("kinematic") && !stdout.contains("multibody"),
+        "{stdout}"
+    );
+    // The kinematic deployed genome on a Table 1 scenario: right, packed.
+    let out = neatfield(&[
+        "episode",
+        "--genome",
+        "paper-fig5",
+        "--scenario",
+        "table1-s0l1",
+        "--dynamics",
+        "kinematic",
+        "--json",
+    ]);
+    let report = json(&out);
+    assert_eq!(report["wrong"], 0, "{report}");
+    assert_eq!(report["packed"], 1, "{report}");
+    let bad = neatfield(&["regress", "--genome", "paper-fig5", "--dynamics", "rigid"]);
+    assert!(!bad.status.success());
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        stderr.contains("rigid") && stderr.contains("multibody") && stderr.contains("kinematic"),
+        "{stderr}"
+    );
+}

@@ -88,7 +88,7 @@ fn rate_limited_motion_to_a_pick_pose_respects_velocity_limits_and_reaches_the_i
     let chain = model.arm_to_tcp().unwrap();
     let limits = chain.limits();
     let link7_chain = model.chain("iiwa_link_0", "iiwa_link_7").unwrap();
-    let (mut world, robot) = world_with_robot(&model);
+    let (mut world, mut robot) = world_with_robot(&model);
     let gripper = robot.link("rg2_base").unwrap();
     let link7 = robot.link("iiwa_link_7").unwrap();
 

@@ -121,8 +121,10 @@ fn the_deployed_genome_is_right_on_every_table1_scenario_with_the_kinematic_arm(
     let spec = Genome::from_json_str(text, "paper-fig5")
         .expect("valid genome")
         .architecture();
-    let mut settings = EmbodiedSettings::default();
-    settings.scene = kinematic();
+    let settings = EmbodiedSettings {
+        scene: kinematic(),
+        ..Default::default()
+    };
     for name in scenarios::scenario::BUILTIN {
         let scenario = Scenario::builtin(name).expect("built-in scenario");
         let result =
@@ -143,5 +145,16 @@ fn the_deployed_genome_is_right_on_every_table1_scenario_with_the_kinematic_arm(
             j.counts
         );
         assert!(result.fitness.total > 0.9, "{name}: {:?}", result.fitness);
+    }
+}
+
+#[test]
+fn the_reference_episode_packs_every_frame_in_both_fidelities() {
+    for settings in [SceneSettings::default(), kinematic()] {
+        let dynamics = settings.robot.dynamics;
+        let report = sim::benchmark::run_benchmark_episode(&settings).expect("episode");
+        assert!(report.failure.is_none(), "{dynamics}: {:?}", report.failure);
+        assert_eq!(report.in_container.len(), 3, "{dynamics}: {report:?}");
+        assert_eq!(report.robot_hand_contacts, 0, "{dynamics}");
     }
 }
