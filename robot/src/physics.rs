@@ -61,6 +61,14 @@ const KINEMATIC_ROBOT_GROUP: Group = Group::GROUP_32;
 /// grasp never settled. The fingers' mass loads nothing else: the palm they hang on is kinematic.
 pub const KINEMATIC_FINGER_MASS_FACTOR: f32 = 8.0;
 
+/// Stiffness of the joint that keeps the kinematic fidelity's fingers centred on the palm,
+/// N/m, and its damping, N s/m: the RG2's linkage, stiff and not force-limited (the grip force
+/// is the other joint's).
+const KINEMATIC_CENTRING_STIFFNESS: f32 = 1e5;
+
+/// See [`KINEMATIC_CENTRING_STIFFNESS`].
+const KINEMATIC_CENTRING_DAMPING: f32 = 1e3;
+
 /// The coordinate of a revolute multibody joint's angle in its coordinates (AngX).
 const REVOLUTE_COORDINATE: usize = 3;
 
@@ -370,18 +378,58 @@ fn insert_kinematic(
     urdf_robot.joints.retain(|j| {
         FINGER_JOINTS.contains(&urdf.joints[j.source_urdf_joint_index()].name.as_str())
     });
-    for joint in urdf_robot.joints.iter_mut() {
+    // The RG2's fingers are one mechanism (the right mimics the left). rapier couples DoFs of
+    // multibodies only, so the coupling is built from two joints: the left finger slides on the
+    // palm (its joint keeps the pair centred), and the right finger slides on the left one, its
+    // coordinate the opening, with the grip motor. Two fingers each on the palm, each with its
+    // own capped motor, left the pair free to slide together: a joint carry pulled the bar with
+    // both pads to one side of the gripper until it hooked a pad.
+    let order: Vec<Option<usize>> = FINGER_JOINTS
+        .iter()
+        .map(|name| {
+            urdf_robot
+                .joints
+                .iter()
+                .position(|j| urdf.joints[j.source_urdf_joint_index()].name == *name)
+        })
+        .collect();
+    let [Some(centre_id), Some(grip_id)] = order[..] else {
+        return Err(RobotError::UnknownJoint {
+            file: model.source().to_string(),
+            joint: FINGER_JOINTS.join(", "),
+        });
+    };
+    let centre_frames = (
+        urdf_robot.joints[centre_id].joint.local_frame1,
+        urdf_robot.joints[centre_id].joint.local_frame2,
+    );
+    let left_body = urdf_robot.joints[centre_id].link2;
+    for (id, joint) in urdf_robot.joints.iter_mut().enumerate() {
         let name = urdf.joints[joint.source_urdf_joint_index()].name.clone();
         let effort = finger_effort(&name)?;
         let data = &mut joint.joint;
         data.set_motor_model(JointAxis::LinX, MotorModel::ForceBased);
-        data.set_motor_position(
-            JointAxis::LinX,
-            0.0,
-            gains.finger_stiffness,
-            gains.finger_damping,
-        );
-        data.set_motor_max_force(JointAxis::LinX, effort);
+        if id == grip_id {
+            // Its palm frame seen from the left finger at its closed position.
+            let (left1, left2) = centre_frames;
+            data.local_frame1 = left2 * left1.inverse() * data.local_frame1;
+            data.set_limits(JointAxis::LinX, [0.0, 2.0 * FINGER_TRAVEL_M as f32]);
+            data.set_motor_position(
+                JointAxis::LinX,
+                0.0,
+                gains.finger_stiffness,
+                gains.finger_damping,
+            );
+            data.set_motor_max_force(JointAxis::LinX, effort);
+            joint.link1 = left_body;
+        } else {
+            data.set_motor_position(
+                JointAxis::LinX,
+                0.0,
+                KINEMATIC_CENTRING_STIFFNESS,
+                KINEMATIC_CENTRING_DAMPING,
+            );
+        }
         finger_joints.push((name, effort));
     }
     let handles = urdf_robot.insert_using_impulse_joints(
@@ -409,7 +457,10 @@ fn insert_kinematic(
         .collect::<Result<_, RobotError>>()?;
     let mut palm = None;
     for ((name, effort), handle) in finger_joints.iter().zip(&handles.joints) {
-        palm = Some(handle.link1);
+        if *name == FINGER_JOINTS[0] {
+            // The centring joint hangs the left finger on the palm.
+            palm = Some(handle.link1);
+        }
         inserted.push(SimJoint {
             name: name.clone(),
             handle: JointHandle::Impulse(handle.joint),
@@ -529,6 +580,16 @@ impl SimRobot {
 
     /// Sets the gripper opening target (m between the pads, 0..0.110), half on each finger.
     pub fn set_opening_target(&self, world: &mut PhysicsWorld, opening: f64) {
+        if let Some(k) = &self.kinematic {
+            // The grip joint closes to the opening; the centring joint keeps the left finger
+            // at half the opening there is.
+            let [left, right] = k.finger_states(world, &self.fingers);
+            let half = (0.5 * (left.0 + right.0)).clamp(0.0, FINGER_TRAVEL_M);
+            let full = opening.clamp(0.0, 2.0 * FINGER_TRAVEL_M);
+            set_target(world, &self.fingers[0], half as f32);
+            set_target(world, &self.fingers[1], full as f32);
+            return;
+        }
         let each = (0.5 * opening).clamp(0.0, FINGER_TRAVEL_M) as f32;
         for joint in &self.fingers {
             set_target(world, joint, each);
@@ -551,10 +612,8 @@ impl SimRobot {
     /// The finger positions (m, left and right) as simulated; their sum is the opening.
     pub fn finger_positions(&self, world: &PhysicsWorld) -> [f64; 2] {
         if let Some(k) = &self.kinematic {
-            return [0, 1].map(|i| {
-                finger_state(world, &self.fingers[i], k.palm, k.finger_bodies[i])
-                    .map_or(f64::NAN, |s| s.0)
-            });
+            let [left, right] = k.finger_states(world, &self.fingers);
+            return [left.0, right.0];
         }
         [
             position(world, &self.fingers[0]),
@@ -583,37 +642,52 @@ impl SimRobot {
                 })
                 .unwrap_or(0.0),
             (JointHandle::Kinematic(i), Some(k)) => k.v.get(i).copied().unwrap_or(0.0),
-            (JointHandle::Impulse(_), Some(k)) => self
-                .fingers
-                .iter()
-                .position(|f| f.name == joint.name)
-                .and_then(|i| finger_state(world, joint, k.palm, k.finger_bodies[i]))
-                .map_or(0.0, |s| s.1),
+            (JointHandle::Impulse(_), Some(k)) => {
+                let [left, right] = k.finger_states(world, &self.fingers);
+                if joint.name == self.fingers[0].name {
+                    left.1
+                } else {
+                    right.1
+                }
+            }
             _ => 0.0,
         }
     }
 }
 
-/// A finger's position along its joint axis (m from closed) and its speed (m/s) relative to the
-/// palm, from the bodies' poses and velocities (kinematic fidelity).
-fn finger_state(
+/// A prismatic impulse joint's coordinate (m) and rate (m/s): where `body2` is along the joint
+/// axis from `body1`, from the bodies' poses and velocities (kinematic fidelity).
+fn slide_state(
     world: &PhysicsWorld,
     joint: &SimJoint,
-    palm: RigidBodyHandle,
-    finger: RigidBodyHandle,
+    body1: RigidBodyHandle,
+    body2: RigidBodyHandle,
 ) -> Option<(f64, f64)> {
     let JointHandle::Impulse(handle) = joint.handle else {
         return None;
     };
     let data = &world.impulse_joints.get(handle)?.data;
-    let (palm, finger) = (world.bodies.get(palm)?, world.bodies.get(finger)?);
-    let frame1 = *palm.position() * data.local_frame1;
-    let frame2 = *finger.position() * data.local_frame2;
+    let (one, two) = (world.bodies.get(body1)?, world.bodies.get(body2)?);
+    let frame1 = *one.position() * data.local_frame1;
+    let frame2 = *two.position() * data.local_frame2;
     let along = frame1.inv_mul(&frame2).translation.x;
     let axis = frame1.rotation * Vector::X;
     let point = frame2.translation;
-    let rate = (finger.velocity_at_point(point) - palm.velocity_at_point(point)).dot(axis);
+    let rate = (two.velocity_at_point(point) - one.velocity_at_point(point)).dot(axis);
     Some((along as f64, rate as f64))
+}
+
+impl KinematicArm {
+    /// Each finger's position (m out from closed) and speed (m/s), left then right: the left
+    /// from its joint on the palm, the right as the opening (its joint on the left finger)
+    /// less the left.
+    fn finger_states(&self, world: &PhysicsWorld, fingers: &[SimJoint]) -> [(f64, f64); 2] {
+        let [left, right] = self.finger_bodies;
+        let nan = (f64::NAN, 0.0);
+        let centre = slide_state(world, &fingers[0], self.palm, left).unwrap_or(nan);
+        let opening = slide_state(world, &fingers[1], left, right).unwrap_or(nan);
+        [centre, (opening.0 - centre.0, opening.1 - centre.1)]
+    }
 }
 
 /// Sets one joint's motor target, keeping its gains and force cap.
@@ -722,8 +796,14 @@ impl SimRobot {
             }
         }
         let each = (0.5 * opening).clamp(0.0, FINGER_TRAVEL_M) as f32;
-        let palm = *world.bodies[k.palm].position();
-        for (joint, &finger) in self.fingers.iter().zip(&k.finger_bodies) {
+        // The left finger `each` out from the palm, the right `2 each` out from the left.
+        let mut parent = *world.bodies[k.palm].position();
+        for ((joint, &finger), slide) in self
+            .fingers
+            .iter()
+            .zip(&k.finger_bodies)
+            .zip([each, 2.0 * each])
+        {
             let JointHandle::Impulse(handle) = joint.handle else {
                 continue;
             };
@@ -731,13 +811,14 @@ impl SimRobot {
                 continue;
             };
             let data = &impulse.data;
-            let slide = Pose::from_translation(Vector::X * each);
-            let pose = palm * data.local_frame1 * slide * data.local_frame2.inverse();
+            let shift = Pose::from_translation(Vector::X * slide);
+            let pose = parent * data.local_frame1 * shift * data.local_frame2.inverse();
             if let Some(body) = world.bodies.get_mut(finger) {
                 body.set_position(pose, true);
                 body.set_linvel(Vector::ZERO, true);
                 body.set_angvel(Vector::ZERO, true);
             }
+            parent = pose;
         }
         self.set_opening_target(world, opening);
     }
@@ -783,7 +864,9 @@ impl SimRobot {
 
     /// Caps the finger motors' force: the grip force once the pads are on an object.
     pub fn set_grip_force(&self, world: &mut PhysicsWorld, force: f64) {
-        for joint in &self.fingers {
+        // In the kinematic fidelity the grip is the second finger joint's alone.
+        let skip = usize::from(self.kinematic.is_some());
+        for joint in self.fingers.iter().skip(skip) {
             let cap = force.min(joint.effort as f64) as f32;
             match joint.handle {
                 JointHandle::Multibody(handle) => {
