@@ -379,9 +379,17 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
             .map(|l| format!("{l}\n"))
             .collect();
         assert_ne!(earlier, text);
+        // One whose selection ran the multibody arm (before episodes.dynamics).
+        let multibody: String = text
+            .lines()
+            .filter(|l| *l != "dynamics = \"kinematic\"")
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_ne!(multibody, text);
         for (copy, says) in [
             ("[episodes\n", "embodied.toml"),
             (earlier.as_str(), "earlier"),
+            (multibody.as_str(), "no episodes.dynamics"),
         ] {
             std::fs::write(dir.join("embodied.toml"), copy).expect("write");
             let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))

@@ -42,8 +42,14 @@ impl TestServer {
             .spawn()
             .expect("nats-server is not installed: apt-get install -y nats-server");
         let ports = dir.join(format!("nats-server_{}.ports", child.id()));
-        let url = wait_for_url(&ports);
-        TestServer { child, dir, url }
+        // Made first, so that a server that never answers is stopped by the drop.
+        let mut server = TestServer {
+            child,
+            dir,
+            url: String::new(),
+        };
+        server.url = wait_for_url(&ports);
+        server
     }
 
     /// Its URL.

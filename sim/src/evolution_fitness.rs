@@ -63,7 +63,10 @@ pub fn check_share(share: f64) -> Result<(), crate::SceneError> {
 pub struct EmbodiedEvaluator<'a> {
     protocol: Protocol,
     dnf: DnfSettings,
+    /// The episodes of selection: the settings given, the arm in `episodes.dynamics`.
     settings: EmbodiedSettings,
+    /// The episodes of a stop candidate's confirmations: the settings as given.
+    confirm_settings: EmbodiedSettings,
     /// The named scenarios (first stage).
     named: Vec<Scenario>,
     /// The random layouts when they are the same for every evaluation.
@@ -127,10 +130,14 @@ impl<'a> EmbodiedEvaluator<'a> {
         // Drawn once to check the settings even when each evaluation draws its own.
         let random = settings.episodes.random_for(0, &settings.scene)?;
         let fixed_random = (settings.episodes.random_draw == RandomDraw::Fixed).then_some(random);
+        let confirm_settings = settings.clone();
+        let mut settings = settings;
+        settings.scene.robot.dynamics = settings.episodes.dynamics;
         Ok(Self {
             protocol,
             dnf,
             settings,
+            confirm_settings,
             named,
             fixed_random,
             prefilter,
@@ -219,6 +226,7 @@ impl<'a> EmbodiedEvaluator<'a> {
     fn episodes(
         &self,
         genomes: &[(&controller::ArchitectureSpec, u64)],
+        settings: &EmbodiedSettings,
     ) -> Result<Vec<Option<Vec<ScenarioResult>>>, String> {
         let mut plans = Vec::with_capacity(genomes.len());
         for &(spec, seed) in genomes {
@@ -284,7 +292,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                         spec: plan.spec,
                         dnf: &self.dnf,
                         scenario,
-                        settings: &self.settings,
+                        settings,
                         seed: plan.seed.wrapping_add((offset + i) as u64),
                     });
                 }
@@ -419,6 +427,28 @@ impl Evaluator for EmbodiedEvaluator<'_> {
         jobs: &[(&Genome, u64)],
         priors: &[Option<&Fitness>],
     ) -> Vec<Fitness> {
+        self.evaluate_in(jobs, priors, &self.settings)
+    }
+
+    /// Confirmations run in the reference fidelity (`scene.robot.dynamics` as given).
+    fn confirm(&self, genome: &Genome, seed: u64, prior: Option<&Fitness>) -> Fitness {
+        self.evaluate_in(&[(genome, seed)], &[prior], &self.confirm_settings)
+            .remove(0)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.failure.lock().ok().and_then(|f| f.clone())
+    }
+}
+
+impl EmbodiedEvaluator<'_> {
+    /// [`Evaluator::evaluate_all_with_priors`] with the episodes in `settings`.
+    fn evaluate_in(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+        settings: &EmbodiedSettings,
+    ) -> Vec<Fitness> {
         assert_eq!(priors.len(), jobs.len(), "one prior per genome");
         self.genomes.fetch_add(jobs.len(), Ordering::Relaxed);
         // An elite with an embodied record runs its episodes whatever its abstract draw and
@@ -490,7 +520,7 @@ impl Evaluator for EmbodiedEvaluator<'_> {
         self.embodied.fetch_add(embodied.len(), Ordering::Relaxed);
         let plans: Vec<(&controller::ArchitectureSpec, u64)> =
             embodied.iter().map(|&i| (&first[i].0, jobs[i].1)).collect();
-        let mut results = match self.episodes(&plans) {
+        let mut results = match self.episodes(&plans, settings) {
             Ok(r) => r,
             Err(message) => {
                 // Never recorded: the generation loop stops on the failure first.
@@ -508,9 +538,5 @@ impl Evaluator for EmbodiedEvaluator<'_> {
                 first => self.without_episodes(first),
             })
             .collect()
-    }
-
-    fn failure(&self) -> Option<String> {
-        self.failure.lock().ok().and_then(|f| f.clone())
     }
 }

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::{Episode, EpisodeOutcome, LoopSettings};
 use crate::error::SceneError;
-use crate::settings::SceneSettings;
+use crate::settings::{ArmDynamics, SceneSettings};
 
 /// How the components weigh in the total, and what counts as safe.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -90,6 +90,12 @@ pub struct EpisodeSet {
     pub max_failure_rate: f64,
     /// ... with this posterior probability.
     pub confidence: f64,
+    /// Evolution: the robot fidelity of the episodes selection runs. Kinematic (the arm follows
+    /// its planned trajectory exactly) is about 3x faster and gave the same verdicts as the
+    /// multibody on 400 layouts for two genomes (docs/physics.md); a stop candidate's
+    /// confirmations run in `scene.robot.dynamics` (the multibody by default), as `regress`
+    /// and `episode` do.
+    pub dynamics: ArmDynamics,
 }
 
 impl Default for EpisodeSet {
@@ -107,6 +113,7 @@ impl Default for EpisodeSet {
             pool_evidence: true,
             max_failure_rate: 0.005,
             confidence: 0.95,
+            dynamics: ArmDynamics::Kinematic,
         }
     }
 }

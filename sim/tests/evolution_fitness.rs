@@ -300,3 +300,44 @@ fn the_embodied_preset_breeds_from_the_genomes_that_ran_episodes() {
         Some(sim::evolution_fitness::EPISODE_FITNESS_FLOOR)
     );
 }
+
+/// Runs episodes locally and notes the fidelity each ran in.
+#[derive(Default)]
+struct Noting(std::sync::Mutex<Vec<sim::ArmDynamics>>);
+
+impl sim::runner::EpisodeRunner for Noting {
+    fn run_episodes(
+        &self,
+        jobs: &[sim::runner::EpisodeJob<'_>],
+    ) -> Result<Vec<Result<sim::fitness::ScenarioResult, sim::SceneError>>, sim::runner::RunnerError>
+    {
+        if let Ok(mut seen) = self.0.lock() {
+            seen.extend(jobs.iter().map(|j| j.settings.scene.robot.dynamics));
+        }
+        sim::runner::LocalRunner.run_episodes(jobs)
+    }
+}
+
+#[test]
+fn selection_runs_the_kinematic_arm_and_confirmations_the_multibody() {
+    let mut settings = small_set(RandomDraw::Fixed);
+    settings.episodes.random = 0;
+    assert_eq!(settings.episodes.dynamics, sim::ArmDynamics::Kinematic);
+    assert_eq!(settings.scene.robot.dynamics, sim::ArmDynamics::Multibody);
+    let protocol = Protocol::resolve("paper").expect("paper protocol");
+    let noting = Noting::default();
+    let evaluator =
+        EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.0)
+            .expect("evaluator")
+            .with_runner(&noting, None);
+    let genome = builtin("paper-fig5");
+    let taken = |noting: &Noting| std::mem::take(&mut *noting.0.lock().expect("lock"));
+    let selected = evaluator.evaluate(&genome, 3);
+    assert_eq!(taken(&noting), vec![sim::ArmDynamics::Kinematic]);
+    let confirmed = evaluator.confirm(&genome, 3, Some(&selected));
+    assert_eq!(taken(&noting), vec![sim::ArmDynamics::Multibody]);
+    // The confirmation's episode is pooled into the record it was given.
+    let trials = |f: &evolution::neat::population::Fitness| f.evidence.map(|e| e.trials);
+    assert_eq!(trials(&selected), Some(1));
+    assert_eq!(trials(&confirmed), Some(2));
+}

@@ -608,32 +608,49 @@ pub fn run(args: Args) -> Result<()> {
 fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettings> {
     let path = folder.path(EMBODIED_SETTINGS_FILE);
     if resumed {
-        let earlier = || {
+        let earlier = |key: &str, why: &str| {
             anyhow!(
-                "{} was made by an earlier neatfield whose embodied fitness differs (no \
-                 scene.skills.weld_grasp in {}): resume it with that version, or start a new run",
+                "{} was made by an earlier neatfield whose embodied fitness differs (no {key} in \
+                 {}: {why}): resume it with that version, or start a new run",
                 folder.path(".").display(),
                 EMBODIED_SETTINGS_FILE
             )
         };
+        let no_weld = || {
+            earlier(
+                "scene.skills.weld_grasp",
+                "its grasps held by friction alone",
+            )
+        };
         if !path.exists() {
-            return Err(earlier());
+            return Err(no_weld());
         }
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read {}", path.display()))?;
         let invalid = || format!("{}: not valid embodied settings", path.display());
         let table: toml::Table = toml::from_str(&text).with_context(invalid)?;
-        // The newest key of the settings: a folder without it was scored (or confirmed)
-        // differently (grasps held by friction alone, the oracle of the time).
-        let current = table
-            .get("scene")
-            .and_then(|s| s.get("skills"))
-            .and_then(|s| s.get("weld_grasp"))
-            .is_some();
+        // The newest keys of the settings: a folder without one was scored (or confirmed)
+        // differently.
+        let has = |section: &str, sub: Option<&str>, key: &str| {
+            let table = table.get(section);
+            let table = match sub {
+                Some(sub) => table.and_then(|t| t.get(sub)),
+                None => table,
+            };
+            table.and_then(|t| t.get(key)).is_some()
+        };
+        let welded = has("scene", Some("skills"), "weld_grasp");
+        let fidelity = has("episodes", None, "dynamics");
         let settings: EmbodiedSettings =
             toml::Value::Table(table).try_into().with_context(invalid)?;
-        if !current {
-            return Err(earlier());
+        if !welded {
+            return Err(no_weld());
+        }
+        if !fidelity {
+            return Err(earlier(
+                "episodes.dynamics",
+                "every episode of its selection ran the multibody arm",
+            ));
         }
         return Ok(settings);
     }

@@ -94,6 +94,19 @@ pub trait Evaluator: Sync {
         true
     }
 
+    /// Evaluates a stop candidate once more, to confirm it (`prior`: its fitness with its
+    /// record, when the evaluator pools evidence). The default is the evaluation selection
+    /// uses; an evaluator whose selection runs a cheaper model of the task confirms in the
+    /// reference model.
+    fn confirm(&self, genome: &Genome, seed: u64, prior: Option<&Fitness>) -> Fitness {
+        match prior {
+            Some(prior) => self
+                .evaluate_all_with_priors(&[(genome, seed)], &[Some(prior)])
+                .remove(0),
+            None => self.evaluate(genome, seed),
+        }
+    }
+
     /// Why some evaluations could not be done at all (an evaluator whose work runs elsewhere
     /// and was lost): the generation loop then stops with this message before it records or
     /// checkpoints the generation, whose fitnesses are not real. The default never fails.
@@ -473,9 +486,7 @@ impl Population {
         if before.evidence.is_some() {
             let mut current = before.clone();
             for i in 0..extra {
-                let mut next = evaluator
-                    .evaluate_all_with_priors(&[(genome, seed_of(i))], &[Some(&current)])
-                    .remove(0);
+                let mut next = evaluator.confirm(genome, seed_of(i), Some(&current));
                 self.evaluations += 1;
                 // An evaluation that could not run keeps the record it was given.
                 if next.evidence.is_none() {
@@ -491,7 +502,7 @@ impl Population {
         } else {
             let results: Vec<Fitness> = (0..extra)
                 .into_par_iter()
-                .map(|i| evaluator.evaluate(genome, seed_of(i)))
+                .map(|i| evaluator.confirm(genome, seed_of(i), None))
                 .collect();
             self.evaluations += extra as u64;
             let mut worst = before.clone();
