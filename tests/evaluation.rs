@@ -245,3 +245,58 @@ fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_po
         }
     }
 }
+
+#[test]
+fn a_staged_evaluation_stops_at_the_first_phase_below_its_floor_and_scores_the_rest_zero() {
+    let protocol = Protocol::builtin("paper-layouts").expect("protocol");
+    let settings = DnfSettings::default();
+    // The deployed genome meets every objective: staged or not, the same evaluation.
+    let spec = deployed().architecture();
+    let whole = evaluate(&spec, &protocol, &settings, 4).expect("evaluation");
+    let staged =
+        scenarios::evaluate_until(&spec, &protocol, &settings, 4, Some(0.75)).expect("staged");
+    assert_eq!(whole, staged);
+    // Without the hand's inhibition the genome misses an objective somewhere: up to that
+    // phase the objectives are the whole evaluation's, after it 0, in fewer steps.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/no-hand-inhibition.json"
+    ))
+    .expect("fixture");
+    let spec = Genome::from_json_str(&text, "no-hand-inhibition")
+        .expect("genome")
+        .architecture();
+    let whole = evaluate(&spec, &protocol, &settings, 4).expect("evaluation");
+    let staged =
+        scenarios::evaluate_until(&spec, &protocol, &settings, 4, Some(0.75)).expect("staged");
+    let first_miss = whole
+        .objectives
+        .iter()
+        .position(|o| o.score < 0.75)
+        .expect("the genome misses an objective");
+    // The stop comes at the end of the phase of the first miss.
+    let mut end = 0;
+    for phase in &protocol.phases {
+        end += phase.checks.len();
+        if end > first_miss {
+            break;
+        }
+    }
+    assert!(
+        end < whole.objectives.len(),
+        "the miss is before the last phase"
+    );
+    assert_eq!(staged.objectives[..end], whole.objectives[..end]);
+    assert!(staged.objectives[end..].iter().all(|o| o.score == 0.0));
+    assert_eq!(staged.objectives.len(), whole.objectives.len());
+    assert!(
+        staged.steps < whole.steps,
+        "{} >= {}",
+        staged.steps,
+        whole.steps
+    );
+    assert!(staged.total <= whole.total && !staged.success);
+    // No floor: the whole evaluation.
+    let none = scenarios::evaluate_until(&spec, &protocol, &settings, 4, None).expect("whole");
+    assert_eq!(none, whole);
+}

@@ -29,6 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         dnf: controller::DnfSettings::default(),
         genomes: Vec::new(),
         seeds: Vec::new(),
+        floor: None,
     };
     // A first round warms the connection and the consumers.
     coordinator.run((0..50).map(|_| empty()).collect())?;

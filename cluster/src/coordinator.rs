@@ -446,6 +446,7 @@ pub struct ClusterEvaluator<'a> {
     protocol: Protocol,
     dnf: DnfSettings,
     batch: usize,
+    floor: Option<f64>,
     failure: Mutex<Option<String>>,
 }
 
@@ -462,8 +463,15 @@ impl<'a> ClusterEvaluator<'a> {
             protocol,
             dnf,
             batch: batch.max(1),
+            floor: None,
             failure: Mutex::new(None),
         }
+    }
+
+    /// Stops each evaluation at `floor` (a staged pre-filter), as the local evaluator does.
+    pub fn with_floor(mut self, floor: Option<f64>) -> Self {
+        self.floor = floor;
+        self
     }
 
     fn fail(&self, message: String) {
@@ -480,6 +488,7 @@ impl<'a> ClusterEvaluator<'a> {
                 dnf: self.dnf,
                 genomes: chunk.iter().map(|(g, _)| (*g).clone()).collect(),
                 seeds: chunk.iter().map(|&(_, s)| s).collect(),
+                floor: self.floor,
             })
             .collect();
         let sizes: Vec<usize> = payloads.iter().map(Payload::size).collect();

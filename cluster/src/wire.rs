@@ -118,6 +118,9 @@ pub enum Payload {
         genomes: Vec<Genome>,
         /// One seed per genome.
         seeds: Vec<u64>,
+        /// Where an evaluation stops (a staged pre-filter; None: evaluated whole).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        floor: Option<f64>,
     },
     /// One closed-loop episode.
     Episode {

@@ -8,7 +8,8 @@ use sim::fitness::run_scenario;
 
 use crate::wire::{Outcome, Payload};
 
-/// The abstract fitness of a genome: the protocol's objectives and their total. Genomes of a
+/// The abstract fitness of a genome: the protocol's objectives and their total, the evaluation
+/// stopped at `floor` as [`scenarios::evaluate_until`] does. Genomes of a
 /// run are valid by construction; one whose evaluation cannot run scores nothing rather than
 /// stopping the run. A local abstract run scores with this function too.
 pub fn abstract_fitness(
@@ -16,8 +17,9 @@ pub fn abstract_fitness(
     protocol: &Protocol,
     dnf: &DnfSettings,
     seed: u64,
+    floor: Option<f64>,
 ) -> Fitness {
-    match scenarios::evaluate(&genome.architecture(), protocol, dnf, seed) {
+    match scenarios::evaluate_until(&genome.architecture(), protocol, dnf, seed, floor) {
         Ok(e) => Fitness::new(e.scores(), e.total),
         Err(_) => Fitness::new(vec![0.0; protocol.objective_names().len()], 0.0),
     }
@@ -31,6 +33,7 @@ pub fn execute(payload: &Payload) -> Outcome {
             dnf,
             genomes,
             seeds,
+            floor,
         } => {
             if genomes.len() != seeds.len() {
                 return Outcome::Failed(format!(
@@ -43,7 +46,7 @@ pub fn execute(payload: &Payload) -> Outcome {
                 genomes
                     .iter()
                     .zip(seeds)
-                    .map(|(g, &s)| abstract_fitness(g, protocol, dnf, s))
+                    .map(|(g, &s)| abstract_fitness(g, protocol, dnf, s, *floor))
                     .collect(),
             )
         }

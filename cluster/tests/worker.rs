@@ -60,11 +60,12 @@ fn a_malformed_job_is_dropped_and_the_worker_goes_on() {
             dnf,
             genomes: vec![genome.clone(), genome.clone()],
             seeds: vec![5, 6],
+            floor: None,
         }])
         .expect("the job runs");
     let local: Vec<_> = [5, 6]
         .iter()
-        .map(|&s| cluster::work::abstract_fitness(&genome, &protocol, &dnf, s))
+        .map(|&s| cluster::work::abstract_fitness(&genome, &protocol, &dnf, s, None))
         .collect();
     assert_eq!(outcomes, vec![Outcome::Fitness(local)]);
     stop.send(true).expect("stop");

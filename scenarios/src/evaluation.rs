@@ -54,6 +54,20 @@ pub fn evaluate(
     settings: &DnfSettings,
     seed: u64,
 ) -> Result<Evaluation, ScenarioError> {
+    evaluate_until(spec, protocol, settings, seed, None)
+}
+
+/// [`evaluate`], stopped after the first phase with an objective below `floor` (None: never):
+/// the simulation is one continuous run, so the objectives read before the stop are those of
+/// the whole evaluation, and the ones never read score 0. A genome that reaches every phase is
+/// scored exactly as by [`evaluate`]; one that stops earlier scores more the further it got.
+pub fn evaluate_until(
+    spec: &ArchitectureSpec,
+    protocol: &Protocol,
+    settings: &DnfSettings,
+    seed: u64,
+    floor: Option<f64>,
+) -> Result<Evaluation, ScenarioError> {
     let arch = Architecture::new(spec, *settings, seed)?;
     for id in protocol.fields_used() {
         arch.field_index(id)
@@ -69,15 +83,20 @@ pub fn evaluate(
     };
     let mut objectives = Vec::new();
     let mut weights = Vec::new();
+    let mut stopped = false;
     for phase in &protocol.phases {
-        run.phase(phase)?;
+        if !stopped {
+            run.phase(phase)?;
+        }
         for check in &phase.checks {
             objectives.push(Objective {
                 name: check.name.clone(),
-                score: run.score(check)?,
+                score: if stopped { 0.0 } else { run.score(check)? },
             });
             weights.push(check.weight);
         }
+        let start = objectives.len() - phase.checks.len();
+        stopped |= floor.is_some_and(|f| objectives[start..].iter().any(|o| o.score < f));
     }
     let weight_sum: f64 = weights.iter().sum();
     let total = if weight_sum > 0.0 {

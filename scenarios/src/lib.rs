@@ -11,7 +11,7 @@ pub mod scenario;
 pub mod scoring;
 
 pub use error::ScenarioError;
-pub use evaluation::{evaluate, Evaluation, Objective};
+pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};
 pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
 pub use oracle::{
     expected, judge, render_table1, table1, Counts, EpisodeRecord, Expectation, Expected,

@@ -45,6 +45,10 @@ pub const EPISODE_FITNESS_FLOOR: f64 = 1.0;
 /// share of right episodes): below the stop rule's 0.90, so such a record never stops a run.
 const IMPERFECT_RECORD_CEILING: f64 = 0.89;
 
+/// The default pre-filter: every abstract objective at least this before a genome runs
+/// episodes.
+pub const DEFAULT_PREFILTER: f64 = 0.75;
+
 /// The default largest share of a generation's genomes that runs episodes.
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
@@ -341,9 +345,20 @@ impl<'a> EmbodiedEvaluator<'a> {
         evidence.failure_rate_below(set.max_failure_rate) >= set.confidence
     }
 
+    /// Where a staged pre-filter stops an abstract evaluation: the threshold, or None when
+    /// every genome is evaluated whole.
+    pub fn abstract_floor(&self) -> Option<f64> {
+        self.settings
+            .episodes
+            .staged_prefilter
+            .then_some(self.prefilter)
+    }
+
     /// The abstract evaluation: its objectives and total, or None if it cannot run.
     fn abstract_stage(&self, spec: &controller::ArchitectureSpec, seed: u64) -> Option<Fitness> {
-        let evaluation = scenarios::evaluate(spec, &self.protocol, &self.dnf, seed).ok()?;
+        let floor = self.abstract_floor();
+        let evaluation =
+            scenarios::evaluate_until(spec, &self.protocol, &self.dnf, seed, floor).ok()?;
         Some(Fitness::new(evaluation.scores(), evaluation.total))
     }
 

@@ -77,6 +77,10 @@ pub struct EpisodeSet {
     /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
     /// wrong in one stage runs no further ones, as it already misses "every episode right".
     pub stage_size: usize,
+    /// Evolution: a genome's abstract pre-filter stops after the first phase with an objective
+    /// below the threshold, the objectives never read scoring 0 (a genome that got further
+    /// scores more): a genome already below it needs no more of the evaluation.
+    pub staged_prefilter: bool,
     /// Evolution: a species elite carried over unchanged pools its new episodes with those of
     /// its earlier generations, so selection rests on everything seen of it rather than on one
     /// noisy evaluation.
@@ -110,6 +114,7 @@ impl Default for EpisodeSet {
             random_draw: RandomDraw::PerEvaluation,
             confirmations: None,
             stage_size: 8,
+            staged_prefilter: true,
             pool_evidence: true,
             max_failure_rate: 0.005,
             confidence: 0.95,

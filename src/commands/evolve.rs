@@ -16,7 +16,7 @@ use evolution::Genome;
 use indicatif::{ProgressBar, ProgressStyle};
 use scenarios::Protocol;
 use sim::evolution_fitness::{
-    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE,
+    check_share, EmbodiedCounts, EmbodiedEvaluator, DEFAULT_EMBODIED_SHARE, DEFAULT_PREFILTER,
 };
 use sim::fitness::EmbodiedSettings;
 
@@ -61,7 +61,7 @@ pub struct Args {
     pub fitness: FitnessKind,
     /// Embodied fitness: the abstract score every objective must reach before a genome runs
     /// episodes.
-    #[arg(long, default_value_t = 0.75)]
+    #[arg(long, default_value_t = DEFAULT_PREFILTER)]
     pub prefilter: f64,
     /// Embodied fitness: the largest share of a generation's genomes that runs episodes (those
     /// that pass the pre-filter with the best abstract totals).
@@ -280,17 +280,25 @@ pub fn run_in_folder(
     }
     protocol.settle_early.enabled |= info.settle_early;
     let settings = info.settings;
-    let cluster_evaluator = cluster
-        .map(|c| cluster::ClusterEvaluator::new(c, protocol.clone(), settings, ABSTRACT_BATCH));
-    let embodied = match info.fitness.as_str() {
+    let episode_settings = match info.fitness.as_str() {
         "abstract" => None,
-        "embodied" => {
-            let evaluator = EmbodiedEvaluator::new(
-                protocol.clone(),
-                settings,
-                embodied_settings(&folder, resumed)?,
-                info.prefilter.unwrap_or(0.75),
-            )?;
+        "embodied" => Some(embodied_settings(&folder, resumed)?),
+        other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
+    };
+    let prefilter = info.prefilter.unwrap_or(DEFAULT_PREFILTER);
+    // Workers stop a staged pre-filter where this process would.
+    let floor = episode_settings
+        .as_ref()
+        .and_then(|e| e.episodes.staged_prefilter.then_some(prefilter));
+    let cluster_evaluator = cluster.map(|c| {
+        cluster::ClusterEvaluator::new(c, protocol.clone(), settings, ABSTRACT_BATCH)
+            .with_floor(floor)
+    });
+    let embodied = match episode_settings {
+        None => None,
+        Some(episode_settings) => {
+            let evaluator =
+                EmbodiedEvaluator::new(protocol.clone(), settings, episode_settings, prefilter)?;
             let evaluator = match info.embodied_share {
                 Some(share) => evaluator.with_max_share(share)?,
                 None => evaluator,
@@ -300,10 +308,9 @@ pub fn run_in_folder(
                 _ => evaluator,
             })
         }
-        other => bail!("run.json: unknown fitness `{other}` (abstract or embodied)"),
     };
     let abstract_evaluator = |genome: &Genome, seed: u64| -> Fitness {
-        cluster::work::abstract_fitness(genome, &protocol, &settings, seed)
+        cluster::work::abstract_fitness(genome, &protocol, &settings, seed, None)
     };
     if let Some(c) = cluster {
         c.set_generation(population.generation as u64);
@@ -641,6 +648,7 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
         };
         let welded = has("scene", Some("skills"), "weld_grasp");
         let fidelity = has("episodes", None, "dynamics");
+        let staged = has("episodes", None, "staged_prefilter");
         let settings: EmbodiedSettings =
             toml::Value::Table(table).try_into().with_context(invalid)?;
         if !welded {
@@ -650,6 +658,12 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
             return Err(earlier(
                 "episodes.dynamics",
                 "every episode of its selection ran the multibody arm",
+            ));
+        }
+        if !staged {
+            return Err(earlier(
+                "episodes.staged_prefilter",
+                "its pre-filter evaluated every genome whole",
             ));
         }
         return Ok(settings);
