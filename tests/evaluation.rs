@@ -247,7 +247,7 @@ fn paper_layouts_repeat_the_paper_protocol_and_catch_a_genome_that_learnt_its_po
 }
 
 #[test]
-fn a_staged_evaluation_stops_at_the_first_phase_below_its_floor_and_scores_the_rest_zero() {
+fn a_staged_evaluation_stops_after_the_first_layout_below_its_floor_and_scores_the_rest_zero() {
     let protocol = Protocol::builtin("paper-layouts").expect("protocol");
     let settings = DnfSettings::default();
     // The deployed genome meets every objective: staged or not, the same evaluation.
@@ -274,13 +274,13 @@ fn a_staged_evaluation_stops_at_the_first_phase_below_its_floor_and_scores_the_r
         .iter()
         .position(|o| o.score < 0.75)
         .expect("the genome misses an objective");
-    // The stop comes at the end of the phase of the first miss.
+    // The stop comes at the end of the stage (layout) of the first miss.
     let mut end = 0;
     for phase in &protocol.phases {
-        end += phase.checks.len();
-        if end > first_miss {
+        if phase.begins_stage && end > first_miss {
             break;
         }
+        end += phase.checks.len();
     }
     assert!(
         end < whole.objectives.len(),

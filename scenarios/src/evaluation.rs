@@ -57,10 +57,12 @@ pub fn evaluate(
     evaluate_until(spec, protocol, settings, seed, None)
 }
 
-/// [`evaluate`], stopped after the first phase with an objective below `floor` (None: never):
-/// the simulation is one continuous run, so the objectives read before the stop are those of
-/// the whole evaluation, and the ones never read score 0. A genome that reaches every phase is
-/// scored exactly as by [`evaluate`]; one that stops earlier scores more the further it got.
+/// [`evaluate`], stopped at the end of the first stage (phases up to one that
+/// [`Phase::begins_stage`]) with an objective below `floor` (None: never). The simulation is one
+/// continuous run, so the objectives read before the stop are those of the whole evaluation,
+/// and the ones never read score 0. A genome that reaches the last stage is scored exactly as
+/// by [`evaluate`]; one that stops earlier scores more the further it got, and within its
+/// stage by every objective of it (a stage is a layout: the paper's seven objectives).
 pub fn evaluate_until(
     spec: &ArchitectureSpec,
     protocol: &Protocol,
@@ -81,10 +83,15 @@ pub fn evaluate_until(
         protocol,
         placed: BTreeMap::new(),
     };
-    let mut objectives = Vec::new();
+    let mut objectives: Vec<Objective> = Vec::new();
     let mut weights = Vec::new();
     let mut stopped = false;
+    let mut stage_start = 0;
     for phase in &protocol.phases {
+        if phase.begins_stage {
+            stopped |= floor.is_some_and(|f| objectives[stage_start..].iter().any(|o| o.score < f));
+            stage_start = objectives.len();
+        }
         if !stopped {
             run.phase(phase)?;
         }
@@ -95,8 +102,6 @@ pub fn evaluate_until(
             });
             weights.push(check.weight);
         }
-        let start = objectives.len() - phase.checks.len();
-        stopped |= floor.is_some_and(|f| objectives[start..].iter().any(|o| o.score < f));
     }
     let weight_sum: f64 = weights.iter().sum();
     let total = if weight_sum > 0.0 {

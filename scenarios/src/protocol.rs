@@ -180,6 +180,10 @@ pub struct Phase {
     /// Objectives read at the end of the phase.
     #[serde(default)]
     pub checks: Vec<Check>,
+    /// The phase begins a stage (a layout of `paper-layouts`): a staged evaluation
+    /// ([`crate::evaluate_until`]) may stop before it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub begins_stage: bool,
 }
 
 /// A complete evaluation protocol: one continuous simulation through its phases.
