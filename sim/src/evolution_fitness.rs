@@ -4,8 +4,9 @@
 //! others keep a fitness below any embodied one. Both stages can run elsewhere: the episodes
 //! through an [`EpisodeRunner`], the abstract evaluations through another [`Evaluator`].
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
+use std::time::Instant;
 
 use controller::DnfSettings;
 use evolution::neat::evidence::Evidence;
@@ -18,11 +19,22 @@ use crate::fitness::{mix, EmbodiedSettings, RandomDraw, ScenarioResult};
 use crate::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
 use rayon::prelude::*;
 
+/// The seconds counted in `ns`, which starts again from 0.
+fn seconds(ns: &AtomicU64) -> f64 {
+    ns.swap(0, Ordering::Relaxed) as f64 * 1e-9
+}
+
+/// Adds the time since `start` to `ns`.
+fn add_time(ns: &AtomicU64, start: Instant) {
+    let elapsed = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
+    ns.fetch_add(elapsed, Ordering::Relaxed);
+}
+
 /// The default runner: episodes on this process's threads.
 static LOCAL_RUNNER: LocalRunner = LocalRunner;
 
 /// How many genomes a stretch of evolution scored, and how many needed episodes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct EmbodiedCounts {
     /// Genomes evaluated.
     pub genomes: usize,
@@ -32,8 +44,17 @@ pub struct EmbodiedCounts {
     pub saved: usize,
     /// Genomes that passed the pre-filter but were beyond the generation's share.
     pub beyond_share: usize,
-    /// Episodes run.
+    /// Episodes run (those of confirmations included).
     pub episodes: usize,
+    /// Of them, the episodes of stop candidates' confirmations (in `scene.robot.dynamics`; the
+    /// others in `episodes.dynamics`).
+    pub confirmation_episodes: usize,
+    /// Wall time in the abstract stage of selection, s.
+    pub abstract_s: f64,
+    /// Wall time in the episodes of selection, s.
+    pub episodes_s: f64,
+    /// Wall time in confirmations (their abstract stage and episodes), s.
+    pub confirmations_s: f64,
 }
 
 /// The fitness between the genomes that ran no episode (their abstract total, at most 1) and
@@ -82,6 +103,11 @@ pub struct EmbodiedEvaluator<'a> {
     embodied: AtomicUsize,
     beyond_share: AtomicUsize,
     episodes: AtomicUsize,
+    confirmation_episodes: AtomicUsize,
+    /// Nanoseconds in the abstract stage and the episodes of selection, and in confirmations.
+    abstract_ns: AtomicU64,
+    episodes_ns: AtomicU64,
+    confirmations_ns: AtomicU64,
     /// Who runs the episodes.
     runner: &'a dyn EpisodeRunner,
     /// Who runs the abstract stage (None: this process).
@@ -150,6 +176,10 @@ impl<'a> EmbodiedEvaluator<'a> {
             embodied: AtomicUsize::new(0),
             beyond_share: AtomicUsize::new(0),
             episodes: AtomicUsize::new(0),
+            confirmation_episodes: AtomicUsize::new(0),
+            abstract_ns: AtomicU64::new(0),
+            episodes_ns: AtomicU64::new(0),
+            confirmations_ns: AtomicU64::new(0),
             runner: &LOCAL_RUNNER,
             remote_abstract: None,
             failure: Mutex::new(None),
@@ -196,6 +226,10 @@ impl<'a> EmbodiedEvaluator<'a> {
             saved: genomes - embodied.min(genomes),
             beyond_share: self.beyond_share.swap(0, Ordering::Relaxed),
             episodes: self.episodes.swap(0, Ordering::Relaxed),
+            confirmation_episodes: self.confirmation_episodes.swap(0, Ordering::Relaxed),
+            abstract_s: seconds(&self.abstract_ns),
+            episodes_s: seconds(&self.episodes_ns),
+            confirmations_s: seconds(&self.confirmations_ns),
         }
     }
 
@@ -328,6 +362,10 @@ impl<'a> EmbodiedEvaluator<'a> {
                     continue;
                 }
                 self.episodes.fetch_add(results.len(), Ordering::Relaxed);
+                if std::ptr::eq(settings, &self.confirm_settings) {
+                    self.confirmation_episodes
+                        .fetch_add(results.len(), Ordering::Relaxed);
+                }
                 plan.going = results.iter().all(Self::right);
                 plan.results.extend(results);
             }
@@ -447,8 +485,12 @@ impl Evaluator for EmbodiedEvaluator<'_> {
 
     /// Confirmations run in the reference fidelity (`scene.robot.dynamics` as given).
     fn confirm(&self, genome: &Genome, seed: u64, prior: Option<&Fitness>) -> Fitness {
-        self.evaluate_in(&[(genome, seed)], &[prior], &self.confirm_settings)
-            .remove(0)
+        let start = Instant::now();
+        let fitness = self
+            .evaluate_in(&[(genome, seed)], &[prior], &self.confirm_settings)
+            .remove(0);
+        add_time(&self.confirmations_ns, start);
+        fitness
     }
 
     fn failure(&self) -> Option<String> {
@@ -475,6 +517,7 @@ impl EmbodiedEvaluator<'_> {
                 self.settings.episodes.pool_evidence && p.is_some_and(|p| p.evidence.is_some())
             })
             .collect();
+        let start = Instant::now();
         let first: Vec<(controller::ArchitectureSpec, Option<Fitness>)> = match self.remote_abstract
         {
             None => jobs
@@ -496,6 +539,10 @@ impl EmbodiedEvaluator<'_> {
                     .collect()
             }
         };
+        let selection = !std::ptr::eq(settings, &self.confirm_settings);
+        if selection {
+            add_time(&self.abstract_ns, start);
+        }
         let mut passed: Vec<usize> = (0..jobs.len())
             .filter(|&i| {
                 first[i]
@@ -535,6 +582,7 @@ impl EmbodiedEvaluator<'_> {
         self.embodied.fetch_add(embodied.len(), Ordering::Relaxed);
         let plans: Vec<(&controller::ArchitectureSpec, u64)> =
             embodied.iter().map(|&i| (&first[i].0, jobs[i].1)).collect();
+        let start = Instant::now();
         let mut results = match self.episodes(&plans, settings) {
             Ok(r) => r,
             Err(message) => {
@@ -544,6 +592,9 @@ impl EmbodiedEvaluator<'_> {
             }
         }
         .into_iter();
+        if selection {
+            add_time(&self.episodes_ns, start);
+        }
         first
             .into_iter()
             .zip(chosen)

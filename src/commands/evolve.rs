@@ -358,6 +358,10 @@ pub fn run_in_folder(
                         "saved": counts.saved,
                         "beyond_share": counts.beyond_share,
                         "episodes": counts.episodes,
+                        "confirmation_episodes": counts.confirmation_episodes,
+                        "abstract_s": counts.abstract_s,
+                        "episodes_s": counts.episodes_s,
+                        "confirmations_s": counts.confirmations_s,
                     });
                     if let Some((evidence, confirmed)) = champion {
                         entry["champion_episodes"] = evidence.trials.into();
@@ -595,9 +599,10 @@ pub fn run(args: Args) -> Result<()> {
     if embodied {
         let totals = embodied_totals(&folder.path(EMBODIED_FILE));
         println!(
-            "episodes: {} run for {} genomes; {} of {} genomes ({:.1}%) ran none ({} of them passed the pre-filter but were beyond the generation's share)",
+            "episodes: {} run for {} genomes ({} of them confirmations); {} of {} genomes ({:.1}%) ran none ({} of them passed the pre-filter but were beyond the generation's share)",
             totals.episodes,
             totals.embodied,
+            totals.confirmation_episodes,
             totals.saved,
             totals.genomes,
             100.0 * totals.saved as f64 / totals.genomes.max(1) as f64,
@@ -701,6 +706,7 @@ fn embodied_totals(path: &std::path::Path) -> EmbodiedCounts {
         totals.saved += get("saved");
         totals.beyond_share += get("beyond_share");
         totals.episodes += get("episodes");
+        totals.confirmation_episodes += get("confirmation_episodes");
     }
     totals
 }
