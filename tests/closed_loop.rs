@@ -70,8 +70,20 @@ fn the_deployed_genome_is_right_on_every_table1_scenario() {
 
 #[test]
 fn the_champion_of_the_embodied_run_of_record_is_right_on_every_table1_scenario() {
-    // `evolve --fitness embodied --seed 1`'s champion (docs/embodied-evolution.md): a change to
-    // the scene or the oracle that breaks an evolved controller shows here, not only in a run.
+    // `evolve --fitness embodied --seed 1`'s champion (run X, docs/embodied-evolution.md),
+    // selected on kinematic episodes: right in the multibody too. A change to the scene or the
+    // oracle that breaks an evolved controller shows here, not only in a run.
+    let path = "tests/fixtures/embodied-run-x-champion.json";
+    let champion = Genome::load(path).expect("the run's champion");
+    // Slow to give way in some scenarios (promptness 0.63-1), so a lower bar on the score:
+    // 0.89-0.99 on the eight scenarios.
+    assert_right_on_every_table1_scenario(&champion, path, 0.85);
+}
+
+#[test]
+fn the_champion_of_the_earlier_run_u_is_right_on_every_table1_scenario() {
+    // Run U's champion (2026-12-18), the second genome of the fidelity comparison
+    // (docs/physics.md).
     let path = "tests/fixtures/embodied-run-champion.json";
     let champion = Genome::load(path).expect("the run's champion");
     // Slower than the deployed genome to give way (promptness 0.59-1), so a lower bar on the
