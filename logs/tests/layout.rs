@@ -1,6 +1,6 @@
 //! The Foxglove layout shipped with the crate is valid JSON, opens the 3D view with the arm
-//! (the URDF from the shipped file), the frames, the hand and the fields, and shows only topics
-//! and fields the recorder writes.
+//! (the URDF of the recording's `/robot_description`), the frames, the hand and the fields, and
+//! shows only topics and fields the recorder writes.
 
 use logs::topics;
 
@@ -10,10 +10,14 @@ fn the_layout_names_real_topics_and_the_urdf() {
     let layout: serde_json::Value = serde_json::from_str(text).expect("valid JSON");
     let panels = layout["configById"].as_object().expect("panels");
     let scene = &panels["3D!scene"];
-    let urdf = &scene["layers"]["urdf-iiwa14-rg2"];
-    assert_eq!(urdf["layerId"], "foxglove.Urdf");
-    assert_eq!(urdf["visible"], true);
-    assert_eq!(urdf["filePath"], robot::description::IIWA14_RG2_URDF_PATH);
+    // The arm comes from the recording's own /robot_description (no file path to set, in the
+    // desktop app or the web app alike), so no custom URDF layer points at a file.
+    assert_eq!(scene["topics"][topics::ROBOT_DESCRIPTION]["visible"], true);
+    let layers = scene["layers"].as_object().expect("layers");
+    assert!(
+        layers.values().all(|l| l["layerId"] != "foxglove.Urdf"),
+        "a URDF layer would load a second arm from a path"
+    );
     // Every scene topic is shown in the 3D panel: the frames, the hand, the table, the fields.
     for topic in topics::SCENE_TOPICS {
         assert_eq!(scene["topics"][topic]["visible"], true, "{topic}");
