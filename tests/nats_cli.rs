@@ -325,7 +325,13 @@ fn embodied_files(dir: &Path) -> Vec<(String, Value)> {
     let mut files = run_files(dir);
     let text = std::fs::read_to_string(dir.join("embodied.jsonl")).expect("embodied.jsonl");
     for (i, line) in text.lines().enumerate() {
-        let value: Value = serde_json::from_str(line).expect("embodied record");
+        let mut value: Value = serde_json::from_str(line).expect("embodied record");
+        // The generation's wall times in its stages.
+        if let Value::Object(map) = &mut value {
+            for key in ["abstract_s", "episodes_s", "confirmations_s"] {
+                assert!(map.remove(key).is_some(), "{key} in {line}");
+            }
+        }
         files.push((format!("embodied.jsonl:{}", i + 1), value));
     }
     files
