@@ -173,10 +173,13 @@ fn local_run() -> &'static Vec<(String, Value)> {
 }
 
 fn assert_same(remote: &Path, stderr: &str) {
-    let local = local_run();
-    let remote = run_files(remote);
+    assert_same_files(local_run(), &run_files(remote), stderr);
+}
+
+/// Two runs' files (name, content) are the same, file by file.
+fn assert_same_files(local: &[(String, Value)], remote: &[(String, Value)], stderr: &str) {
     assert_eq!(local.len(), remote.len(), "{stderr}");
-    for ((name, a), (_, b)) in local.iter().zip(&remote) {
+    for ((name, a), (_, b)) in local.iter().zip(remote) {
         assert!(a == b, "{name} differs\n{stderr}");
     }
 }
@@ -390,10 +393,7 @@ fn embodied_evolve_through_two_workers_is_identical_to_a_local_run() {
         &dir.join("remote"),
         &["--nats", server.url(), "--nats-timeout", "120"],
     );
-    assert_eq!(local.len(), remote.len(), "{stderr}");
-    for ((name, a), (_, b)) in local.iter().zip(&remote) {
-        assert!(a == b, "{name} differs\n{stderr}");
-    }
+    assert_same_files(&local, &remote, &stderr);
 }
 
 #[test]
