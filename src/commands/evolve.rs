@@ -464,11 +464,7 @@ pub fn run(args: Args) -> Result<()> {
     // A new champion is shown in the episodes of the run's own settings.
     let shown_settings = match setup.info.fitness.as_str() {
         "embodied" if setup.folder.path(EMBODIED_SETTINGS_FILE).exists() => {
-            let path = setup.folder.path(EMBODIED_SETTINGS_FILE);
-            let text = std::fs::read_to_string(&path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            toml::from_str(&text)
-                .with_context(|| format!("{}: not valid embodied settings", path.display()))?
+            read_embodied_settings(&setup.folder.path(EMBODIED_SETTINGS_FILE))?
         }
         _ => EmbodiedSettings::default(),
     };
@@ -675,14 +671,19 @@ fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettin
     }
     // A new run from `neatfield evolve` has its settings written already (from --embodied).
     if path.exists() {
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        return toml::from_str(&text)
-            .with_context(|| format!("{}: not valid embodied settings", path.display()));
+        return read_embodied_settings(&path);
     }
     let settings = EmbodiedSettings::default();
     write_embodied_settings(folder, &settings)?;
     Ok(settings)
+}
+
+/// The embodied settings of a run folder's file.
+fn read_embodied_settings(path: &std::path::Path) -> Result<EmbodiedSettings> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    toml::from_str(&text)
+        .with_context(|| format!("{}: not valid embodied settings", path.display()))
 }
 
 /// Keeps an embodied run's settings in its folder.
