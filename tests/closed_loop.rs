@@ -29,12 +29,21 @@ fn stdout_json(out: &Output) -> serde_json::Value {
 /// Runs every Table 1 scenario and fails on any wrong response, failure or unfinished task, or
 /// an embodied score not above `min_total`.
 fn assert_right_on_every_table1_scenario(genome: &Genome, who: &str, min_total: f64) {
+    assert_right_on_every_table1_scenario_in(&EmbodiedSettings::default(), genome, who, min_total);
+}
+
+/// [`assert_right_on_every_table1_scenario`] with the episodes in `settings`.
+fn assert_right_on_every_table1_scenario_in(
+    settings: &EmbodiedSettings,
+    genome: &Genome,
+    who: &str,
+    min_total: f64,
+) {
     let spec = genome.architecture();
-    let settings = EmbodiedSettings::default();
     for name in scenarios::scenario::BUILTIN {
         let scenario = Scenario::builtin(name).expect("built-in scenario");
         let result =
-            run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
+            run_scenario(&spec, &Default::default(), &scenario, settings, 1).expect("episode");
         let j = &result.judgement;
         let wrong: Vec<_> = j.responses.iter().filter(|r| !r.correct).collect();
         assert!(wrong.is_empty(), "{who}, {name}: {wrong:?}");
@@ -66,6 +75,14 @@ fn assert_right_on_every_table1_scenario(genome: &Genome, who: &str, min_total: 
 #[test]
 fn the_deployed_genome_is_right_on_every_table1_scenario() {
     assert_right_on_every_table1_scenario(&deployed(), "paper-fig5", 0.9);
+}
+
+#[test]
+fn the_deployed_genome_is_right_on_every_table1_scenario_with_the_kinematic_arm() {
+    // The grasps, lifts and joint carries work without the multibody.
+    let mut settings = EmbodiedSettings::default();
+    settings.scene.robot.dynamics = sim::ArmDynamics::Kinematic;
+    assert_right_on_every_table1_scenario_in(&settings, &deployed(), "paper-fig5", 0.9);
 }
 
 #[test]

@@ -1,13 +1,13 @@
 //! The kinematic robot fidelity (`scene.robot.dynamics = "kinematic"`): the setting parses and
 //! refuses other values, the arm's links sit where forward kinematics of the commanded joints
-//! puts them, and the deployed genome is right on every Table 1 scenario with it.
+//! puts them, and the reference episode packs every frame in both fidelities (the deployed
+//! genome on Table 1 with it: tests/closed_loop.rs).
 
-use evolution::Genome;
 use robot::description::BASE_LINK;
 use robot::physics::pose_from_rapier;
 use robot::{RobotModel, Skill};
 use scenarios::Scenario;
-use sim::fitness::{run_scenario, EmbodiedSettings};
+use sim::fitness::EmbodiedSettings;
 use sim::{ArmDynamics, Scene, SceneSettings};
 
 fn kinematic() -> SceneSettings {
@@ -113,39 +113,6 @@ fn the_kinematic_arm_links_sit_at_the_forward_kinematics_of_the_commanded_joints
         fingers.iter().all(|f| (-1e-3..0.056).contains(f)),
         "{fingers:?}"
     );
-}
-
-#[test]
-fn the_deployed_genome_is_right_on_every_table1_scenario_with_the_kinematic_arm() {
-    let text = scenarios::genomes::builtin("paper-fig5").expect("built-in genome");
-    let spec = Genome::from_json_str(text, "paper-fig5")
-        .expect("valid genome")
-        .architecture();
-    let settings = EmbodiedSettings {
-        scene: kinematic(),
-        ..Default::default()
-    };
-    for name in scenarios::scenario::BUILTIN {
-        let scenario = Scenario::builtin(name).expect("built-in scenario");
-        let result =
-            run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
-        let j = &result.judgement;
-        let wrong: Vec<_> = j.responses.iter().filter(|r| !r.correct).collect();
-        assert!(wrong.is_empty(), "{name}: {wrong:?}");
-        assert!(
-            result.outcome.report.failure.is_none(),
-            "{name}: {:?}",
-            result.outcome.report.failure
-        );
-        // Every large frame carried jointly, every small one by one agent: the grasps, lifts
-        // and joint carries work without the multibody.
-        assert!(
-            j.task_complete(&result.outcome.record.kinds),
-            "{name}: {:?}",
-            j.counts
-        );
-        assert!(result.fitness.total > 0.9, "{name}: {:?}", result.fitness);
-    }
 }
 
 #[test]
