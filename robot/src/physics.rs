@@ -204,6 +204,25 @@ pub fn insert_robot_as(
     }
 }
 
+/// The links' colliders: massless (the URDF's inertials give the mass), with the links' friction.
+fn link_colliders() -> ColliderBuilder {
+    ColliderBuilder::default()
+        .density(0.0)
+        .friction(LINK_FRICTION)
+}
+
+/// How the URDF is loaded in either fidelity: fixed root at `base`, bodies that never sleep (a
+/// sleeping body ignores new targets), colliders from `colliders`.
+fn loader_options(base: Pose, colliders: ColliderBuilder) -> UrdfLoaderOptions {
+    UrdfLoaderOptions {
+        make_roots_fixed: true,
+        shift: base,
+        collider_blueprint: colliders,
+        rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+        ..Default::default()
+    }
+}
+
 /// The multibody fidelity.
 fn insert_multibody(
     model: &RobotModel,
@@ -211,15 +230,7 @@ fn insert_multibody(
     base: Pose,
     gains: MotorGains,
 ) -> Result<SimRobot, RobotError> {
-    let options = UrdfLoaderOptions {
-        make_roots_fixed: true,
-        shift: base,
-        collider_blueprint: ColliderBuilder::default()
-            .density(0.0)
-            .friction(LINK_FRICTION),
-        rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
-        ..Default::default()
-    };
+    let options = loader_options(base, link_colliders());
     // The description has no meshes, so the mesh directory is never read.
     let urdf_robot = UrdfRobot::from_robot(model.urdf(), options, Path::new("."));
     let joint_sources: Vec<usize> = urdf_robot
@@ -325,12 +336,9 @@ fn insert_kinematic(
     base: Pose,
     gains: MotorGains,
 ) -> Result<SimRobot, RobotError> {
-    let options = UrdfLoaderOptions {
-        make_roots_fixed: true,
-        shift: base,
-        collider_blueprint: ColliderBuilder::default()
-            .density(0.0)
-            .friction(LINK_FRICTION)
+    let options = loader_options(
+        base,
+        link_colliders()
             .collision_groups(InteractionGroups::new(
                 KINEMATIC_ROBOT_GROUP,
                 Group::ALL.difference(KINEMATIC_ROBOT_GROUP),
@@ -339,9 +347,7 @@ fn insert_kinematic(
             .active_collision_types(
                 ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_KINEMATIC,
             ),
-        rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
-        ..Default::default()
-    };
+    );
     let mut urdf_robot = UrdfRobot::from_robot(model.urdf(), options, Path::new("."));
     let urdf = model.urdf();
     let unknown_link = |name: &str| RobotError::UnknownLink {
