@@ -45,7 +45,7 @@ fn paper_toml_on_disk_loads() {
 
 #[test]
 fn the_presets_on_disk_are_the_compiled_ones() {
-    for preset in [Preset::Paper, Preset::Embodied] {
+    for preset in Preset::ALL {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(preset.file_name());
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text, preset.text(), "{}", path.display());
@@ -56,6 +56,45 @@ fn the_presets_on_disk_are_the_compiled_ones() {
         EvolutionConfig::preset(Preset::Paper),
         EvolutionConfig::default()
     );
+}
+
+#[test]
+fn the_authors_code_preset_switches_on_every_documented_difference_and_nothing_else() {
+    let paper = EvolutionConfig::default();
+    let code = EvolutionConfig::preset(Preset::AuthorsCode);
+    code.validate().unwrap();
+    assert_eq!(Preset::by_name("authors-code"), Some(Preset::AuthorsCode));
+    assert_eq!(code.protocol.as_deref(), Some("reference-code"));
+    assert_eq!(code.stop.rule, StopRule::Total);
+    assert_eq!(code.new_genome.beta, 5.0);
+    assert_eq!(code.crossover.equal_fitness_non_matching, 0.5);
+    let q = &code.quirks;
+    assert!(
+        q.signed_amplitude_clamp
+            && q.add_field_copies_source
+            && q.distance_counts_couplings_only
+            && q.redraw_representatives
+            && q.survival_fraction_bug,
+        "{q:?}"
+    );
+    assert_eq!(code.survival_fraction(), CODE_SURVIVAL_FRACTION);
+    // Undo exactly those keys and the paper's configuration is left.
+    let mut undone = code.clone();
+    undone.protocol = None;
+    undone.stop.rule = paper.stop.rule;
+    undone.new_genome.beta = paper.new_genome.beta;
+    undone.crossover.equal_fitness_non_matching = paper.crossover.equal_fitness_non_matching;
+    undone.quirks = paper.quirks.clone();
+    assert_eq!(undone, paper);
+    // A run folder's config.toml keeps the protocol and reads back equal.
+    let text = code.to_toml();
+    assert!(text.starts_with("protocol = \"reference-code\""), "{text}");
+    assert_eq!(
+        EvolutionConfig::from_toml(&text, "config.toml").unwrap(),
+        code
+    );
+    // The paper's configuration writes no protocol key, so its run folders stay as they were.
+    assert!(!paper.to_toml().contains("protocol"));
 }
 
 #[test]

@@ -29,9 +29,10 @@ const EMBODIED_SETTINGS_FILE: &str = "embodied.toml";
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Evolution configuration TOML, read over the preset of the fitness (evolution/paper.toml, or
-    /// evolution/embodied.toml with --fitness embodied): missing keys keep the preset's values.
-    #[arg(long, value_name = "FILE")]
+    /// Evolution configuration: a built-in preset (paper, embodied, authors-code) or a TOML file
+    /// read over the preset of the fitness (evolution/paper.toml, or evolution/embodied.toml with
+    /// --fitness embodied): missing keys keep the preset's values.
+    #[arg(long, value_name = "NAME|FILE")]
     pub config: Option<PathBuf>,
     /// Seed of the run: the same seed gives the same run on any number of threads.
     #[arg(long, default_value_t = 1)]
@@ -48,7 +49,8 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
     /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code) or a protocol
-    /// TOML file [default: paper; with --fitness embodied: paper-layouts].
+    /// TOML file [default: the configuration's `protocol`, else paper; with --fitness embodied:
+    /// paper-layouts].
     #[arg(long, value_name = "NAME|FILE")]
     pub protocol: Option<String>,
     /// Let the protocol's settles stop early (its named faster variant; changes scores slightly).
@@ -186,9 +188,14 @@ pub fn load_config(
     generations: Option<usize>,
     confirm: Option<usize>,
 ) -> Result<EvolutionConfig> {
-    let mut config = match path {
-        Some(path) => EvolutionConfig::load_over(preset, path)?,
-        None => EvolutionConfig::preset(preset),
+    let named = path
+        .filter(|p| !p.exists())
+        .and_then(|p| p.to_str())
+        .and_then(Preset::by_name);
+    let mut config = match (named, path) {
+        (Some(named), _) => EvolutionConfig::preset(named),
+        (None, Some(path)) => EvolutionConfig::load_over(preset, path)?,
+        (None, None) => EvolutionConfig::preset(preset),
     };
     if let Some(n) = population {
         config.population.size = n;
@@ -439,6 +446,7 @@ pub fn run(args: Args) -> Result<()> {
                 protocol: args
                     .protocol
                     .clone()
+                    .or_else(|| config.protocol.clone())
                     .unwrap_or_else(|| default_protocol(embodied).to_string()),
                 settle_early: args.settle_early,
                 settings: args.simulation.settings()?,

@@ -10,7 +10,8 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use evolution::study::{load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
+use evolution::run::folder::CHECKPOINT_FILE;
+use evolution::study::{compact_run, load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
 
 use super::evolve::{timestamp, FitnessKind};
 use super::options::{ClusterOptions, SimulationOptions};
@@ -29,8 +30,9 @@ pub struct Args {
     /// Experiment seed: run i gets seed seed + i, the same as `evolve --seed <seed + i>` (default: the folder's, else 1).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Evolution configuration TOML (default: the folder's, else the paper's).
-    #[arg(long, value_name = "FILE")]
+    /// Evolution configuration: a built-in preset (paper, embodied, authors-code) or a TOML
+    /// file (default: the folder's, else the paper's).
+    #[arg(long, value_name = "NAME|FILE")]
     pub config: Option<PathBuf>,
     /// Population size (overrides the configuration).
     #[arg(long)]
@@ -70,6 +72,12 @@ pub struct Args {
     /// Print only the final summary.
     #[arg(long)]
     pub quiet: bool,
+    /// Keep each finished run compact: final.json and zstd-compressed records instead of the
+    /// checkpoint, which is what a study kept in a repository needs (summary, figures and resume
+    /// read it; a failed run kept so cannot be extended). Finished runs already there are
+    /// compacted too.
+    #[arg(long)]
+    pub compact: bool,
     /// Only write summary.json, summary.md and the figures of the experiment in --out from its
     /// run folders as they are now (runs not finished are listed as such); runs nothing.
     #[arg(long, requires = "out", conflicts_with_all = ["runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "embodied_share", "jobs", "threads"])]
@@ -145,6 +153,14 @@ pub fn run(args: Args) -> Result<()> {
             ));
         }
     }
+    if args.compact {
+        for p in plans.iter().filter(|p| matches!(p.step, Step::Done { .. })) {
+            if p.dir.join(CHECKPOINT_FILE).exists() {
+                compact_run(&p.dir, &config)
+                    .with_context(|| format!("cannot compact {}", p.dir.display()))?;
+            }
+        }
+    }
     let result = runner::run_all(
         &plans,
         &experiment,
@@ -152,6 +168,7 @@ pub fn run(args: Args) -> Result<()> {
         args.jobs as usize,
         args.threads.unwrap_or(0),
         &args.cluster,
+        args.compact,
         &progress,
     );
     progress.clear();

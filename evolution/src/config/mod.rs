@@ -22,6 +22,9 @@ pub const PAPER_TOML: &str = include_str!("../../paper.toml");
 /// The configuration of embodied runs: the keys in which it differs from the paper's.
 pub const EMBODIED_TOML: &str = include_str!("../../embodied.toml");
 
+/// The authors' code: the keys in which it differs from the paper's text.
+pub const AUTHORS_CODE_TOML: &str = include_str!("../../authors-code.toml");
+
 /// A built-in configuration a run starts from; a user's file is read over it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
@@ -29,6 +32,8 @@ pub enum Preset {
     Paper,
     /// The paper's with the rules of embodied runs (`embodied.toml`).
     Embodied,
+    /// The paper's with every documented difference of the authors' code (`authors-code.toml`).
+    AuthorsCode,
 }
 
 impl Preset {
@@ -37,7 +42,21 @@ impl Preset {
         match self {
             Preset::Paper => "paper.toml",
             Preset::Embodied => "embodied.toml",
+            Preset::AuthorsCode => "authors-code.toml",
         }
+    }
+
+    /// Every preset, in the order `--help` lists them.
+    pub const ALL: [Preset; 3] = [Preset::Paper, Preset::Embodied, Preset::AuthorsCode];
+
+    /// The name `--config NAME` selects it by: its file name without `.toml`.
+    pub fn name(self) -> &'static str {
+        self.file_name().trim_end_matches(".toml")
+    }
+
+    /// The preset called `name`, if there is one.
+    pub fn by_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
     }
 
     /// The preset's TOML text (compiled in).
@@ -45,6 +64,7 @@ impl Preset {
         match self {
             Preset::Paper => PAPER_TOML,
             Preset::Embodied => EMBODIED_TOML,
+            Preset::AuthorsCode => AUTHORS_CODE_TOML,
         }
     }
 
@@ -82,6 +102,11 @@ pub const CODE_SMALL_GENOME_COUPLINGS: usize = 20;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct EvolutionConfig {
+    /// The evaluation protocol a run uses when the command line names none (unset: the
+    /// fitness's default, `paper` or `paper-layouts`). Written first: a TOML key must precede
+    /// the tables.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub protocol: Option<String>,
     /// Population size and generation limit.
     pub population: PopulationConfig,
     /// Compatibility distance and species threshold.
@@ -752,6 +777,16 @@ impl EvolutionConfig {
     /// Checks every value; each message names its key path, e.g. "bounds.tau: min 50 > max 5".
     pub fn validate(&self) -> Result<(), Vec<String>> {
         let mut c = Checker::default();
+        if self
+            .protocol
+            .as_deref()
+            .is_some_and(|p| p.trim().is_empty())
+        {
+            c.add(
+                "protocol",
+                "must name a protocol or a protocol file".to_string(),
+            );
+        }
         let p = &self.population;
         c.positive_count("population.size", p.size);
         c.positive_count("population.generations", p.generations);

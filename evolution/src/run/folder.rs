@@ -99,7 +99,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     }
 }
 
-fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), RunError> {
+pub(crate) fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), RunError> {
     atomic::write(path, contents).map_err(|(path, error)| RunError::Io { path, error })
 }
 

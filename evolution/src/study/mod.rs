@@ -3,7 +3,9 @@
 //! folders alone.
 
 mod beta;
+mod compact;
 mod error;
+mod hypothesis;
 mod markdown;
 mod outcome;
 pub mod paper;
@@ -12,7 +14,15 @@ mod statistics;
 mod summary;
 
 pub use beta::{ln_gamma, regularized_incomplete_beta, student_t_two_sided};
+pub use compact::{
+    compact_run, compressed, read_records_text, FinalState, COMPRESSED_SUFFIX, FINAL_FILE,
+    MAX_RECORDS_BYTES,
+};
 pub use error::StudyError;
+pub use hypothesis::{
+    fisher_exact, mann_whitney_u, mean_interval, median_interval, normal_upper_tail,
+    student_t_quantile_95, wilson_interval, Interval, TestResult, Z_95,
+};
 pub use outcome::{
     is_run_folder, load_experiment, run_dirs, RunOutcome, RunState, Topology, PROTOCOL_FILE,
 };

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::compact::FinalState;
 use super::error::StudyError;
 use super::records::read_generations;
 use crate::config::EvolutionConfig;
@@ -108,20 +109,23 @@ impl RunOutcome {
         } else {
             None
         };
-        let state = match &population {
-            Some(p) if p.succeeded(&config) => RunState::Succeeded,
-            Some(p) if p.finished(&config) => RunState::Failed,
-            _ => RunState::Unfinished,
+        // A compacted run keeps its end in final.json instead of a checkpoint.
+        let end = match &population {
+            Some(p) => FinalState::of(p, &config),
+            None => FinalState::load(dir)?,
         };
-        let winning_species_size = population.as_ref().and_then(|p| {
-            let best = p.best_index(&config)?;
-            let id = p.members[best].species?;
-            p.species
-                .iter()
-                .find(|s| s.id == id)
-                .map(|s| s.members.len())
-        });
-        let champion = population.as_ref().and_then(|p| p.champion.clone());
+        let state = end.as_ref().map_or(RunState::Unfinished, |e| e.state);
+        let winning_species_size = end.as_ref().and_then(|e| e.winning_species_size);
+        let champion = match (&end, &population) {
+            (Some(e), _) => e.champion.clone(),
+            (None, Some(p)) => p.champion.clone(),
+            (None, None) => None,
+        };
+        let generations = match (&end, &population) {
+            (Some(e), _) => e.generations,
+            (None, Some(p)) => p.generation + 1,
+            (None, None) => 0,
+        };
         let count = champion
             .as_ref()
             .map(|c| c.fitness.objectives.len())
@@ -134,7 +138,7 @@ impl RunOutcome {
             ),
             dir: dir.to_path_buf(),
             objective_names: objective_names(dir, &info, count),
-            generations: population.as_ref().map_or(0, |p| p.generation + 1),
+            generations,
             info,
             config,
             records,

@@ -4,20 +4,19 @@ use std::path::Path;
 
 use serde::de::DeserializeOwned;
 
+use super::compact::read_records_text;
 use super::error::StudyError;
 use crate::run::folder::{GENERATIONS_FILE, SPECIES_FILE};
 use crate::run::records::{GenerationRecord, SpeciesRecord};
 
-/// Every record of a JSON-lines file. An unterminated last line is skipped: it is a write a kill
+/// Every record of a JSON-lines file (or of its compressed `.zst` form when only that is there, as
+/// in a compacted run). An unterminated last line is skipped: it is a write a kill
 /// interrupted, which a resume cuts away too.
 pub fn read_lines<T: DeserializeOwned>(
     path: &Path,
     what: &'static str,
 ) -> Result<Vec<T>, StudyError> {
-    let text = std::fs::read_to_string(path).map_err(|error| StudyError::Io {
-        path: path.to_path_buf(),
-        error,
-    })?;
+    let text = read_records_text(path)?;
     let unterminated = !text.is_empty() && !text.ends_with('\n');
     let lines: Vec<&str> = text.lines().collect();
     let mut records = Vec::with_capacity(lines.len());

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
 use evolution::run::folder::{RunFolder, RunInfo, CHECKPOINT_FILE, CONFIG_FILE};
-use evolution::study::{run_name, run_seed};
+use evolution::study::{run_name, run_seed, FinalState, RunOutcome, RunState, FINAL_FILE};
 
 use super::setup::{config_difference, same_but_generations, write, Experiment};
 
@@ -45,6 +45,45 @@ fn same_run(a: &RunInfo, b: &RunInfo) -> bool {
     *a == b
 }
 
+/// The step of a compacted run (final.json, no checkpoint): done, unless the generation limit was
+/// raised past a failed run's end, which needs the checkpoint compaction removed.
+fn compacted_step(
+    dir: &Path,
+    name: &str,
+    experiment: &Experiment,
+    seed: u64,
+    config: &EvolutionConfig,
+) -> Result<Step, String> {
+    let outcome = RunOutcome::load(dir).map_err(|e| format!("{name}: {e}"))?;
+    let expected = experiment.run_info(seed);
+    if !same_run(&expected, &outcome.info) {
+        return Err(format!(
+            "{name}: this compacted run (seed {}, protocol {}) is not run {seed} of this experiment (protocol {}, and its settings)",
+            outcome.info.seed, outcome.info.protocol, expected.protocol
+        ));
+    }
+    if !same_but_generations(&outcome.config, config) {
+        return Err(format!(
+            "{name}: the compacted run's configuration differs from the experiment's in more than population.generations: {}",
+            config_difference(&outcome.config, config)
+        ));
+    }
+    let end = FinalState::load(dir)
+        .map_err(|e| format!("{name}: {e}"))?
+        .ok_or_else(|| format!("{name}: {FINAL_FILE} vanished while it was read"))?;
+    let success = end.state == RunState::Succeeded;
+    if !success && config.population.generations > end.generations {
+        return Err(format!(
+            "{name}: failed after {} generations and was compacted (its checkpoint removed), so it cannot run to {}",
+            end.generations, config.population.generations
+        ));
+    }
+    Ok(Step::Done {
+        success,
+        generations: end.generations,
+    })
+}
+
 /// The plan for runs 0..experiment.runs in `dir`. Every run folder already there is checked
 /// first (seed, fitness, protocol, settings, configuration); all problems are reported at once
 /// and nothing changes unless there are none. Then each existing run's generation limit
@@ -58,7 +97,12 @@ pub fn plan(dir: &Path, experiment: &Experiment, config: &EvolutionConfig) -> Re
         let run_dir = dir.join(&name);
         let seed = run_seed(experiment.seed, index);
         let mut step = Step::New;
-        if run_dir.join(CHECKPOINT_FILE).exists() {
+        if !run_dir.join(CHECKPOINT_FILE).exists() && run_dir.join(FINAL_FILE).exists() {
+            match compacted_step(&run_dir, &name, experiment, seed, config) {
+                Ok(done) => step = done,
+                Err(e) => problems.push(e),
+            }
+        } else if run_dir.join(CHECKPOINT_FILE).exists() {
             match RunFolder::open(&run_dir) {
                 Err(e) => problems.push(format!("{name}: cannot resume: {e}")),
                 Ok((folder, run_config, info, population)) => {

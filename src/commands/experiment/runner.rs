@@ -4,10 +4,11 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use evolution::config::EvolutionConfig;
 use evolution::neat::population::Population;
 use evolution::run::folder::RunFolder;
+use evolution::study::compact_run;
 
 use super::super::evolve::{cluster_run_id, run_in_folder, RunSetup};
 use super::super::options::ClusterOptions;
@@ -40,6 +41,7 @@ fn run_one(
     config: &EvolutionConfig,
     threads: usize,
     cluster: &ClusterOptions,
+    compact: bool,
     progress: &Progress,
 ) -> Result<()> {
     let setup = match plan.step {
@@ -105,6 +107,10 @@ fn run_one(
             end.elapsed_s
         ),
     );
+    if compact {
+        compact_run(&plan.dir, &end.config)
+            .with_context(|| format!("cannot compact {}", plan.dir.display()))?;
+    }
     Ok(())
 }
 
@@ -118,6 +124,7 @@ pub fn run_all(
     jobs: usize,
     threads: usize,
     cluster: &ClusterOptions,
+    compact: bool,
     progress: &Progress,
 ) -> Result<()> {
     let pending: Vec<&Planned> = plans
@@ -136,7 +143,9 @@ pub fn run_all(
                     let Some(plan) = pending.get(next.fetch_add(1, Ordering::Relaxed)) else {
                         break;
                     };
-                    if let Err(e) = run_one(plan, experiment, config, share, cluster, progress) {
+                    if let Err(e) =
+                        run_one(plan, experiment, config, share, cluster, compact, progress)
+                    {
                         stop.store(true, Ordering::Relaxed);
                         if let Ok(mut errors) = errors.lock() {
                             errors.push(format!("{}: {}", plan.name, crate::said_once(&e)));

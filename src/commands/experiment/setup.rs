@@ -177,6 +177,7 @@ pub fn resolve(args: &Args, dir: &Path) -> Result<(Experiment, EvolutionConfig)>
             .protocol
             .clone()
             .or_else(|| stored.as_ref().map(|s| s.protocol.clone()))
+            .or_else(|| config.protocol.clone())
             .unwrap_or_else(|| default_protocol(embodied).to_string()),
         settle_early: args.settle_early || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
