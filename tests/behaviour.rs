@@ -1,4 +1,5 @@
-//! The deployed genome's known behaviour (dnf-numerics.md): 500 steps from rest, noise off.
+//! The deployed genome's known behaviour (docs/method.md, Numerics 8): 500 steps from rest, noise
+//! off.
 
 use controller::{Architecture, ConvolutionMethod, DnfSettings, Stimulus};
 use evolution::Genome;

@@ -110,13 +110,10 @@ fn simulate_draws_a_plot() {
 
 #[test]
 fn imported_composer_file_scores_like_the_shipped_genome() {
+    // The authors' published file of the deployed architecture (tests/fixtures/README.md).
     let composer = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/reference/composer-deployed.json"
-    );
-    assert!(
-        std::path::Path::new(composer).exists(),
-        "{composer} is missing: the tests need the authors' dnf-composer file in shared/reference/ beside the checkout"
+        "/tests/fixtures/composer-deployed.json"
     );
     let out = std::env::temp_dir().join(format!("neatfield-import-{}.json", std::process::id()));
     let done = neatfield(&["import", composer, "-o", out.to_str().expect("path")]);

@@ -63,8 +63,9 @@ fn deployed_genome_matches_the_tables() {
     assert_eq!(g.validate(), Ok(()));
 }
 
-/// The tables of deployed-genome.md, as printed there (Rust parses float literals exactly).
-// The literals are copied digit for digit from the reference, not shortened.
+/// The tables of docs/method.md, "Deployed genome", as printed there (Rust parses float literals
+/// exactly).
+// The literals are copied digit for digit from those tables, not shortened.
 #[allow(clippy::excessive_precision)]
 fn tables() -> (Vec<FieldGene>, Vec<CouplingGene>) {
     let mh = |a_exc, sigma_exc, a_inh, sigma_inh, a_glob| KernelSpec::MexicanHat {

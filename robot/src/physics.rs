@@ -81,8 +81,8 @@ const FINGER_TRAVEL_M: f64 = 0.055;
 /// Friction of every robot collider (rapier's default is 0.5; the pads must hold a bar).
 const LINK_FRICTION: f32 = 1.0;
 
-/// Position-motor gains; the defaults are robot.md's measured choice for 240 Hz steps
-/// (force-based, arm error under 0.001 rad with gravity on).
+/// Position-motor gains; the defaults are the measured choice for 240 Hz steps (force-based, arm
+/// error under 0.001 rad with gravity on; docs/method.md, Robot 3.4).
 #[derive(Debug, Clone, Copy)]
 pub struct MotorGains {
     /// Arm joint stiffness, Nm/rad.
@@ -290,7 +290,7 @@ fn insert_multibody(
         kinematic: None,
     };
     // Until the first forward kinematics a fixed-root multibody still reports a free root and
-    // shifted DoF ids (robot.md pitfall P2), so settle it before coupling DoFs.
+    // shifted DoF ids (docs/method.md, Robot 3.7, pitfall P2), so settle it before coupling DoFs.
     if let Some((multibody, _)) = robot
         .arm
         .first()
@@ -737,7 +737,8 @@ fn position(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
 
 impl SimRobot {
     /// Puts the arm at `q` (rad) and the gripper at `opening` (m) at once, motors targeting
-    /// them: the start of an episode (robot.md 3.4: settle the multibody, then displace it).
+    /// them: the start of an episode (docs/method.md, Robot 3.4: settle the multibody, then
+    /// displace it).
     pub fn set_posture(&mut self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
         if self.kinematic.is_some() {
             self.set_kinematic_posture(world, q, opening);

@@ -114,8 +114,9 @@ pub struct SkillSettings {
     /// Seconds both pads must be off a held object before the grip counts as lost.
     pub grip_lost_s: f64,
     /// Hold a grasped object with a fixed joint to the gripper while the fingers stay closed:
-    /// friction alone holds only at robot.md's 240 Hz x 8 (3.6), and at the scene's cheaper step
-    /// frames slide out of the pads. The pads must still close on the object for a grasp to count.
+    /// friction alone holds only at 240 Hz x 8 (docs/method.md, Robot 3.6), and at the scene's
+    /// cheaper step frames slide out of the pads. The pads must still close on the object for a
+    /// grasp to count.
     pub weld_grasp: bool,
     /// Seconds a closing gripper may take.
     pub close_timeout_s: f64,

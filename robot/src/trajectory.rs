@@ -4,8 +4,8 @@
 
 use crate::model::JointLimits;
 
-/// The iiwa 14's joint accelerations, rad/s^2 (Drake's `drake:acceleration`, robot.md 1.1);
-/// URDF has no acceleration limits, so they live here.
+/// The iiwa 14's joint accelerations, rad/s^2 (Drake's `drake:acceleration`; docs/method.md,
+/// Robot 1.1); URDF has no acceleration limits, so they live here.
 pub const IIWA14_ACCELERATIONS: [f64; 7] = [8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
 
 /// Speed below which a joint counts as stopped, rad/s or m/s (rounding, not motion).

@@ -1,13 +1,14 @@
-//! Forward and inverse kinematics of the shipped arm against robot.md and task.md.
+//! Forward and inverse kinematics of the shipped arm against docs/method.md (Robot, Task).
 
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use robot::ik::{self, IkOptions};
 use robot::{Pose, RobotModel};
 
-/// robot.md section 1.1: heights of A1..A7 above the mounting face at q = 0.
+/// docs/method.md, Robot 1.1: heights of A1..A7 above the mounting face at q = 0.
 const JOINT_HEIGHTS: [f64; 7] = [0.1475, 0.360, 0.588, 0.780, 0.9875, 1.180, 1.271];
 const FLANGE_HEIGHT: f64 = 1.306;
-/// robot.md section 2.2: the TCP is 0.235 m from the link_7 origin, so 0.200 m beyond the flange.
+/// docs/method.md, Robot 2.2: the TCP is 0.235 m from the link_7 origin, so 0.200 m beyond the
+/// flange.
 const TCP_HEIGHT: f64 = 1.306 + 0.200;
 
 /// A bent, non-singular posture with the tool pointing down in front of the robot (A2 + A6 - A4 = pi).
@@ -98,9 +99,9 @@ fn downward(x: f64, y: f64, z: f64, yaw: f64) -> Pose {
 /// the section, fingers across and along it, the TCP 5 cm above the mounting face
 /// 0.5, 0.6 and 0.7 m in front of the base, and 20 cm above it at 0.6 m (pre-pick).
 ///
-/// task.md's pick coordinates (x 0.75, z 0.9955) are in the authors' pedestal frame and out of
-/// reach in the arm-base frame, so the section is placed here at x = 0.6 m in front of the base,
-/// y from -0.3 to +0.3 m; the scene will fix the real placement.
+/// The authors' pick coordinates (x 0.75, z 0.9955; docs/method.md, Task 3) are in their pedestal
+/// frame and out of reach in the arm-base frame, so the section is placed here at x = 0.6 m in
+/// front of the base, y from -0.3 to +0.3 m; the scene will fix the real placement.
 #[test]
 fn ik_reaches_pick_poses_over_the_whole_60_cm_section_within_the_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();

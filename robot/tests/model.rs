@@ -1,11 +1,12 @@
-//! The shipped URDF against the facts in shared/reference/robot.md: limits, masses, parsing, errors.
+//! The shipped URDF against the robot's facts in docs/method.md: limits, masses, parsing, errors.
 
 use robot::description::{
     ARM_JOINTS, ARM_LINKS, FINGER_JOINTS, IIWA14_RG2_URDF, IIWA14_RG2_URDF_FILE,
 };
 use robot::{JointKind, RobotError, RobotModel};
 
-/// robot.md section 1.1: (limit deg, velocity deg/s, velocity rad/s as tabled, effort Nm) for A1..A7.
+/// docs/method.md, Robot 1.1: (limit deg, velocity deg/s, velocity rad/s as tabled, effort Nm)
+/// for A1..A7.
 const LIMITS: [(f64, f64, f64, f64); 7] = [
     (170.0, 85.0, 1.4835, 320.0),
     (120.0, 85.0, 1.4835, 320.0),
@@ -16,7 +17,7 @@ const LIMITS: [(f64, f64, f64, f64); 7] = [
     (175.0, 135.0, 2.3562, 40.0),
 ];
 
-/// robot.md section 1.2: link_0..link_7 masses (kg).
+/// docs/method.md, Robot 1.2: link_0..link_7 masses (kg).
 const MASSES: [f64; 8] = [
     7.050378, 5.289529, 5.688888, 3.461245, 4.122995, 1.563756, 2.457878, 0.265331,
 ];

@@ -8,7 +8,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// The two kinds of window frame (task.md): a small one one partner handles, a large one both carry.
+/// The two kinds of window frame (docs/method.md, Task 1): a small one one partner handles, a
+/// large one both carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FrameKind {

@@ -31,7 +31,8 @@ const PERCEPTION_SEED_SALT: u64 = 0x5eed_cafe;
 /// rounding (time is steps times the physics step).
 const HOLD_SLACK_S: f64 = 1e-9;
 
-/// Which field of the architecture plays which part (task.md: nf1 small, nf2 large, nf3 hand, nf4 output).
+/// Which field of the architecture plays which part (docs/method.md, Task 2: nf1 small, nf2 large,
+/// nf3 hand, nf4 output).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FieldRoles {

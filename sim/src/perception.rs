@@ -22,9 +22,9 @@ const AGE_SLACK_S: f64 = 1e-9;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PerceptionSettings {
-    /// Stimulus amplitude (task.md: 6).
+    /// Stimulus amplitude (docs/method.md, Task 2: 6).
     pub amplitude: f64,
-    /// Stimulus width, cm (task.md: 3).
+    /// Stimulus width, cm (docs/method.md, Task 2: 3).
     pub sigma: f64,
     /// Standard deviation of the reported positions, cm (0 = exact).
     pub jitter_cm: f64,
@@ -98,7 +98,7 @@ pub struct Percept {
 
 impl Percept {
     /// The stimuli for the three input fields (small, large, hand); positions outside the
-    /// section give no stimulus (task.md: amplitude 0 outside [0, 60]).
+    /// section give no stimulus (docs/method.md, Task 2: amplitude 0 outside [0, 60]).
     pub fn stimuli(
         &self,
         settings: &PerceptionSettings,

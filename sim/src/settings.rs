@@ -9,7 +9,8 @@ pub use robot::physics::ArmDynamics;
 use robot::SkillSettings;
 use serde::{Deserialize, Serialize};
 
-/// The whole scene's settings; `SceneSettings::default()` is the packaging scene of task.md.
+/// The whole scene's settings; `SceneSettings::default()` is the packaging scene of
+/// docs/method.md, Task 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SceneSettings {
@@ -62,7 +63,7 @@ pub struct PhysicsSettings {
     /// Physics step, s. Each solver iteration is a substep that rebuilds the arm's mass matrix,
     /// the bulk of the cost, so the cost follows steps x iterations per simulated second:
     /// 120 Hz x 4 (substeps of 1/480 s) holds the grasps of every scripted scene at about
-    /// 65x real time, where robot.md's 240 Hz x 8 runs at 20x.
+    /// 65x real time, where 240 Hz x 8 (docs/method.md, Robot 3.6) runs at 20x.
     pub dt_s: f64,
     /// Solver iterations (substeps) per step.
     pub solver_iterations: usize,
@@ -74,7 +75,7 @@ pub struct PhysicsSettings {
     /// inside a frame's ring feel its side bars from a centimetre away).
     pub prediction_distance_m: f64,
     /// Natural frequency of contacts between moving bodies, Hz (rapier's default 30 lets the
-    /// pads sink millimetres into a bar; robot.md 3.6 measured 60 as a clear gain).
+    /// pads sink millimetres into a bar; docs/method.md, Robot 3.6 measured 60 as a clear gain).
     pub contact_frequency_hz: f64,
     /// Damping ratio of those contacts (rapier's default 10).
     pub contact_damping_ratio: f64,
@@ -168,7 +169,7 @@ impl SectionSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrameSettings {
-    /// Outer length along x, m (task.md: 40 cm small, 50 cm large).
+    /// Outer length along x, m (docs/method.md, Task 1: 40 cm small, 50 cm large).
     pub length: f64,
     /// Outer width along the task axis, m (must stay below the layouts' 12 cm spacing).
     pub width: f64,

@@ -12,18 +12,10 @@ pub fn fig5_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/genomes/paper-fig5.json")
 }
 
-/// The authors' published dnf-composer file. It lives outside the repository, in the
-/// `shared/reference/` folder laid beside the checkout; a test that needs it fails, never skips,
-/// without it.
+/// The authors' published dnf-composer file of the deployed architecture, a fixture of the
+/// repository shared with the command-line tests (tests/fixtures/README.md).
 pub fn authors_composer_path() -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/reference/composer-deployed.json");
-    assert!(
-        path.exists(),
-        "{} is missing: the tests need the authors' dnf-composer file in shared/reference/ beside the checkout",
-        path.display()
-    );
-    path
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/composer-deployed.json")
 }
 
 /// Our own composer-format fixture.

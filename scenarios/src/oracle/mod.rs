@@ -1,5 +1,6 @@
 //! The task-logic oracle: what the robot should do in each situation of the packaging task
-//! (task.md, paper sections 3.1 and 4.5), and a judge that scores a recorded episode against it.
+//! (docs/method.md, Task 4: paper sections 3.1 and 4.5), and a judge that scores a recorded
+//! episode against it.
 //!
 //! Record rules, so that no input can make the judge panic or guess:
 //! - a sample holds from its time until the next sample's (the last one to the end of the record);
