@@ -13,7 +13,7 @@ pub mod neat;
 pub mod run;
 pub mod study;
 
-pub use composer::{import_composer, import_composer_file};
+pub use composer::{import_composer, import_composer_file, MAX_ELEMENTS as MAX_COMPOSER_ELEMENTS};
 pub use config::{ConfigError, EvolutionConfig};
 pub use genome::error::{ComposerError, GenomeError};
 pub use genome::file::TEXT_ORIGIN;

@@ -21,8 +21,12 @@ use serde_json::Value;
 use crate::genome::error::ComposerError;
 use crate::genome::text;
 use crate::genome::values::{describe, Problems};
-use crate::genome::Genome;
+use crate::genome::{Genome, MAX_COUPLINGS, MAX_FIELDS};
 use elements::Element;
+
+/// The most elements a file may have: per field the field, its self-kernel, its noise and a
+/// stimulus, and a kernel per coupling, at the genome's own limits.
+pub const MAX_ELEMENTS: usize = 4 * MAX_FIELDS + MAX_COUPLINGS;
 
 /// Imports the dnf-composer text `text`; `origin` names it in errors and in `meta.imported_from`.
 ///
@@ -68,6 +72,16 @@ fn import(value: &Value, origin: &str) -> Result<Genome, Vec<String>> {
         );
         return Err(problems.into_vec());
     };
+    if items.len() > MAX_ELEMENTS {
+        problems.add(
+            "",
+            format!(
+                "the file has {} elements, more than the limit of {MAX_ELEMENTS} (a genome has at most {MAX_FIELDS} fields and {MAX_COUPLINGS} couplings)",
+                items.len()
+            ),
+        );
+        return Err(problems.into_vec());
+    }
     let mut warnings = Vec::new();
     let all_names = unique_names(items, &mut problems);
     let elements: Vec<Element> = items

@@ -16,6 +16,8 @@ pub(crate) mod values;
 
 use std::fmt;
 
+pub use validate::{MAX_COUPLINGS, MAX_FIELDS};
+
 use controller::KernelSpec;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};

@@ -4,7 +4,8 @@ use controller::KernelSpec;
 use serde_json::{Map, Value};
 
 use crate::genome::validate::{
-    check_topology, coupling_label, field_label, sign_of, CouplingView, FieldView, RESERVED_KEYS,
+    check_topology, coupling_label, field_label, sign_of, too_many, CouplingView, FieldView,
+    MAX_COUPLINGS, MAX_FIELDS, RESERVED_KEYS,
 };
 use crate::genome::values::{describe, integer_value, report_non_finite, Object, Problems};
 use crate::genome::{CouplingGene, FieldGene, Genome, Role};
@@ -32,6 +33,17 @@ pub(crate) fn genome_from_value(value: &Value) -> Result<Genome, Vec<String>> {
     };
     let field_items = array(&root, "fields", &mut problems);
     let coupling_items = array(&root, "couplings", &mut problems);
+    // Refused before any gene is read: a huge file would otherwise give a message per gene.
+    let over = [
+        ("fields", field_items.len(), MAX_FIELDS),
+        ("couplings", coupling_items.len(), MAX_COUPLINGS),
+    ];
+    if over.iter().any(|(_, count, max)| count > max) {
+        for (key, count, max) in over.into_iter().filter(|(_, count, max)| count > max) {
+            problems.add("", too_many(key, count, max));
+        }
+        return Err(problems.into_vec());
+    }
 
     let (field_views, fields): (Vec<FieldView>, Vec<Option<FieldGene>>) = field_items
         .iter()

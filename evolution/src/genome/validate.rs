@@ -12,6 +12,19 @@ use crate::genome::{Genome, Role};
 /// Top-level keys the genome itself owns; `extra` must not repeat them.
 pub(crate) const RESERVED_KEYS: [&str; 2] = ["fields", "couplings"];
 
+/// The most fields a genome may have: evolved champions have 5 to 8, so 1,000 is far beyond
+/// any run, while a file of millions (a mistake or an attack) is refused before it is read on.
+pub const MAX_FIELDS: usize = 1_000;
+
+/// The most coupling genes a genome may have: evolved champions have about 15 to 20, and an
+/// evaluation's cost grows with each, so 5,000 keeps a genome's evaluation within minutes.
+pub const MAX_COUPLINGS: usize = 5_000;
+
+/// The problem of a genome with more than `max` genes of a kind (`fields` or `couplings`).
+pub(crate) fn too_many(key: &str, count: usize, max: usize) -> String {
+    format!("`{key}` has {count} entries, more than the limit of {max} a genome may have")
+}
+
 /// What the topology rules need to know of a field; `None` where the file did not say.
 #[derive(Debug, Clone)]
 pub(crate) struct FieldView {
@@ -185,6 +198,15 @@ impl Genome {
     /// Checks the same rules as loading a file does; returns every problem found.
     pub fn validate(&self) -> Result<(), Vec<String>> {
         let mut problems = Problems::default();
+        // The same limits as a file has, so that a genome that saves also loads.
+        for (key, count, max) in [
+            ("fields", self.fields.len(), MAX_FIELDS),
+            ("couplings", self.couplings.len(), MAX_COUPLINGS),
+        ] {
+            if count > max {
+                problems.add("", too_many(key, count, max));
+            }
+        }
         let fields: Vec<FieldView> = self
             .fields
             .iter()
