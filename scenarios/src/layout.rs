@@ -106,10 +106,18 @@ pub enum LayoutError {
     /// A layout has no frames.
     #[error("a layout needs at least one frame")]
     Empty,
+    /// A layout has more frames than any scene can hold.
+    #[error("a layout of {count} frames is more than the limit of {max}")]
+    TooMany { count: usize, max: usize },
     /// The random-layout rules cannot be met.
     #[error("layout rules: {0}")]
     Rules(String),
 }
+
+/// The most frames a layout may have: the 60 cm section holds 6 frames 12 cm apart, so 100 is
+/// room for a section many times as wide, while refusing a layout of thousands (whose
+/// separation check alone would take a while) before it is read on.
+pub const MAX_LAYOUT_FRAMES: usize = 100;
 
 /// The frames on the table, in the order they are numbered (object k is `objects[k]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -129,6 +137,13 @@ impl Layout {
 
     /// Reads `"s:10,l:30,s:50"` (kinds `s`/`small`, `l`/`large`; positions in cm).
     pub fn parse(text: &str, rules: &LayoutRules) -> Result<Self, LayoutError> {
+        let count = text.split(',').count();
+        if count > MAX_LAYOUT_FRAMES {
+            return Err(LayoutError::TooMany {
+                count,
+                max: MAX_LAYOUT_FRAMES,
+            });
+        }
         let mut objects = Vec::new();
         for (index, item) in text.split(',').map(str::trim).enumerate() {
             let Some((kind, p)) = item.split_once(':') else {
@@ -162,6 +177,12 @@ impl Layout {
     pub fn validate(&self, rules: &LayoutRules) -> Result<(), LayoutError> {
         if self.objects.is_empty() {
             return Err(LayoutError::Empty);
+        }
+        if self.objects.len() > MAX_LAYOUT_FRAMES {
+            return Err(LayoutError::TooMany {
+                count: self.objects.len(),
+                max: MAX_LAYOUT_FRAMES,
+            });
         }
         for (index, o) in self.objects.iter().enumerate() {
             if !(o.p.is_finite() && (0.0..=rules.section_cm).contains(&o.p)) {

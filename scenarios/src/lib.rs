@@ -12,12 +12,12 @@ pub mod scoring;
 
 pub use error::ScenarioError;
 pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};
-pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules};
+pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules, MAX_LAYOUT_FRAMES};
 pub use oracle::{
     expected, judge, render_table1, table1, Counts, EpisodeRecord, Expectation, Expected,
     FrameCounts, Judgement, OracleSettings, Packer, Packing, Response, RobotEvent, RobotEventKind,
     RobotResponse, Sample, Table1Row,
 };
-pub use protocol::{Check, CheckKind, Phase, Protocol};
-pub use scenario::{Scenario, ScenarioFileError};
+pub use protocol::{Check, CheckKind, Phase, Protocol, MAX_PROTOCOL_STEPS};
+pub use scenario::{Scenario, ScenarioFileError, ScenarioFormat};
 pub use scoring::Scoring;

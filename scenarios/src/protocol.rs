@@ -1,6 +1,6 @@
 //! Evaluation protocols as data: phases of stimulus changes, settling, and scored checks.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -314,21 +314,21 @@ impl Protocol {
                 d.sigma
             ));
         }
-        const MAX_STEPS: usize = 10_000_000;
+        // A single count over the whole protocol's limit is named where it is written.
         for (name, steps) in [
             ("defaults.settle_steps", d.settle_steps),
             ("defaults.steps_per_move", d.steps_per_move),
         ] {
-            if steps > MAX_STEPS {
+            if steps > MAX_PROTOCOL_STEPS {
                 out.push(format!(
-                    "{name} = {steps} is more than {MAX_STEPS} Euler steps"
+                    "{name} = {steps} is more than the limit of {MAX_PROTOCOL_STEPS} Euler steps"
                 ));
             }
         }
         for (p, phase) in self.phases.iter().enumerate() {
-            if let Some(steps) = phase.settle.filter(|&s| s > MAX_STEPS) {
+            if let Some(steps) = phase.settle.filter(|&s| s > MAX_PROTOCOL_STEPS) {
                 out.push(format!(
-                    "phase {} ('{}'): settle = {steps} is more than {MAX_STEPS} Euler steps",
+                    "phase {} ('{}'): settle = {steps} is more than the limit of {MAX_PROTOCOL_STEPS} Euler steps",
                     p + 1,
                     phase.name
                 ));
@@ -337,6 +337,11 @@ impl Protocol {
         if !finite_positive(d.move_step) {
             out.push(format!(
                 "defaults.move_step = {} must be a positive number",
+                d.move_step
+            ));
+        } else if d.move_step < MIN_MOVE_STEP {
+            out.push(format!(
+                "defaults.move_step = {} is below the limit of {MIN_MOVE_STEP} samples",
                 d.move_step
             ));
         }
@@ -396,6 +401,13 @@ impl Protocol {
                 ] {
                     if let Some(v) = v.filter(|v| !v.is_finite()) {
                         out.push(format!("{at}: `{key}` = {v} must be finite"));
+                    }
+                }
+                for (key, v) in [("at", action.at), ("to", action.to)] {
+                    if let Some(v) = v.filter(|v| v.is_finite() && v.abs() > MAX_POSITION) {
+                        out.push(format!(
+                            "{at}: `{key}` = {v} is beyond the limit of {MAX_POSITION} samples from 0"
+                        ));
                     }
                 }
                 if let Some(v) = action.sigma.filter(|&v| !finite_positive(v)) {
@@ -484,6 +496,75 @@ impl Protocol {
         if checks == 0 && !self.phases.is_empty() {
             out.push("the protocol has no checks, so nothing is scored".to_string());
         }
+        let steps = self.euler_steps();
+        if steps > MAX_PROTOCOL_STEPS as f64 {
+            out.push(format!(
+                "the protocol runs {steps} Euler steps, more than the limit of {MAX_PROTOCOL_STEPS}"
+            ));
+        }
         out
+    }
+
+    /// Euler steps an evaluation with this protocol runs at most (every settle to its end), in
+    /// f64 so that no sum overflows; a change of a move that runs no steps counts as one, as it
+    /// costs a stimulus refresh.
+    pub fn euler_steps(&self) -> f64 {
+        let d = &self.defaults;
+        let mut steps = Steps::default();
+        let mut live: BTreeMap<&str, f64> = BTreeMap::new();
+        for phase in &self.phases {
+            steps.settle(phase.settle.unwrap_or(d.settle_steps));
+            for action in &phase.actions {
+                if let (Some(name), Some(at)) = (&action.add, action.at) {
+                    live.insert(name, at);
+                } else if let (Some(name), Some(to)) = (&action.move_, action.to) {
+                    if let Some(position) = live.get_mut(name.as_str()) {
+                        steps.moved(*position, to, d.move_step, d.steps_per_move);
+                        *position = to;
+                    }
+                } else if let Some(name) = &action.remove {
+                    live.remove(name.as_str());
+                } else if action.remove_all == Some(true) {
+                    live.clear();
+                }
+            }
+        }
+        steps.total()
+    }
+}
+
+/// The most Euler steps a protocol may run: the paper's protocol runs 3,500 and
+/// `paper-layouts` 14,625, so a million is room for far longer experiments, while an
+/// evaluation stays within seconds per genome (a few microseconds a step for a small genome).
+pub const MAX_PROTOCOL_STEPS: usize = 1_000_000;
+
+/// The farthest a stimulus may be placed or moved from position 0, in samples: beyond any field
+/// (at most 100,000 samples), and near enough that a move's steps stay exact in an f64.
+pub const MAX_POSITION: f64 = 1e6;
+
+/// The smallest `move_step`, in samples: a move of shorter steps would not advance a position
+/// of up to [`MAX_POSITION`] reliably, or would take more steps than any protocol may.
+pub const MIN_MOVE_STEP: f64 = 1e-6;
+
+/// Euler steps counted in f64, so that no sum overflows.
+#[derive(Debug, Default)]
+struct Steps(f64);
+
+impl Steps {
+    fn settle(&mut self, steps: usize) {
+        self.0 += steps as f64;
+    }
+
+    /// A move from `from` to `to`: one change per `move_step` (the last one shorter), each
+    /// followed by `steps_per_move` steps (a change counts as one step at least). NaN (an
+    /// unusable position or step, reported on its own) counts as no limit at all.
+    fn moved(&mut self, from: f64, to: f64, move_step: f64, steps_per_move: usize) {
+        let changes = ((to - from).abs() / move_step).ceil();
+        let steps = changes * (steps_per_move as f64).max(1.0);
+        self.0 += if steps.is_nan() { f64::INFINITY } else { steps };
+    }
+
+    fn total(&self) -> f64 {
+        self.0
     }
 }

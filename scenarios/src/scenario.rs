@@ -48,6 +48,15 @@ pub enum ScenarioFileError {
     },
 }
 
+/// The two spellings of a scenario file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScenarioFormat {
+    /// JSON (any file not ending in `.toml`).
+    Json,
+    /// TOML (a file ending in `.toml`).
+    Toml,
+}
+
 /// The scenario file format: `{"layout": "s:10,l:30", "script": {"actions": [...]} | "random" | "none", "seed": 1}`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -154,14 +163,30 @@ impl Scenario {
             path: origin.clone(),
             message: e.to_string(),
         })?;
+        let format = if path.extension().is_some_and(|e| e == "toml") {
+            ScenarioFormat::Toml
+        } else {
+            ScenarioFormat::Json
+        };
+        Self::from_text(&text, format, &origin)
+    }
+
+    /// Reads a scenario from the text of a scenario file; `origin` names it in errors and is
+    /// the scenario's name.
+    pub fn from_text(
+        text: &str,
+        format: ScenarioFormat,
+        origin: &str,
+    ) -> Result<Self, ScenarioFileError> {
         let invalid = |message: String| ScenarioFileError::Invalid {
-            origin: origin.clone(),
+            origin: origin.to_string(),
             message,
         };
-        let file: ScenarioFile = if path.extension().is_some_and(|e| e == "toml") {
-            toml::from_str(&text).map_err(|e| invalid(e.to_string()))?
-        } else {
-            serde_json::from_str(&text).map_err(|e| invalid(e.to_string()))?
+        let file: ScenarioFile = match format {
+            ScenarioFormat::Toml => toml::from_str(text).map_err(|e| invalid(e.to_string()))?,
+            ScenarioFormat::Json => {
+                serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?
+            }
         };
         let layout = Layout::parse(&file.layout, &LayoutRules::default())
             .map_err(|e| invalid(format!("layout: {e}")))?;
@@ -178,14 +203,14 @@ impl Scenario {
                     "script `{s}`: use an object with actions, \"random\" or \"none\""
                 )))
             }
-            Some(value) => Script::from_json_str(&value.to_string(), &origin)
+            Some(value) => Script::from_json_str(&value.to_string(), origin)
                 .map_err(|e| invalid(e.to_string()))?,
         };
         script
             .validate(layout.objects.len())
             .map_err(|e| invalid(e.to_string()))?;
         Ok(Self {
-            name: origin.clone(),
+            name: origin.to_string(),
             layout,
             script,
         })
