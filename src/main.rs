@@ -55,10 +55,31 @@ fn end_quietly_on_a_closed_pipe() {
     }
 }
 
+/// Prints clap's message, with a hint where a mistake is a known one, and exits as clap would.
+fn exit_on_parse_error(error: clap::Error) -> ! {
+    if error.kind() == clap::error::ErrorKind::UnknownArgument {
+        let args: Vec<String> = std::env::args().collect();
+        // `--live 9000`: the address of an option with an optional value must follow `=`.
+        if let Some(pair) = args
+            .windows(2)
+            .find(|w| w[0] == "--live" && !w[1].starts_with('-'))
+        {
+            eprint!("{}", error.render());
+            eprintln!(
+                "\nhint: --live takes its address after `=`: --live={} (alone, --live serves {})",
+                pair[1],
+                logs::live::DEFAULT_ADDRESS
+            );
+            std::process::exit(2);
+        }
+    }
+    error.exit()
+}
+
 fn main() {
     #[cfg(unix)]
     end_quietly_on_a_closed_pipe();
-    let cli = Cli::parse();
+    let cli = Cli::try_parse().unwrap_or_else(|error| exit_on_parse_error(error));
     let result = match cli.command {
         Command::Evolve(args) => commands::evolve::run(args),
         Command::Experiment(args) => commands::experiment::run(args),

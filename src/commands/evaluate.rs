@@ -1,8 +1,13 @@
 //! `neatfield evaluate`: the seven-objective evaluation of one genome.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use scenarios::Protocol;
 use serde_json::json;
+
+use controller::DnfSettings;
+use evolution::run::folder::SCORED_BY_KEY;
+use evolution::study::PROTOCOL_FILE;
+use serde::Deserialize;
 
 use super::options::SimulationOptions;
 use crate::genome_source::load_genome;
@@ -13,12 +18,14 @@ pub struct Args {
     /// Genome file in the neatfield format, or a built-in genome name (paper-fig5, minimal).
     #[arg(long, value_name = "FILE|NAME")]
     pub genome: String,
-    /// Protocol: a built-in name (paper, paper-layouts, reference-code) or a protocol TOML file.
-    #[arg(long, value_name = "NAME|FILE", default_value = scenarios::protocol::PAPER_PROTOCOL)]
-    pub protocol: String,
-    /// Seed of the field noise; the same seed gives the same scores.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// Protocol: a built-in name (paper, paper-layouts, reference-code) or a protocol TOML file
+    /// [default: the one that scored a run's champion.json, else paper].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub protocol: Option<String>,
+    /// Seed of the field noise; the same seed gives the same scores [default: the one that
+    /// scored a run's champion.json, else 0].
+    #[arg(long, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
+    pub seed: Option<u64>,
     /// Let settles stop early once the fields have converged (the protocol's named faster variant).
     #[arg(long)]
     pub settle_early: bool,
@@ -29,15 +36,79 @@ pub struct Args {
     pub simulation: SimulationOptions,
 }
 
+/// What scored a run's champion, as champion.json keeps it.
+#[derive(Debug, Deserialize)]
+struct ScoredBy {
+    fitness: String,
+    protocol: String,
+    noise_seed: u64,
+    settle_early: bool,
+    settings: DnfSettings,
+}
+
+impl ScoredBy {
+    /// The `scored_by` of `genome`'s file, if it has one.
+    fn of(genome: &evolution::Genome, source: &str) -> Result<Option<ScoredBy>> {
+        genome
+            .extra
+            .get(SCORED_BY_KEY)
+            .map(|v| {
+                serde_json::from_value(v.clone()).with_context(|| {
+                    format!("{source}: `{SCORED_BY_KEY}` does not say what scored the genome")
+                })
+            })
+            .transpose()
+    }
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
-    let mut protocol = Protocol::resolve(&args.protocol)?;
-    if args.settle_early {
+    let scored = ScoredBy::of(&genome, &args.genome)?;
+    let simulation_given = args.simulation.settings.is_some()
+        || args.simulation.no_noise
+        || args.simulation.convolution.is_some();
+    let from_champion = scored.as_ref().filter(|_| {
+        args.seed.is_none() && args.protocol.is_none() && !simulation_given && !args.settle_early
+    });
+    let (protocol_name, seed, settings, settle_early) = match from_champion {
+        Some(s) => {
+            eprintln!(
+                "scored as in its run ({} of {}): protocol `{}`, noise seed {}{}",
+                SCORED_BY_KEY,
+                args.genome,
+                s.protocol,
+                s.noise_seed,
+                if s.fitness == "embodied" {
+                    "; the run's total also counted episodes, which evaluate does not run"
+                } else {
+                    ""
+                }
+            );
+            // The run's own copy of its protocol, when champion.json is still in its folder.
+            let kept = std::path::Path::new(&args.genome).with_file_name(PROTOCOL_FILE);
+            let protocol = if kept.is_file() {
+                kept.display().to_string()
+            } else {
+                s.protocol.clone()
+            };
+            (protocol, s.noise_seed, s.settings, s.settle_early)
+        }
+        None => (
+            args.protocol
+                .clone()
+                .unwrap_or_else(|| scenarios::protocol::PAPER_PROTOCOL.to_string()),
+            args.seed.unwrap_or(0),
+            args.simulation.settings()?,
+            args.settle_early,
+        ),
+    };
+    let mut protocol = Protocol::resolve(&protocol_name)?;
+    if settle_early {
         protocol.settle_early.enabled = true;
     }
-    let settings = args.simulation.settings()?;
-    let evaluation = scenarios::evaluate(&genome.architecture(), &protocol, &settings, args.seed)?;
+    let args_seed = seed;
+    let evaluation = scenarios::evaluate(&genome.architecture(), &protocol, &settings, seed)?;
     if args.json {
         let out = json!({
             "protocol": evaluation.protocol,
@@ -45,7 +116,7 @@ pub fn run(args: Args) -> Result<()> {
             "objective_names": evaluation.objectives.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
             "total": evaluation.total,
             "success": evaluation.success,
-            "seed": args.seed,
+            "seed": args_seed,
             "steps": evaluation.steps,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -53,7 +124,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!(
         "protocol `{}`, seed {}, {} Euler steps",
-        evaluation.protocol, args.seed, evaluation.steps
+        evaluation.protocol, args_seed, evaluation.steps
     );
     let threshold = protocol.success.threshold;
     for objective in &evaluation.objectives {

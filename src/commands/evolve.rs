@@ -35,12 +35,13 @@ pub struct Args {
     #[arg(long, value_name = "NAME|FILE")]
     pub config: Option<PathBuf>,
     /// Seed of the run: the same seed gives the same run on any number of threads.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
     pub seed: u64,
     /// Population size (overrides the configuration).
     #[arg(long)]
     pub population: Option<usize>,
-    /// Largest number of generations (overrides the configuration).
+    /// Largest number of generations (overrides the configuration). With --resume it extends
+    /// the run: the result is exactly that of a run started with this limit.
     #[arg(long)]
     pub generations: Option<usize>,
     /// Before a run counts as a success, its candidate must also pass N further evaluations with
@@ -74,14 +75,14 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub embodied: Option<PathBuf>,
     /// Worker threads for evaluations (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::options::parse_threads)]
     pub threads: Option<usize>,
     /// Run folder (default: runs/<timestamp>-seed<N>).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "generations", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied"])]
     pub resume: Option<PathBuf>,
     /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
     /// (open them in Foxglove; recording does not change the run).
@@ -238,6 +239,23 @@ impl RunSetup {
             population,
             resumed: true,
         })
+    }
+
+    /// Raises the run's generation limit to `limit` and keeps it in the folder's config.toml,
+    /// so the run goes on as one started with that limit would have (the limit decides nothing
+    /// else). A run that succeeded, or already ran `limit` generations, is refused.
+    pub fn extend_to(&mut self, limit: usize) -> Result<()> {
+        let done = self.population.generation + 1;
+        let dir = self.folder.dir().display();
+        if self.population.succeeded(&self.config) {
+            bail!("{dir}: the run succeeded after {done} generations; there is nothing to extend");
+        }
+        if limit < done {
+            bail!("{dir}: the run has already run {done} generations; --generations {limit} cannot shorten it");
+        }
+        self.config.population.generations = limit;
+        self.folder.write_config(&self.config)?;
+        Ok(())
     }
 }
 
@@ -407,8 +425,16 @@ pub fn run_in_folder(
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    // The live view's port is taken first: a busy one must fail before a run folder is made.
+    let live = args.live.map(super::options::start_live).transpose()?;
     let setup = match &args.resume {
-        Some(dir) => RunSetup::resume(dir)?,
+        Some(dir) => {
+            let mut setup = RunSetup::resume(dir)?;
+            if let Some(limit) = args.generations {
+                setup.extend_to(limit)?;
+            }
+            setup
+        }
         None => {
             let embodied = args.fitness == FitnessKind::Embodied;
             if !embodied && args.embodied.is_some() {
@@ -487,10 +513,10 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         None
     };
-    let mut streamer = match args.live {
-        Some(address) => Some(ChampionStreamer::new(
+    let mut streamer = match live {
+        Some(server) => Some(ChampionStreamer::new(
             &args.record_scenario,
-            super::options::start_live(address)?,
+            server,
             setup.info.settings,
             shown_settings,
             setup.info.seed,
@@ -588,12 +614,20 @@ pub fn run(args: Args) -> Result<()> {
         .champion
         .as_ref()
         .context("the run produced no champion")?;
+    // A resumed run reports its whole wall time, not only this call's.
+    let total_s: f64 = evolution::study::read_generations(folder.dir())
+        .map(|records| records.iter().map(|r| r.wall_time_s).sum())
+        .unwrap_or(elapsed_s);
+    let elapsed = if total_s > elapsed_s + 0.05 {
+        format!("{elapsed_s:.1} s now, {total_s:.1} s in all")
+    } else {
+        format!("{elapsed_s:.1} s")
+    };
     println!(
-        "{} after {} generations ({} evaluations, {:.1} s): champion of generation {} with {} hidden fields and {} enabled couplings, total {:.4}, objectives [{}]",
+        "{} after {} generations ({} evaluations, {elapsed}): champion of generation {} with {} hidden fields and {} enabled couplings, total {:.4}, objectives [{}]",
         if success { "success" } else { "no success" },
         population.generation + 1,
         population.evaluations,
-        elapsed_s,
         champion.generation,
         champion.genome.hidden_count(),
         champion.genome.enabled_count(),

@@ -1,6 +1,7 @@
 //! `neatfield experiment`: many independent runs of one configuration, each a full run folder
 //! inside the experiment folder, resumable; then summary.json, summary.md and the figures.
 
+mod compare;
 mod plan;
 mod progress;
 mod runner;
@@ -28,7 +29,7 @@ pub struct Args {
     #[arg(long)]
     pub runs: Option<usize>,
     /// Experiment seed: run i gets seed seed + i, the same as `evolve --seed <seed + i>` (default: the folder's, else 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
     pub seed: Option<u64>,
     /// Evolution configuration: a built-in preset (paper, embodied, authors-code) or a TOML
     /// file (default: the folder's, else the paper's).
@@ -67,7 +68,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub jobs: u64,
     /// Worker threads in all (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::options::parse_threads)]
     pub threads: Option<usize>,
     /// Print only the final summary.
     #[arg(long)]
@@ -82,6 +83,12 @@ pub struct Args {
     /// run folders as they are now (runs not finished are listed as such); runs nothing.
     #[arg(long, requires = "out", conflicts_with_all = ["runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "embodied_share", "jobs", "threads"])]
     pub summarize: bool,
+    /// Compare the studies in these experiment folders (two or more; a folder may hold only a
+    /// summary.json) with each other and with the paper: success rate, generations, topology,
+    /// speciation, with intervals and tests; writes comparison.md, comparison.json and
+    /// comparison.png/svg into --out. Runs nothing.
+    #[arg(long, value_name = "DIR", num_args = 2.., requires = "out", conflicts_with_all = ["summarize", "runs", "seed", "config", "population", "generations", "confirm", "protocol", "settle_early", "fitness", "prefilter", "embodied_share", "jobs", "threads", "compact"])]
+    pub compare: Vec<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
     #[command(flatten)]
@@ -90,6 +97,9 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    if let (false, Some(out)) = (args.compare.is_empty(), &args.out) {
+        return compare::compare(&args.compare, out);
+    }
     if let (true, Some(dir)) = (args.summarize, &args.out) {
         if !dir.is_dir() {
             bail!("{} is not an experiment folder", dir.display());
@@ -165,10 +175,12 @@ pub fn run(args: Args) -> Result<()> {
         &plans,
         &experiment,
         &config,
-        args.jobs as usize,
-        args.threads.unwrap_or(0),
+        &runner::Pool {
+            jobs: args.jobs as usize,
+            threads: args.threads.unwrap_or(0),
+            compact: args.compact,
+        },
         &args.cluster,
-        args.compact,
         &progress,
     );
     progress.clear();

@@ -69,12 +69,30 @@ pub fn run(args: Args) -> Result<()> {
         genome.couplings.len(),
         genome.enabled_count()
     );
-    for f in &genome.fields {
+    // Columns as wide as their widest entry, so every row lines up whatever the ids.
+    let names: Vec<String> = genome
+        .fields
+        .iter()
+        .map(|f| format!("nf{}", f.id))
+        .collect();
+    let roles: Vec<String> = genome
+        .fields
+        .iter()
+        .map(|f| evolution::genome::ids::describe(f.id).to_string())
+        .collect();
+    let name_w = names.iter().map(String::len).max().unwrap_or(0);
+    let role_w = roles.iter().map(String::len).max().unwrap_or(0);
+    let kinds = |k: &KernelSpec| k.kind().len();
+    let kind_w = genome
+        .fields
+        .iter()
+        .map(|f| kinds(&f.kernel))
+        .chain(genome.couplings.iter().map(|c| kinds(&c.kernel)))
+        .max()
+        .unwrap_or(0);
+    for ((f, name), role) in genome.fields.iter().zip(&names).zip(&roles) {
         println!(
-            "  nf{:<3} {:<6} {:<14} tau {:>8.4}  h {:>8.4}  beta {:>5.2}  {} {}",
-            f.id,
-            f.role.as_str(),
-            evolution::genome::ids::describe(f.id),
+            "  {name:<name_w$}  {role:<role_w$}  tau {:>8.4}  h {:>8.4}  beta {:>5.2}  {:<kind_w$}  {}",
             f.tau,
             f.h,
             f.beta,
@@ -82,12 +100,22 @@ pub fn run(args: Args) -> Result<()> {
             kernel_text(&f.kernel)
         );
     }
-    for c in &genome.couplings {
+    let ends: Vec<(String, String, String)> = genome
+        .couplings
+        .iter()
+        .map(|c| {
+            (
+                format!("#{}", c.innovation),
+                format!("nf{}", c.source),
+                format!("nf{}", c.target),
+            )
+        })
+        .collect();
+    let w = |f: fn(&(String, String, String)) -> usize| ends.iter().map(f).max().unwrap_or(0);
+    let (inn_w, src_w, dst_w) = (w(|e| e.0.len()), w(|e| e.1.len()), w(|e| e.2.len()));
+    for (c, (innovation, source, target)) in genome.couplings.iter().zip(&ends) {
         println!(
-            "  #{:<4} nf{} -> nf{} {:<8} {} {}",
-            c.innovation,
-            c.source,
-            c.target,
+            "  {innovation:<inn_w$}  {source:>src_w$} -> {target:<dst_w$}  {:<8}  {:<kind_w$}  {}",
             if c.enabled { "enabled" } else { "disabled" },
             c.kernel.kind(),
             kernel_text(&c.kernel)

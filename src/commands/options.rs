@@ -101,7 +101,9 @@ impl From<Dynamics> for sim::ArmDynamics {
 /// The robot's fidelity, overriding `scene.robot.dynamics` of the settings.
 #[derive(Debug, Args)]
 pub struct DynamicsOptions {
-    /// How the arm is simulated [default: scene.robot.dynamics of --embodied, else multibody].
+    /// How the arm is simulated: multibody (effort-limited motors) or kinematic (links follow
+    /// the commanded motion) [default: the scene settings' scene.robot.dynamics (--embodied
+    /// FILE, where the command has it), else multibody].
     #[arg(long, value_enum, value_name = "MODEL")]
     pub dynamics: Option<Dynamics>,
 }
@@ -262,5 +264,27 @@ impl ClusterOptions {
             );
         }
         Ok(Some(coordinator))
+    }
+}
+
+/// A seed: a whole number from 0 to 2^64 - 1 (a negative one is named as such, not taken for an
+/// option).
+pub fn parse_seed(text: &str) -> anyhow::Result<u64> {
+    text.trim().parse::<u64>().map_err(|_| {
+        anyhow::anyhow!(
+            "`{text}` is not a seed: a seed is a whole number from 0 to {}",
+            u64::MAX
+        )
+    })
+}
+
+/// A thread count of at least 1 (leave the option out to use every core).
+pub fn parse_threads(text: &str) -> anyhow::Result<usize> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => {
+            anyhow::bail!("0 threads: give at least 1, or leave --threads out to use every core")
+        }
+        Ok(n) => Ok(n),
+        Err(_) => anyhow::bail!("`{text}` is not a thread count (a whole number, at least 1)"),
     }
 }

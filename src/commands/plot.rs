@@ -1,7 +1,7 @@
 //! `neatfield plot`: the figures of a run folder or an experiment folder, drawn from the folders
 //! alone, each as PNG and SVG.
 
-mod figure;
+pub(crate) mod figure;
 mod fitness;
 mod generations;
 mod species;

@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, default_value_t = 100)]
     pub layouts: usize,
     /// Seed of the first layout (layout i uses seed + i, for its layout, script and noise).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
     pub seed: u64,
     /// Print JSON: {"episodes": [...], "table": [...], "wrong": n}.
     #[arg(long)]

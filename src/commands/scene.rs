@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE|random|none", default_value = "none")]
     pub script: String,
     /// Seed of random layouts and scripts.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
     pub seed: u64,
     /// The robot's skills in order: pick:P, place, hold:P, home, withdraw, wait:S (P in cm).
     #[arg(long, value_name = "SKILLS", default_value = "none")]

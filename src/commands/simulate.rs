@@ -70,7 +70,7 @@ pub struct Args {
     #[arg(long, default_value_t = 500)]
     pub steps: usize,
     /// Seed of the field noise.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true, value_parser = super::options::parse_seed)]
     pub seed: u64,
     /// Print JSON: {"steps", "fields": [{"id", "u", "bumps"}]}.
     #[arg(long)]
@@ -88,7 +88,17 @@ pub fn run(args: Args) -> Result<()> {
     let settings = args.simulation.settings()?;
     let mut arch = Architecture::new(&genome.architecture(), settings, args.seed)?;
     let mut per_field: BTreeMap<usize, Vec<Stimulus>> = BTreeMap::new();
+    let extent = settings.period();
     for s in &args.stimuli {
+        let position = s.stimulus.position;
+        // The field is periodic: a position past its end would silently land elsewhere.
+        if !(0.0..=extent).contains(&position) {
+            bail!(
+                "--stimulus {}:{position}: the position is outside the field (0 to {extent}); the field is periodic, so it would act at {}",
+                s.field,
+                position.rem_euclid(extent)
+            );
+        }
         let index = arch.field_index(s.field).with_context(|| {
             format!(
                 "--stimulus {}:{}: the genome has fields {:?}",

@@ -33,7 +33,7 @@ pub fn evolve(
                 // Records first, checkpoint last: a kill in between replays this generation.
                 folder.record(&record, &species)?;
                 if let Some(champion) = &population.champion {
-                    folder.write_champion(champion)?;
+                    folder.write_champion(champion, population)?;
                 }
                 folder.checkpoint(population)?;
             }

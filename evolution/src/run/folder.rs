@@ -11,6 +11,7 @@ use thiserror::Error;
 use crate::atomic;
 use crate::config::EvolutionConfig;
 use crate::neat::population::{Champion, Population};
+use crate::neat::seeds::{self, Purpose};
 use crate::run::records::{GenerationRecord, SpeciesRecord};
 
 /// File names inside a run folder.
@@ -23,6 +24,8 @@ pub const GENERATIONS_FILE: &str = "generations.jsonl";
 pub const SPECIES_FILE: &str = "species.jsonl";
 /// The best genome, in the genome format with its objectives.
 pub const CHAMPION_FILE: &str = "champion.json";
+/// The key of champion.json that says what scored it (protocol, settings, noise seed).
+pub const SCORED_BY_KEY: &str = "scored_by";
 /// The state after the last completed generation.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 /// Per-generation counts of an embodied run: genomes, those that ran episodes, episodes.
@@ -229,14 +232,67 @@ impl RunFolder {
     }
 
     /// Writes the champion in the genome format, with its objectives under "fitness".
-    pub fn write_champion(&self, champion: &Champion) -> Result<(), RunError> {
+    pub fn write_champion(
+        &self,
+        champion: &Champion,
+        population: &Population,
+    ) -> Result<(), RunError> {
         let mut genome = champion.genome.clone();
         genome.extra.insert(
             "fitness".to_string(),
             serde_json::json!({"objectives": champion.fitness.objectives, "total": champion.fitness.total, "generation": champion.generation}),
         );
+        if let Some(scored_by) = self.scored_by(champion, population) {
+            genome.extra.insert(SCORED_BY_KEY.to_string(), scored_by);
+        }
         let path = self.path(CHAMPION_FILE);
         write_atomic(&path, format!("{}\n", genome.to_json_pretty()).as_bytes())
+    }
+
+    /// What scored `champion`: the run's protocol and simulation settings and the noise seed of
+    /// the evaluation its fitness is, so `neatfield evaluate --genome champion.json` gives its
+    /// objectives again. Found when the champion is new (the member of this generation with
+    /// its genome and fitness), else carried from the champion file already written; none for
+    /// a confirmed champion, whose fitness is the worst of several evaluations.
+    fn scored_by(&self, champion: &Champion, population: &Population) -> Option<serde_json::Value> {
+        if champion.confirmed {
+            return None;
+        }
+        let info: RunInfo =
+            serde_json::from_str(&fs::read_to_string(self.path(RUN_FILE)).ok()?).ok()?;
+        let index = (champion.generation == population.generation)
+            .then(|| {
+                population.members.iter().position(|m| {
+                    m.genome == champion.genome && m.fitness.as_ref() == Some(&champion.fitness)
+                })
+            })
+            .flatten();
+        let noise_seed = match index {
+            Some(i) => seeds::derive(population.seed, champion.generation, i, Purpose::Evaluation),
+            None => {
+                // The champion of an earlier generation: its file already says.
+                let text = fs::read_to_string(self.path(CHAMPION_FILE)).ok()?;
+                let earlier: serde_json::Value = serde_json::from_str(&text).ok()?;
+                let by = earlier.get(SCORED_BY_KEY)?;
+                let same = earlier
+                    .pointer("/fitness/generation")
+                    .and_then(serde_json::Value::as_u64)
+                    == Some(champion.generation as u64);
+                return same.then(|| by.clone());
+            }
+        };
+        Some(serde_json::json!({
+            "fitness": info.fitness,
+            "protocol": info.protocol,
+            "noise_seed": noise_seed,
+            "settle_early": info.settle_early,
+            "settings": info.settings,
+        }))
+    }
+
+    /// Rewrites config.toml (a run's generation limit raised on resume).
+    pub fn write_config(&self, config: &EvolutionConfig) -> Result<(), RunError> {
+        write_atomic(&self.path(CONFIG_FILE), config.to_toml().as_bytes())
     }
 
     /// Writes the checkpoint atomically: a kill at any moment leaves the previous one intact.

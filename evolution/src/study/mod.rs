@@ -4,6 +4,7 @@
 
 mod beta;
 mod compact;
+mod compare;
 mod error;
 mod hypothesis;
 mod markdown;
@@ -18,6 +19,7 @@ pub use compact::{
     compact_run, compressed, read_records_text, FinalState, COMPRESSED_SUFFIX, FINAL_FILE,
     MAX_RECORDS_BYTES,
 };
+pub use compare::{Comparison, PairTests, StudyRow};
 pub use error::StudyError;
 pub use hypothesis::{
     fisher_exact, mann_whitney_u, mean_interval, median_interval, normal_upper_tail,

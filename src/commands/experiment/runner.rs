@@ -114,19 +114,28 @@ fn run_one(
     Ok(())
 }
 
-/// Runs every planned run that is not done, `jobs` at a time out of `threads` threads (0: all
-/// cores). After an error no further run starts; the running ones finish, then every error is
+/// How the pending runs are run.
+pub struct Pool {
+    /// Runs at once.
+    pub jobs: usize,
+    /// Threads in all (0: all cores).
+    pub threads: usize,
+    /// Whether each finished run is compacted.
+    pub compact: bool,
+}
+
+/// Runs every planned run that is not done, `pool.jobs` at a time out of `pool.threads`
+/// threads. After an error no further run starts; the running ones finish, then every error is
 /// reported.
 pub fn run_all(
     plans: &[Planned],
     experiment: &Experiment,
     config: &EvolutionConfig,
-    jobs: usize,
-    threads: usize,
+    pool: &Pool,
     cluster: &ClusterOptions,
-    compact: bool,
     progress: &Progress,
 ) -> Result<()> {
+    let (jobs, threads, compact) = (pool.jobs, pool.threads, pool.compact);
     let pending: Vec<&Planned> = plans
         .iter()
         .filter(|p| !matches!(p.step, Step::Done { .. }))
