@@ -34,8 +34,10 @@ enum Command {
     /// Run one scripted episode in the physics scene (no controller) and report what happened.
     Scene(commands::scene::Args),
     /// Run one closed-loop episode of a genome's controller and judge every robot response.
+    #[command(after_long_help = commands::legend::EPISODE)]
     Episode(commands::episode::Args),
     /// Judge a genome's controller on many random layouts; exit 1 if any response is wrong.
+    #[command(after_long_help = commands::legend::REGRESS)]
     Regress(commands::regress::Args),
     /// Read a recorded episode (MCAP) back: print it, check it by running it again, or plot it.
     Replay(commands::replay::Args),

@@ -239,3 +239,32 @@ fn inspect_lines_up_its_columns() {
         .collect();
     assert!(arrows.windows(2).all(|w| w[0] == w[1]), "{text}");
 }
+
+#[test]
+fn episode_and_regress_explain_their_lines() {
+    for command in ["episode", "regress"] {
+        let o = neatfield(&[command, "--help"]);
+        assert!(o.status.success());
+        let help = stdout(&o);
+        assert!(help.contains("How to read the output"), "{command}: {help}");
+        assert!(help.contains("withdrawal"), "{command}: {help}");
+    }
+    // A regress line says what its responses are, so more responses than frames reads right.
+    let o = neatfield(&[
+        "regress",
+        "--genome",
+        "paper-fig5",
+        "--layouts",
+        "2",
+        "--seed",
+        "1",
+        "--dynamics",
+        "kinematic",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = stdout(&o).lines().next().unwrap_or_default().to_string();
+    assert!(
+        first.contains("grasps") && first.contains("withdrawals") && first.contains("missing"),
+        "{first}"
+    );
+}

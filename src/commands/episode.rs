@@ -200,14 +200,14 @@ fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
         Value::Null => "-".to_string(),
         v => format!("{v} cm"),
     };
+    // Columns and their meaning: `episode --help` (super::legend::EPISODE).
     for r in &result.judgement.responses {
         println!(
-            "{:>7.2} s  human {:<6} expected {:<13} robot {:<13} frame {:<6} {}{}",
+            "{:>7.2} s  human -> {:<7} task asks {:<14} robot {:<36} {}{}",
             r.t,
             p(r.human_target),
             format!("{:?}", r.expected).to_lowercase(),
-            format!("{:?}", r.robot).to_lowercase(),
-            p(r.object),
+            super::legend::robot_did(r, &p(r.object)),
             if r.correct { "ok" } else { "WRONG" },
             r.reason
                 .as_ref()

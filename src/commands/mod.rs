@@ -9,6 +9,7 @@ pub mod experiment;
 pub mod field_plot;
 pub mod import;
 pub mod inspect;
+pub mod legend;
 pub mod options;
 pub mod plot;
 pub mod regress;

@@ -209,10 +209,11 @@ pub fn run(args: Args) -> Result<()> {
                 "WRONG"
             };
             println!(
-                "{:<11} {:<22} responses {:>2}, wrong {}, packed {}/{}  {mark}",
+                "{:<11} {:<22} responses {:>2} ({}), wrong {}, packed {}/{}  {mark}",
                 s.name,
                 s.layout.to_string(),
                 r.judgement.responses.len(),
+                super::legend::response_kinds(&r.judgement),
                 r.judgement.wrong,
                 r.outcome.packed,
                 s.layout.objects.len()
