@@ -1,6 +1,7 @@
 //! A recording's episode run again from its attachments and compared with what was recorded:
 //! every control cycle's decision and the outcome (judgement, fitness, report) must be
-//! identical, since episodes are deterministic.
+//! identical, since episodes are deterministic. A recording cut by a crash holds a prefix of
+//! the episode and no outcome: its decisions must be the re-run's first ones.
 
 use sim::closed_loop::{Episode, EpisodeObserver};
 
@@ -25,14 +26,20 @@ pub struct CheckReport {
     pub outcome_identical: bool,
     /// The first differing part of the outcome (a JSON pointer), if any.
     pub outcome_difference: Option<String>,
+    /// Whether the recording is cut (a prefix of the episode, without its outcome): only its
+    /// decisions are compared, with the re-run's first ones.
+    pub prefix: bool,
 }
 
 impl CheckReport {
     /// Whether the re-run is identical to the recording.
     pub fn identical(&self) -> bool {
-        self.first_difference.is_none()
-            && self.recorded_decisions == self.rerun_decisions
-            && self.outcome_identical
+        let counts = if self.prefix {
+            self.recorded_decisions <= self.rerun_decisions
+        } else {
+            self.recorded_decisions == self.rerun_decisions
+        };
+        self.first_difference.is_none() && counts && self.outcome_identical
     }
 }
 
@@ -83,14 +90,18 @@ fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: String) ->
 /// `run_scenario` does (the outcome), and compares both with the recording.
 pub fn check_recording(recording: &Recording) -> Result<CheckReport, ReadError> {
     let inputs = recording.inputs()?;
-    let recorded_outcome = recording.outcome()?;
+    let prefix = recording.recovery().is_some();
+    let recorded_outcome = if prefix {
+        None
+    } else {
+        Some(recording.outcome()?)
+    };
     let rerun_error = |e: sim::SceneError| ReadError::Content {
         path: recording.path.clone(),
         message: format!("the episode could not be run again: {e}"),
     };
     let mut decisions = Decisions::default();
     run_observed(&inputs, &mut decisions).map_err(rerun_error)?;
-    let plain = run_plain(&inputs).map_err(rerun_error)?;
     let first = recording
         .decisions
         .iter()
@@ -98,7 +109,12 @@ pub fn check_recording(recording: &Recording) -> Result<CheckReport, ReadError> 
         .find(|(a, b)| a != b)
         .map(|(a, _)| a.0)
         .or_else(|| {
-            (recording.decisions.len() != decisions.0.len()).then(|| {
+            let longer = if prefix {
+                recording.decisions.len() > decisions.0.len()
+            } else {
+                recording.decisions.len() != decisions.0.len()
+            };
+            longer.then(|| {
                 let shorter = recording.decisions.len().min(decisions.0.len());
                 recording
                     .decisions
@@ -107,13 +123,19 @@ pub fn check_recording(recording: &Recording) -> Result<CheckReport, ReadError> 
                     .map_or(0, |d| d.0)
             })
         });
-    let outcome_difference =
-        first_difference(&recorded_outcome, &outcome_json(&plain), String::new());
+    let outcome_difference = match &recorded_outcome {
+        Some(recorded) => {
+            let plain = run_plain(&inputs).map_err(rerun_error)?;
+            first_difference(recorded, &outcome_json(&plain), String::new())
+        }
+        None => None,
+    };
     Ok(CheckReport {
         recorded_decisions: recording.decisions.len(),
         rerun_decisions: decisions.0.len(),
         first_difference: first,
         outcome_identical: outcome_difference.is_none(),
         outcome_difference,
+        prefix,
     })
 }

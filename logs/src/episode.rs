@@ -102,6 +102,16 @@ pub fn run_live(inputs: &EpisodeInputs, live: Live, record: Option<&Path>) -> Re
         },
         None => None,
     };
+    run_live_into(inputs, live, file)
+}
+
+/// Runs the episode feeding a live view, recording it into an open file too if given (`path`
+/// names it in messages).
+pub fn run_live_into(
+    inputs: &EpisodeInputs,
+    live: Live,
+    file: Option<(File, &Path)>,
+) -> RecordedEpisode {
     match Recorder::start(file, Some(live), inputs) {
         Ok(recorder) => run_recorded(inputs, recorder),
         Err(e) => RecordedEpisode {

@@ -58,4 +58,14 @@ pub enum ReadError {
         /// What is missing or wrong.
         message: String,
     },
+    /// The file was cut (no summary) and not even its start could be recovered, or it is
+    /// damaged before the cut.
+    #[error("recording {} was not finished (no summary) and cannot be recovered: {source}", path.display())]
+    Cut {
+        /// The file.
+        path: PathBuf,
+        /// What the recovery found.
+        #[source]
+        source: crate::salvage::SalvageError,
+    },
 }

@@ -6,10 +6,12 @@
 //! - [`recorder`]: the [`Recorder`] that records an episode while it runs, and its [`writer`]
 //!   thread that encodes and writes the file;
 //! - [`episode`]: episodes run with a recording ([`record_scenario`]);
-//! - [`reader`]: a recording read back ([`Recording::open`]);
+//! - [`reader`]: a recording read back ([`Recording::open`]), a file cut by a crash up to its
+//!   last complete message ([`salvage`], which also rebuilds it as a finished file);
 //! - [`check`]: a recording's episode run again and compared; [`timeline`]: its decisions;
 //!   [`plot`]: the output field over time;
 //! - [`live`]: the same topics served to a Foxglove viewer while the episode runs;
+//! - [`output`]: output files checked before the work starts (exists, no folder);
 //! - [`messages`], [`topics`]: the file format; [`kinematics`], [`scene_view`], [`describe`]:
 //!   what goes into it.
 
@@ -23,9 +25,11 @@ pub mod inputs;
 pub mod kinematics;
 pub mod live;
 pub mod messages;
+pub mod output;
 pub mod plot;
 pub mod reader;
 pub mod recorder;
+pub mod salvage;
 pub mod scene_view;
 pub mod sink;
 pub mod time;
@@ -38,5 +42,6 @@ pub use episode::{record_scenario, RecordedEpisode};
 pub use error::{ReadError, RecordError};
 pub use inputs::EpisodeInputs;
 pub use live::{LiveAddress, LiveServer};
-pub use reader::Recording;
+pub use reader::{Completeness, Recording};
 pub use recorder::{Live, Recorder, RecordingStats};
+pub use salvage::Recovery;

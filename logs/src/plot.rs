@@ -1,15 +1,88 @@
-//! The output field's activation over time as a heat map (time across, position up), with the
-//! target the read-out gave marked at every cycle and the moments the robot acted.
+//! A field's activation over time as a heat map (time across, position up) with its colour
+//! scale, the target the read-out gave at every cycle and the moments the robot acted, each
+//! line labelled with the action. PNG or SVG, by the file's extension.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::ReadError;
 use crate::reader::Recording;
 use crate::time::seconds;
 
-/// Colour of activation `u` on a scale from `lo` to `hi` (blue, white at 0, red).
+/// The figure's size, pixels.
+const SIZE: (u32, u32) = (1280, 600);
+/// Width of the colour scale at the right, pixels.
+const SCALE_WIDTH: u32 = 150;
+/// Steps drawn in the colour scale.
+const SCALE_STEPS: usize = 120;
+/// Rows the action labels are spread over, so that close actions do not overlap.
+const LABEL_ROWS: usize = 3;
+/// Colour of the robot's actions.
+const ACTION: RGBColor = RGBColor(0, 140, 60);
+/// Font of the caption and of the labels.
+const FONT: &str = "sans-serif";
+
+/// A plot that could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The recording has nothing to plot, or cannot be read.
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    /// The output's extension is neither `.png` nor `.svg`.
+    #[error("cannot write the plot {}: give a file ending in .png or .svg", path.display())]
+    Format {
+        /// The output file.
+        path: PathBuf,
+    },
+    /// The recording has no messages of the field.
+    #[error("cannot plot {}: the recording {} has no /fields/{field} messages", path.display(), recording.display())]
+    NoField {
+        /// The output file.
+        path: PathBuf,
+        /// The recording.
+        recording: PathBuf,
+        /// The field.
+        field: String,
+    },
+    /// Drawing or writing the image failed.
+    #[error("cannot write the plot {}: {message}", path.display())]
+    Draw {
+        /// The output file.
+        path: PathBuf,
+        /// What the drawing backend said.
+        message: String,
+    },
+}
+
+/// The image formats a plot can be written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// A PNG bitmap.
+    Png,
+    /// An SVG drawing.
+    Svg,
+}
+
+impl Format {
+    /// The format of `path`, by its extension.
+    pub fn of(path: &Path) -> Result<Self, PlotError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Self::Png),
+            Some("svg") => Ok(Self::Svg),
+            _ => Err(PlotError::Format {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// Colour of activation `u` on a scale from `lo` to `hi` (blue below 0, white at 0, red above).
 fn colour(u: f64, lo: f64, hi: f64) -> RGBColor {
     let mix = |a: f64, b: f64, t: f64| (a + (b - a) * t.clamp(0.0, 1.0)) as u8;
     if u < 0.0 {
@@ -29,84 +102,209 @@ fn colour(u: f64, lo: f64, hi: f64) -> RGBColor {
     }
 }
 
-/// Draws the heat map of `field` (default `nf4`, the output field) into a PNG at `path`.
-pub fn heat_map(recording: &Recording, path: &Path) -> Result<(), ReadError> {
-    heat_map_of(recording, "nf4", path)
+/// Draws the heat map of the output field into `path` (PNG or SVG by its extension).
+pub fn heat_map(recording: &Recording, path: &Path) -> Result<(), PlotError> {
+    let output = recording
+        .inputs()
+        .map(|i| i.settings.control.fields.output)
+        .unwrap_or(sim::closed_loop::FieldRoles::default().output);
+    heat_map_of(recording, &crate::topics::field_name(output), path)
 }
 
-/// Draws the heat map of field `field` into a PNG at `path`.
-pub fn heat_map_of(recording: &Recording, field: &str, path: &Path) -> Result<(), ReadError> {
-    let fail = |e: String| ReadError::Content {
-        path: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
-    };
+/// Draws the heat map of field `field` (`nf4`) into `path` (PNG or SVG by its extension).
+pub fn heat_map_of(recording: &Recording, field: &str, path: &Path) -> Result<(), PlotError> {
+    let format = Format::of(path)?;
     let states = recording.field_states(field)?;
     if states.is_empty() {
-        return Err(fail(format!("the recording has no /fields/{field}")));
-    }
-    let n = states
-        .iter()
-        .map(|(_, s)| s.u.len())
-        .max()
-        .unwrap_or(0)
-        .max(1);
-    let t_end = seconds(states.last().map_or(0, |(t, _)| *t)).max(1e-3);
-    let (lo, hi) = states
-        .iter()
-        .flat_map(|(_, s)| s.u.iter())
-        .fold((0.0f64, 0.0f64), |(lo, hi), &v| {
-            (lo.min(v as f64), hi.max(v as f64))
+        return Err(PlotError::NoField {
+            path: path.to_path_buf(),
+            recording: recording.path.clone(),
+            field: field.to_string(),
         });
-    let root = BitMapBackend::new(path, (1200, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "{field}: activation over time, read-out target (black), robot actions (green)"
-            ),
-            ("sans-serif", 18),
-        )
-        .margin(10)
-        .x_label_area_size(32)
-        .y_label_area_size(48)
-        .build_cartesian_2d(0.0..t_end, 0.5..n as f64 + 0.5)
-        .map_err(|e| fail(e.to_string()))?;
+    }
+    let role = field_role(recording, field);
+    let figure = Figure {
+        recording,
+        field,
+        role,
+        states: &states,
+    };
+    let draw = |e: String| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e,
+    };
+    match format {
+        Format::Png => {
+            let root = BitMapBackend::new(path, SIZE).into_drawing_area();
+            figure.draw(&root).map_err(draw)?;
+            root.present().map_err(|e| draw(e.to_string()))
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(path, SIZE).into_drawing_area();
+            figure.draw(&root).map_err(draw)?;
+            root.present().map_err(|e| draw(e.to_string()))
+        }
+    }
+}
+
+/// What field `field` is in the recorded episode ("output field", ...), if known.
+fn field_role(recording: &Recording, field: &str) -> Option<&'static str> {
+    let roles = recording.inputs().ok()?.settings.control.fields;
+    let id: u32 = field.strip_prefix("nf")?.parse().ok()?;
+    [
+        (roles.output, "the output field"),
+        (roles.small, "the small-frame field"),
+        (roles.large, "the large-frame field"),
+        (roles.hand, "the hand field"),
+    ]
+    .into_iter()
+    .find(|(i, _)| *i == id)
+    .map(|(_, r)| r)
+}
+
+/// A robot action's short label: "approach frame 1", "grasp frame 2", "withdrawal from frame 0".
+fn action_label(text: &str) -> String {
+    let what = text.split("controller: ").nth(1).unwrap_or(text);
+    // "approach frame 1 (l:30)": the frame's type and position are on the y axis already.
+    what.split(" (").next().unwrap_or(what).to_string()
+}
+
+struct Figure<'a> {
+    recording: &'a Recording,
+    field: &'a str,
+    role: Option<&'static str>,
+    states: &'a [(u64, crate::messages::FieldState)],
+}
+
+impl Figure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let (main, scale) = root.split_horizontally(SIZE.0 - SCALE_WIDTH);
+        let states = self.states;
+        let n = states
+            .iter()
+            .map(|(_, s)| s.u.len())
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        let t_end = seconds(states.last().map_or(0, |(t, _)| *t)).max(1e-3);
+        let (lo, hi) = states
+            .iter()
+            .flat_map(|(_, s)| s.u.iter())
+            .fold((0.0f64, 0.0f64), |(lo, hi), &v| {
+                (lo.min(v as f64), hi.max(v as f64))
+            });
+        let title = match self.role {
+            Some(role) => format!("{}, {role}: activation u over time", self.field),
+            None => format!("{}: activation u over time", self.field),
+        };
+        let top = n as f64 + 0.5;
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, (FONT, 22))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end, 0.5..top)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("simulated time (s)")
+            .y_desc("field position x (cm)")
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(e)?;
+        let mut previous = 0.0;
+        let cells = states.iter().flat_map(|(t, s)| {
+            let (t0, t1) = (previous, seconds(*t));
+            previous = t1;
+            s.u.iter().enumerate().map(move |(j, &u)| {
+                // Sample j is at field coordinate j + 1 (the coordinates bumps are read in).
+                let y = j as f64 + 0.5;
+                Rectangle::new(
+                    [(t0, y), (t1.max(t0 + 1e-4), y + 1.0)],
+                    colour(u as f64, lo, hi).filled(),
+                )
+            })
+        });
+        chart.draw_series(cells).map_err(e)?;
+        let targets = self.recording.decisions.iter().filter_map(|(t, d)| {
+            d.target_cm
+                .map(|p| Circle::new((seconds(*t), p), 1, BLACK.filled()))
+        });
+        chart
+            .draw_series(targets)
+            .map_err(e)?
+            .label("read-out target (cm)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLACK.filled()));
+        let actions: Vec<(f64, String)> = self
+            .recording
+            .events
+            .iter()
+            .filter(|ev| ev.source == "controller")
+            .map(|ev| (ev.at, action_label(&ev.text)))
+            .collect();
+        chart
+            .draw_series(
+                actions
+                    .iter()
+                    .map(|(t, _)| PathElement::new([(*t, 0.5), (*t, top)], ACTION.stroke_width(2))),
+            )
+            .map_err(e)?
+            .label("robot action (labelled)")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], ACTION.stroke_width(2)));
+        let label_style = TextStyle::from((FONT, 14).into_font()).color(&ACTION);
+        let labels = actions.iter().enumerate().map(|(i, (t, text))| {
+            // Spread over a few rows under the top edge, so close actions stay legible.
+            let row = (i % LABEL_ROWS) as f64;
+            let y = top - 1.5 - 2.5 * row;
+            Text::new(format!(" {text}"), (*t, y), label_style.clone())
+        });
+        chart.draw_series(labels).map_err(e)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 14))
+            .draw()
+            .map_err(e)?;
+        draw_scale(&scale, lo, hi).map_err(e)
+    }
+}
+
+/// The colour scale: activation from `lo` (bottom) to `hi` (top).
+fn draw_scale<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lo: f64,
+    hi: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 1.0, hi + 1.0)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption("u (activation)", (FONT, 15))
+        .margin_top(46)
+        .margin_bottom(56)
+        .margin_right(8)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("time, s")
-        .y_desc("position (field coordinate, cm)")
-        .draw()
-        .map_err(|e| fail(e.to_string()))?;
-    let mut previous = 0.0;
-    let cells = states.iter().flat_map(|(t, s)| {
-        let (t0, t1) = (previous, seconds(*t));
-        previous = t1;
-        s.u.iter().enumerate().map(move |(j, &u)| {
-            // Sample j is at field coordinate j + 1 (the coordinates bumps are read in).
-            let y = j as f64 + 0.5;
-            Rectangle::new(
-                [(t0, y), (t1.max(t0 + 1e-4), y + 1.0)],
-                colour(u as f64, lo, hi).filled(),
-            )
-        })
-    });
-    chart.draw_series(cells).map_err(|e| fail(e.to_string()))?;
-    let targets = recording.decisions.iter().filter_map(|(t, d)| {
-        d.target_cm
-            .map(|p| Circle::new((seconds(*t), p), 1, BLACK.filled()))
-    });
-    chart
-        .draw_series(targets)
-        .map_err(|e| fail(e.to_string()))?;
-    let actions = recording
-        .events
-        .iter()
-        .filter(|e| e.source == "controller")
-        .map(|e| PathElement::new([(e.t, 0.5), (e.t, n as f64 + 0.5)], GREEN.stroke_width(2)));
-    chart
-        .draw_series(actions)
-        .map_err(|e| fail(e.to_string()))?;
-    root.present().map_err(|e| fail(e.to_string()))?;
+        .disable_x_axis()
+        .y_labels(8)
+        .draw()?;
+    let step = (hi - lo) / SCALE_STEPS as f64;
+    chart.draw_series((0..SCALE_STEPS).map(|i| {
+        let v0 = lo + step * i as f64;
+        Rectangle::new(
+            [(0.0, v0), (1.0, v0 + step)],
+            colour(v0 + step / 2.0, lo, hi).filled(),
+        )
+    }))?;
     Ok(())
 }

@@ -1,6 +1,8 @@
 //! A recording read back with the `mcap` crate: its summary, every message (counted per topic,
 //! checked against the summary's statistics), the decisions and events decoded, the
-//! attachments and the metadata. A damaged or truncated file is an error naming the file.
+//! attachments and the metadata. A file cut by a crash (no summary, a half-written last chunk)
+//! is read up to its last complete message ([`crate::salvage`]) and says so
+//! ([`Recording::completeness`]); a damaged file is an error naming the file.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,6 +15,7 @@ use serde_json::Value;
 use crate::error::ReadError;
 use crate::inputs::EpisodeInputs;
 use crate::messages::{Decision, FieldState};
+use crate::salvage::{self, Recovery};
 use crate::topics::{self, attachments};
 
 /// One topic of a recording.
@@ -37,6 +40,43 @@ pub struct EventLine {
     pub source: String,
     /// What happened (with the time it happened).
     pub text: String,
+    /// When it happened, s: the time the text begins with ("3.658 s: ..."), else the log
+    /// time (the oracle's verdicts are logged at the end but name when the response was).
+    pub at: f64,
+}
+
+/// The time a line begins with ("3.658 s: robot grasped ..."), if it begins with one.
+fn leading_time(text: &str) -> Option<f64> {
+    let (number, _) = text.split_once(" s: ")?;
+    number.parse::<f64>().ok().filter(|t| t.is_finite())
+}
+
+/// Whether a recording is the whole episode.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Completeness {
+    /// A finished file.
+    Finished,
+    /// A file cut by a crash, read up to its last complete message.
+    Cut(Recovery),
+    /// A finished file rebuilt from a cut one (`neatfield repair`): the episode up to the cut.
+    Rebuilt(Recovery),
+}
+
+/// What a file's summary indexes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IndexInfo {
+    /// Chunks the summary indexes.
+    pub chunks: usize,
+    /// Message index entries of all chunks.
+    pub indexed_messages: u64,
+    /// Messages the statistics count.
+    pub counted_messages: u64,
+    /// Attachments and metadata records indexed.
+    pub attachments: usize,
+    /// Metadata records indexed.
+    pub metadata: usize,
+    /// The longest span of log times of one chunk, ns.
+    pub longest_chunk_ns: u64,
 }
 
 /// A recording as read back.
@@ -65,6 +105,10 @@ pub struct Recording {
     pub decisions: Vec<(u64, Decision)>,
     /// `/events`, in order.
     pub events: Vec<EventLine>,
+    /// Whether it is the whole episode.
+    pub completeness: Completeness,
+    /// The file's size, bytes.
+    file_size: u64,
     bytes: Bytes,
 }
 
@@ -118,6 +162,33 @@ fn check_data_crc(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
+/// Checks the summary section's CRC (kept in the footer): damage to the schemas, channels,
+/// statistics or indexes of the summary is found before any of it is used.
+fn check_summary_crc(bytes: &[u8]) -> Result<(), String> {
+    /// The footer's CRC field and the closing magic.
+    const CRC_AND_MAGIC: usize = 4 + 8;
+    let footer = mcap::read::footer(bytes).map_err(|e| e.to_string())?;
+    if footer.summary_crc == 0 {
+        return Ok(()); // the writer did not compute one
+    }
+    let start = usize::try_from(footer.summary_start).map_err(|e| e.to_string())?;
+    let end = bytes
+        .len()
+        .checked_sub(CRC_AND_MAGIC)
+        .ok_or("the file is shorter than its footer")?;
+    let covered = bytes
+        .get(start..end)
+        .ok_or("the summary start is past the end of the file")?;
+    let computed = crc32fast::hash(covered);
+    if computed != footer.summary_crc {
+        return Err(format!(
+            "summary section CRC mismatch (saved {:08x}, computed {computed:08x})",
+            footer.summary_crc
+        ));
+    }
+    Ok(())
+}
+
 /// Every message in file order, chunk CRCs checked (a damaged chunk is an error).
 fn checked_stream(bytes: &[u8]) -> mcap::McapResult<MessageStream<'_>> {
     MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into())
@@ -137,8 +208,25 @@ impl Recording {
         Self::from_bytes(bytes, path)
     }
 
-    /// Reads and checks a recording held in memory; `path` names it in errors.
+    /// Reads and checks a recording held in memory; `path` names it in errors. A file cut by a
+    /// crash is read up to its last complete message (rebuilt in memory as a finished file).
     pub fn from_bytes(bytes: Vec<u8>, path: &Path) -> Result<Self, ReadError> {
+        if bytes.starts_with(mcap::MAGIC) && !salvage::is_finished(&bytes) {
+            let file_size = bytes.len() as u64;
+            let salvaged = salvage::salvage(&bytes).map_err(|source| ReadError::Cut {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            let mut recording = Self::finished(salvaged.bytes, path)?;
+            recording.completeness = Completeness::Cut(salvaged.recovery);
+            recording.file_size = file_size;
+            return Ok(recording);
+        }
+        Self::finished(bytes, path)
+    }
+
+    /// Reads and checks a finished file.
+    fn finished(bytes: Vec<u8>, path: &Path) -> Result<Self, ReadError> {
         let corrupt = |message: String| ReadError::Corrupt {
             path: path.to_path_buf(),
             message,
@@ -147,6 +235,8 @@ impl Recording {
             path: path.to_path_buf(),
             message,
         };
+        // Both CRCs first: nothing damaged is parsed.
+        check_summary_crc(&bytes).map_err(corrupt)?;
         let summary = Summary::read(&bytes)
             .map_err(|e| corrupt(e.to_string()))?
             .ok_or_else(|| {
@@ -196,10 +286,12 @@ impl Recording {
                 topics::EVENTS => {
                     let log = Log::decode(&message.data[..]).map_err(decode_error)?;
                     stamps_ok &= stamp_ns(&log.timestamp) == Some(t);
+                    let logged = crate::time::seconds(t);
                     events.push(EventLine {
-                        t: crate::time::seconds(t),
+                        t: logged,
                         level: level_name(log.level).to_string(),
                         source: log.name,
+                        at: leading_time(&log.message).unwrap_or(logged),
                         text: log.message,
                     });
                 }
@@ -235,6 +327,10 @@ impl Recording {
                 .map_err(|e| corrupt(format!("metadata {}: {e}", index.name)))?;
             metadata.insert(m.name, m.metadata);
         }
+        let completeness = metadata
+            .get(topics::METADATA_RECOVERY)
+            .and_then(Recovery::from_metadata)
+            .map_or(Completeness::Finished, Completeness::Rebuilt);
         Ok(Self {
             path: path.to_path_buf(),
             library,
@@ -247,6 +343,8 @@ impl Recording {
             metadata,
             decisions,
             events,
+            completeness,
+            file_size: bytes.len() as u64,
             bytes: Bytes(bytes),
         })
     }
@@ -268,6 +366,11 @@ impl Recording {
             .map_err(|_| self.content(format!("attachment {name} is not UTF-8 text")))
     }
 
+    /// The `episode_start` metadata (recordings from before it have none).
+    pub fn start_metadata(&self) -> Option<&BTreeMap<String, String>> {
+        self.metadata.get(topics::METADATA_START)
+    }
+
     /// The `episode` metadata.
     pub fn episode_metadata(&self) -> Result<&BTreeMap<String, String>, ReadError> {
         self.metadata
@@ -280,6 +383,7 @@ impl Recording {
         let name = self
             .episode_metadata()
             .ok()
+            .or(self.start_metadata())
             .and_then(|m| m.get("scenario").cloned())
             .unwrap_or_else(|| "recorded".to_string());
         EpisodeInputs::from_attachments(
@@ -321,13 +425,55 @@ impl Recording {
         Ok(out)
     }
 
-    /// The file's bytes.
+    /// The recording as a finished MCAP file: the file's bytes, or for a cut file the file
+    /// rebuilt from what it holds (what `neatfield repair` writes).
     pub fn bytes(&self) -> &[u8] {
         &self.bytes.0
     }
 
     /// The size of the file, bytes.
     pub fn size(&self) -> u64 {
-        self.bytes.0.len() as u64
+        self.file_size
+    }
+
+    /// What was recovered, if the file was cut (now or before it was rebuilt).
+    pub fn recovery(&self) -> Option<&Recovery> {
+        match &self.completeness {
+            Completeness::Finished => None,
+            Completeness::Cut(r) | Completeness::Rebuilt(r) => Some(r),
+        }
+    }
+
+    /// What the summary of [`Recording::bytes`] indexes: its chunks and their message indexes.
+    pub fn index(&self) -> Result<IndexInfo, ReadError> {
+        let corrupt = |e: mcap::McapError| ReadError::Corrupt {
+            path: self.path.clone(),
+            message: e.to_string(),
+        };
+        let bytes = self.bytes();
+        let summary = Summary::read(bytes)
+            .map_err(corrupt)?
+            .ok_or_else(|| self.content("no summary section".to_string()))?;
+        let mut indexed = 0u64;
+        let mut longest = 0u64;
+        for chunk in &summary.chunk_indexes {
+            let indexes = summary
+                .read_message_indexes(bytes, chunk)
+                .map_err(corrupt)?;
+            indexed += indexes.values().map(|v| v.len() as u64).sum::<u64>();
+            longest = longest.max(
+                chunk
+                    .message_end_time
+                    .saturating_sub(chunk.message_start_time),
+            );
+        }
+        Ok(IndexInfo {
+            chunks: summary.chunk_indexes.len(),
+            indexed_messages: indexed,
+            counted_messages: summary.stats.as_ref().map_or(0, |s| s.message_count),
+            attachments: summary.attachment_indexes.len(),
+            metadata: summary.metadata_indexes.len(),
+            longest_chunk_ns: longest,
+        })
     }
 }

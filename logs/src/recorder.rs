@@ -208,6 +208,11 @@ impl Recorder {
         for (name, media_type, text) in files {
             recorder.attach(name, media_type, text.into_bytes());
         }
+        // Written first, so that a file cut by a crash still says what episode it holds.
+        recorder.writer.send(Outgoing::Metadata(
+            topics::METADATA_START.to_string(),
+            start_metadata(inputs),
+        ));
         Ok(recorder)
     }
 
@@ -556,6 +561,21 @@ impl EpisodeObserver for Recorder {
         self.watch();
         self.pace(ns);
     }
+}
+
+/// The `episode_start` metadata: what the episode is, known before it runs.
+fn start_metadata(inputs: &EpisodeInputs) -> BTreeMap<String, String> {
+    let mut m = BTreeMap::new();
+    let mut put = |k: &str, v: String| {
+        m.insert(k.to_string(), v);
+    };
+    put("seed", inputs.seed.to_string());
+    put("scenario", inputs.scenario.name.clone());
+    put("layout", inputs.scenario.layout.to_string());
+    put("max_time_s", inputs.settings.control.max_time_s.to_string());
+    put("control_hz", inputs.settings.control.control_hz.to_string());
+    put("format", FORMAT_VERSION.to_string());
+    m
 }
 
 /// The `episode` metadata: seed, scenario, fitness, outcome, versions.

@@ -1,6 +1,8 @@
 //! The file a recording is written to, watched: the first write error is kept (the SDK's writer
 //! only logs it) so the recorder can stop and report it, and the bytes written are counted,
-//! without locks on the writing path.
+//! without locks on the writing path. Rewinds (seeks to an absolute offset) are counted too:
+//! the MCAP writer makes one whenever it finishes a chunk (to fill in the chunk's header), so
+//! the writer thread knows when a chunk was closed without a hook into the MCAP writer.
 
 use std::fs::File;
 use std::io::{self, Seek, SeekFrom, Write};
@@ -11,6 +13,7 @@ use std::sync::{Arc, Mutex};
 #[derive(Debug, Default)]
 pub struct FileState {
     bytes: AtomicU64,
+    rewinds: AtomicU64,
     failed: AtomicBool,
     error: Mutex<Option<String>>,
 }
@@ -19,6 +22,12 @@ impl FileState {
     /// Bytes written.
     pub fn bytes(&self) -> u64 {
         self.bytes.load(Ordering::Relaxed)
+    }
+
+    /// Seeks to an absolute offset so far: one per chunk (or attachment) the MCAP writer
+    /// finished.
+    pub fn rewinds(&self) -> u64 {
+        self.rewinds.load(Ordering::Relaxed)
     }
 
     /// The first write error, if any.
@@ -86,6 +95,9 @@ impl Write for WatchedFile {
 
 impl Seek for WatchedFile {
     fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        if matches!(pos, SeekFrom::Start(_)) {
+            self.state.rewinds.fetch_add(1, Ordering::Relaxed);
+        }
         let result = self.file.seek(pos);
         self.note(result)
     }

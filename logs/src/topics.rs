@@ -86,3 +86,11 @@ pub mod attachments {
 
 /// Name of the metadata record with the episode's facts.
 pub const METADATA_EPISODE: &str = "episode";
+
+/// Name of the metadata record written at the start (seed, scenario, layout, longest
+/// duration): a file cut by a crash still says what it holds.
+pub const METADATA_START: &str = "episode_start";
+
+/// Name of the metadata record `neatfield repair` adds to a file rebuilt from a cut one (the
+/// messages recovered, where the cut file ended).
+pub const METADATA_RECOVERY: &str = "recovery";

@@ -25,6 +25,10 @@ use crate::topics;
 const QUEUE: usize = 256;
 /// Messages sent together (one hand-over per batch, not per message).
 const BATCH: usize = 64;
+/// A chunk is closed (and the file flushed to the operating system) once it has held this
+/// much simulated time, ns (1 s): a process killed while recording loses at most the chunk
+/// being written (and `neatfield replay` recovers most of that one too).
+pub const CHUNK_NS: u64 = 1_000_000_000;
 
 /// What the episode's thread sends the writer: a message with its log time (ns), or a record.
 #[derive(Debug)]
@@ -57,6 +61,26 @@ pub enum Outgoing {
     Attach(String, String, Vec<u8>, u64),
     /// A metadata record: name and entries.
     Metadata(String, BTreeMap<String, String>),
+}
+
+impl Outgoing {
+    /// The log time of a message (none for the records that are not messages).
+    fn log_time(&self) -> Option<u64> {
+        match self {
+            Outgoing::Tf(t, _)
+            | Outgoing::Joints(t, _)
+            | Outgoing::Objects(t, _)
+            | Outgoing::Table(t, _)
+            | Outgoing::Hand(t, _)
+            | Outgoing::FieldView(t, _)
+            | Outgoing::Field(_, t, _)
+            | Outgoing::Perception(t, _)
+            | Outgoing::Decision(t, _)
+            | Outgoing::Event(t, _)
+            | Outgoing::Description(t, _) => Some(*t),
+            Outgoing::OpenFields(_) | Outgoing::Attach(..) | Outgoing::Metadata(..) => None,
+        }
+    }
 }
 
 struct Channels {
@@ -96,6 +120,43 @@ struct FileSink {
     ctx: Arc<Context>,
     handle: McapWriterHandle<BufWriter<WatchedFile>>,
     ch: Channels,
+    state: Arc<FileState>,
+    /// The log time of the first message of the chunk being written (none: no chunk open).
+    chunk_since: Option<u64>,
+    /// The file's rewinds when `chunk_since` was set: one more means the MCAP writer closed
+    /// that chunk itself (at its size limit).
+    rewinds: u64,
+}
+
+impl FileSink {
+    /// Before a message logged at `t`: closes the chunk being written if it has held
+    /// [`CHUNK_NS`] already, so that it reaches the file. Chunks the MCAP writer closed at its
+    /// size limit are left as they are: a recording whose chunks fill within a second is the
+    /// same file as without this rule.
+    fn before_message(&mut self, t: u64) -> Result<(), String> {
+        if self.state.rewinds() != self.rewinds {
+            self.chunk_since = None;
+        }
+        if self
+            .chunk_since
+            .is_some_and(|since| t >= since.saturating_add(CHUNK_NS))
+        {
+            self.handle.flush().map_err(|e| e.to_string())?;
+            self.chunk_since = None;
+        }
+        if self.chunk_since.is_none() {
+            self.chunk_since = Some(t);
+            self.rewinds = self.state.rewinds();
+        }
+        Ok(())
+    }
+
+    /// After an attachment or a metadata record (written outside the chunks): on to the
+    /// operating system, so that a crash keeps the episode's inputs. Adds no bytes.
+    fn flushed(&mut self) -> Result<(), String> {
+        self.chunk_since = None;
+        self.handle.flush().map_err(|e| e.to_string())
+    }
 }
 
 /// The live view being fed: each message encoded once and published by topic.
@@ -144,7 +205,15 @@ impl Writer {
                 // Channels are made after the writer exists: a message logged on a context
                 // without a writer is dropped.
                 let ch = Channels::new(&ctx);
-                (Some(FileSink { ctx, handle, ch }), state)
+                let sink = FileSink {
+                    ctx,
+                    handle,
+                    ch,
+                    state: state.clone(),
+                    chunk_since: None,
+                    rewinds: 0,
+                };
+                (Some(sink), state)
             }
             None => (None, Arc::new(FileState::default())),
         };
@@ -252,6 +321,12 @@ fn write_all(
             // Keep draining so the episode never waits on a writer that gave up.
             continue;
         }
+        if let (Some(f), Some(t)) = (file.as_mut(), message.log_time()) {
+            if let Err(e) = f.before_message(t) {
+                first_error = Some(e);
+                continue;
+            }
+        }
         let ch = file.as_ref().map(|f| &f.ch);
         let live = live.as_mut();
         let result = match message {
@@ -302,7 +377,7 @@ fn write_all(
                 &m,
                 t,
             ),
-            Outgoing::Attach(name, media_type, data, log_time) => match &file {
+            Outgoing::Attach(name, media_type, data, log_time) => match file.as_mut() {
                 Some(f) => f
                     .handle
                     .attach(&McapAttachment {
@@ -312,14 +387,16 @@ fn write_all(
                         media_type,
                         data: Cow::Owned(data),
                     })
-                    .map_err(|e| e.to_string()),
+                    .map_err(|e| e.to_string())
+                    .and_then(|()| f.flushed()),
                 None => Ok(()),
             },
-            Outgoing::Metadata(name, entries) => match &file {
+            Outgoing::Metadata(name, entries) => match file.as_mut() {
                 Some(f) => f
                     .handle
                     .write_metadata(&name, entries)
-                    .map_err(|e| e.to_string()),
+                    .map_err(|e| e.to_string())
+                    .and_then(|()| f.flushed()),
                 None => Ok(()),
             },
         };

@@ -267,13 +267,19 @@ fn open_bytes(bytes: Vec<u8>, name: &str) -> Result<Recording, ReadError> {
 }
 
 #[test]
-fn a_truncated_file_is_a_clear_error() {
+fn a_truncated_file_is_recovered_or_a_clear_error() {
     let (path, _, _) = recorded();
     let bytes = std::fs::read(path).expect("read");
-    for cut in [bytes.len() / 2, bytes.len() - 10, 20, 0] {
+    // Cut in its data or its summary: read up to the last complete message (tests/cut.rs).
+    for cut in [bytes.len() / 2, bytes.len() - 10] {
+        let r = open_bytes(bytes[..cut].to_vec(), "truncated.mcap").expect("recovered");
+        assert!(r.recovery().is_some_and(|r| r.messages > 0), "cut at {cut}");
+    }
+    // Cut before its header is whole: nothing to recover.
+    for cut in [20, 0] {
         let error = open_bytes(bytes[..cut].to_vec(), "truncated.mcap").expect_err("must fail");
         assert!(
-            matches!(error, ReadError::Corrupt { .. }),
+            matches!(error, ReadError::Cut { .. } | ReadError::Corrupt { .. }),
             "cut at {cut}: {error}"
         );
         assert!(error.to_string().contains("truncated.mcap"), "{error}");
