@@ -8,6 +8,7 @@ use std::time::Duration;
 
 use crate::error::ClusterError;
 use crate::names::Names;
+use crate::wire::MAX_MESSAGE_BYTES;
 
 /// Where the cluster is.
 #[derive(Clone)]
@@ -192,7 +193,9 @@ pub fn redact(url: &str) -> String {
 pub const ACK_WAIT: Duration = Duration::from_secs(10);
 
 /// The jobs stream (created if missing), the results stream (created if missing) and the
-/// workers' consumer (created if missing).
+/// workers' consumer (created if missing). Both streams refuse messages over
+/// [`MAX_MESSAGE_BYTES`] (streams made by an older build are given the limit): no receiver
+/// would read them, and refused by the server they cost nobody memory.
 pub async fn ensure_streams(
     js: &async_nats::jetstream::Context,
     names: &Names,
@@ -211,6 +214,7 @@ pub async fn ensure_streams(
             subjects: vec![names.all_jobs()],
             retention: stream::RetentionPolicy::WorkQueue,
             storage: stream::StorageType::File,
+            max_message_size: MESSAGE_LIMIT,
             ..Default::default()
         },
     )
@@ -223,6 +227,7 @@ pub async fn ensure_streams(
             retention: stream::RetentionPolicy::Limits,
             storage: stream::StorageType::File,
             max_age: Duration::from_secs(24 * 3600),
+            max_message_size: MESSAGE_LIMIT,
             ..Default::default()
         },
     )
@@ -246,12 +251,29 @@ pub async fn ensure_streams(
     Ok((jobs, results))
 }
 
+/// [`MAX_MESSAGE_BYTES`] as a stream's `max_message_size`.
+const MESSAGE_LIMIT: i32 = MAX_MESSAGE_BYTES as i32;
+
 async fn get_or_create(
     js: &async_nats::jetstream::Context,
     config: async_nats::jetstream::stream::Config,
 ) -> Result<async_nats::jetstream::stream::Stream, ClusterError> {
     if let Ok(stream) = js.get_stream(&config.name).await {
-        return Ok(stream);
+        let existing = &stream.cached_info().config;
+        if (1..=MESSAGE_LIMIT).contains(&existing.max_message_size) {
+            return Ok(stream);
+        }
+        let bounded = async_nats::jetstream::stream::Config {
+            max_message_size: MESSAGE_LIMIT,
+            ..existing.clone()
+        };
+        js.update_stream(&bounded).await.map_err(|e| {
+            ClusterError::JetStream(format!(
+                "cannot limit the messages of stream {} to {MAX_MESSAGE_BYTES} bytes: {e}",
+                config.name
+            ))
+        })?;
+        return js.get_stream(&config.name).await.map_err(ClusterError::js);
     }
     match js.create_stream(config.clone()).await {
         Ok(stream) => Ok(stream),

@@ -1,7 +1,7 @@
 //! The coordinator: publishes a generation's jobs, collects their results (each job's first
-//! result counts; a repeat from a redelivery, or a result of an earlier attempt of the run, is
-//! dropped and counted), and hands them back in order, so the command goes on exactly as it
-//! would locally. It serves the engine through [`ClusterEvaluator`] and sim through
+//! result counts; a repeat from a redelivery, a result of an earlier attempt of the run, and a
+//! message that is no readable result are dropped and counted, the last with a line saying
+//! why), and hands them back in order, so the command goes on exactly as it would locally. It serves the engine through [`ClusterEvaluator`] and sim through
 //! [`sim::runner::EpisodeRunner`].
 
 use std::collections::{HashMap, HashSet};
@@ -46,8 +46,27 @@ pub struct Dropped {
     pub stale: u64,
     /// Second results of a job.
     pub duplicates: u64,
-    /// Messages on the results subject that were not results.
+    /// Messages on the results subject that were not results (or not readable ones), and
+    /// results for jobs this attempt never published.
     pub malformed: u64,
+}
+
+impl Dropped {
+    /// Anything dropped at all.
+    pub fn any(&self) -> bool {
+        self.stale + self.duplicates + self.malformed > 0
+    }
+}
+
+/// The coordinator's books: every job published is answered by exactly one result used.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Accounting {
+    /// Jobs published.
+    pub published: u64,
+    /// Results used, at most one per job.
+    pub used: u64,
+    /// What was dropped.
+    pub dropped: Dropped,
 }
 
 struct Inner {
@@ -55,7 +74,19 @@ struct Inner {
     collector: PullConsumer,
     next_index: u64,
     refused_shown: HashSet<String>,
+    published: u64,
+    used: u64,
     dropped: Dropped,
+}
+
+impl Inner {
+    fn accounting(&self) -> Accounting {
+        Accounting {
+            published: self.published,
+            used: self.used,
+            dropped: self.dropped,
+        }
+    }
 }
 
 /// A connection to the cluster for one attempt of one run.
@@ -72,6 +103,11 @@ pub struct Coordinator {
     workers: Arc<Mutex<HashMap<String, Instant>>>,
     local: Option<(watch::Sender<bool>, tokio::task::JoinHandle<()>)>,
 }
+
+/// Results fetched at once: a fetch holds them all, so a peer's largest messages make the
+/// coordinator hold at most 32 x `MAX_MESSAGE_BYTES` (256 MiB); real results, tens of
+/// kilobytes each, cost one round trip per 32.
+const COLLECT_BATCH: usize = 32;
 
 /// A token that differs between any two starts of a coordinator.
 fn new_attempt() -> String {
@@ -150,6 +186,8 @@ impl Coordinator {
                     collector,
                     next_index: 0,
                     refused_shown: HashSet::new(),
+                    published: 0,
+                    used: 0,
                     dropped: Dropped::default(),
                 },
             ))
@@ -162,6 +200,7 @@ impl Coordinator {
                 name: "coordinator".to_string(),
                 build: build.clone(),
                 status_every: Duration::from_secs(3600),
+                vanish_after: None,
             };
             let handle = rt.spawn(async move {
                 if let Err(e) = serve(client, &worker, rx).await {
@@ -202,7 +241,15 @@ impl Coordinator {
 
     /// What the collector dropped so far.
     pub fn dropped(&self) -> Dropped {
-        self.inner.lock().map(|i| i.dropped).unwrap_or_default()
+        self.accounting().dropped
+    }
+
+    /// Jobs published, results used and messages dropped so far.
+    pub fn accounting(&self) -> Accounting {
+        self.inner
+            .lock()
+            .map(|i| i.accounting())
+            .unwrap_or_default()
     }
 
     /// Workers heard from in the last 6 s.
@@ -273,6 +320,7 @@ impl Coordinator {
         for ack in pending.drain(..) {
             ack.await.map_err(ClusterError::js)?;
         }
+        inner.published += n as u64;
         let mut outcomes: Vec<Option<Outcome>> = vec![None; n];
         let mut waiting = n;
         let started = inner.dropped;
@@ -282,7 +330,7 @@ impl Coordinator {
             let mut batch = inner
                 .collector
                 .fetch()
-                .max_messages(256)
+                .max_messages(COLLECT_BATCH)
                 .expires(Duration::from_secs(1))
                 .messages()
                 .await
@@ -299,18 +347,16 @@ impl Coordinator {
                 let result = match crate::wire::decode::<JobResult>(&message.payload) {
                     Ok(r) => r,
                     Err(e) => {
-                        // A result of this run that cannot be read leaves its job unanswered.
-                        if let Ok(Named { id }) = crate::wire::decode::<Named>(&message.payload) {
-                            if id.run == self.run && id.attempt == self.attempt {
-                                return Err(ClusterError::UnreadableResult {
-                                    job: id.to_string(),
-                                    message: e.to_string(),
-                                });
-                            }
-                        }
+                        // Dropped, never fatal: a worker of this build writes what this build
+                        // reads (and sends a failure instead of a result too large to read), so
+                        // an unreadable message came from elsewhere; its job's real result is
+                        // still to come.
                         inner.dropped.malformed += 1;
+                        let claimed = crate::wire::decode::<Named>(&message.payload)
+                            .map(|Named { id }| format!(" claiming job {id}"))
+                            .unwrap_or_default();
                         eprintln!(
-                            "dropped a malformed result on {} ({} bytes): {e}",
+                            "dropped a malformed result{claimed} on {} ({} bytes): {e}",
                             message.subject,
                             message.payload.len()
                         );
@@ -321,6 +367,15 @@ impl Coordinator {
                     inner.dropped.stale += 1;
                     continue;
                 }
+                if result.id.index >= inner.next_index {
+                    inner.dropped.malformed += 1;
+                    eprintln!(
+                        "dropped a result from {} for job {}, which this attempt never published",
+                        result.worker, result.id
+                    );
+                    continue;
+                }
+                // An index before this batch is a late repeat of an earlier batch's job.
                 let slot = result
                     .id
                     .index
@@ -338,6 +393,7 @@ impl Coordinator {
                     }
                     (outcome, Some(i)) if outcomes[i].is_none() => {
                         outcomes[i] = Some(outcome);
+                        inner.used += 1;
                         waiting -= 1;
                         last_result = Instant::now();
                     }
@@ -382,7 +438,16 @@ impl Coordinator {
             .inner
             .get_mut()
             .map_err(|_| ClusterError::Options("the coordinator's state is poisoned".into()))?;
-        let dropped = inner.dropped;
+        let books = inner.accounting();
+        let dropped = books.dropped;
+        if dropped.any() {
+            // Said whatever --quiet: these messages came from a faulty or hostile peer, or a
+            // worker that died between storing a result and acknowledging its job.
+            eprintln!(
+                "cluster: run {}: {} job(s) published, {} result(s) used; dropped {} repeated result(s), {} stale result(s) and {} malformed message(s)",
+                self.run, books.published, books.used, dropped.duplicates, dropped.stale, dropped.malformed
+            );
+        }
         self.rt.block_on(async {
             let results = inner
                 .js

@@ -30,18 +30,9 @@ pub enum ClusterError {
         /// Workers heard from recently.
         workers: usize,
     },
-    /// A worker's result for one of this run's jobs could not be read: the job would otherwise
-    /// wait for ever, as its worker has already handed it in.
-    #[error("the result of job {job} could not be read: {message}")]
-    UnreadableResult {
-        /// The job.
-        job: String,
-        /// What the decoder said.
-        message: String,
-    },
-    /// A job or result could not be encoded.
+    /// A job could not be encoded.
     #[error("cannot encode a job: {0}")]
-    Encode(String),
+    Encode(#[source] crate::wire::WireError),
     /// The tokio runtime could not start.
     #[error("cannot start the NATS client's runtime: {0}")]
     Runtime(String),

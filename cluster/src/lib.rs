@@ -23,7 +23,7 @@ pub mod work;
 pub mod worker;
 
 pub use connect::NatsOptions;
-pub use coordinator::{ClusterEvaluator, Coordinator, CoordinatorOptions};
+pub use coordinator::{Accounting, ClusterEvaluator, Coordinator, CoordinatorOptions};
 pub use error::ClusterError;
 pub use wire::BuildDigest;
 pub use worker::{WorkerOptions, WorkerStats};

@@ -9,12 +9,12 @@ use std::time::{Duration, Instant};
 
 use async_nats::jetstream::{self, consumer::PullConsumer, AckKind};
 use futures_util::StreamExt;
-use tokio::sync::{watch, Semaphore};
+use tokio::sync::{watch, Notify, Semaphore};
 
 use crate::connect::{ensure_streams, runtime, NatsOptions, ACK_WAIT};
 use crate::error::ClusterError;
 use crate::names::{check_token, Names, WORKERS_CONSUMER};
-use crate::wire::{BuildDigest, Heartbeat, Job, JobResult, Outcome};
+use crate::wire::{BuildDigest, Heartbeat, Job, JobResult, Outcome, WireError};
 use crate::work::execute;
 
 /// How a worker runs.
@@ -30,6 +30,9 @@ pub struct WorkerOptions {
     pub build: BuildDigest,
     /// How often it prints what it is doing.
     pub status_every: Duration,
+    /// Tests only: right after storing its Nth result, stop at once, leaving that job (and any
+    /// other it holds) unacknowledged, as a worker that dies between the two would.
+    pub vanish_after: Option<u64>,
 }
 
 /// What a worker did.
@@ -49,6 +52,8 @@ struct State {
     running: usize,
     serving: Option<String>,
     refused_runs: HashSet<String>,
+    /// Results stored, acknowledged or not (for [`WorkerOptions::vanish_after`]).
+    stored: u64,
 }
 
 /// Runs a worker until Ctrl-C: the running jobs finish, then it exits (a second Ctrl-C quits
@@ -103,6 +108,7 @@ pub async fn serve(
     let threads = options.threads.max(1);
     let slots = Arc::new(Semaphore::new(threads));
     let state = Arc::new(Mutex::new(State::default()));
+    let vanished = Arc::new(Notify::new());
     let reporter = tokio::spawn(report(
         client.clone(),
         names.clone(),
@@ -116,12 +122,14 @@ pub async fn serve(
         let permit = tokio::select! {
             p = slots.clone().acquire_owned() => match p { Ok(p) => p, Err(_) => break },
             _ = stop.changed() => break,
+            _ = vanished.notified() => return Ok(vanish(&state, &reporter)),
         };
         // One job per free thread: the ack wait starts when the server delivers a job, so a
         // worker holds none that it is not running.
         let fetched = tokio::select! {
             f = consumer.fetch().max_messages(1).expires(Duration::from_secs(1)).messages() => f,
             _ = stop.changed() => break,
+            _ = vanished.notified() => return Ok(vanish(&state, &reporter)),
         };
         let mut batch = match fetched {
             Ok(b) => b,
@@ -139,10 +147,21 @@ pub async fn serve(
                 tokio::time::sleep(Duration::from_millis(500)).await;
             }
             Some(Ok(message)) => {
-                let (js, names, options, state) =
-                    (js.clone(), names.clone(), options.clone(), state.clone());
+                let (js, names, options, state, vanished) = (
+                    js.clone(),
+                    names.clone(),
+                    options.clone(),
+                    state.clone(),
+                    vanished.clone(),
+                );
                 tokio::spawn(async move {
-                    handle(message, &js, &names, &options, &state).await;
+                    if handle(message, &js, &names, &options, &state).await == Handled::Vanish {
+                        // notify_one keeps the wake-up if the loop is not waiting yet.
+                        vanished.notify_one();
+                        // The permit is kept: the loop takes no new job before it sees this.
+                        std::mem::forget(permit);
+                        return;
+                    }
                     drop(permit);
                 });
             }
@@ -154,6 +173,12 @@ pub async fn serve(
     let _ = client.flush().await;
     let stats = state.lock().map(|s| s.stats.clone()).unwrap_or_default();
     Ok(stats)
+}
+
+/// Stops at once after [`WorkerOptions::vanish_after`] results: nothing more is acknowledged.
+fn vanish(state: &Mutex<State>, reporter: &tokio::task::JoinHandle<()>) -> WorkerStats {
+    reporter.abort();
+    state.lock().map(|s| s.stats.clone()).unwrap_or_default()
 }
 
 /// Heartbeats every 2 s, a status line every `status_every`.
@@ -212,21 +237,44 @@ fn refusal(job: &Job, build: &BuildDigest) -> Option<String> {
     None
 }
 
+/// Why a message on the jobs subject is not a job this worker can run.
+#[derive(Debug, thiserror::Error)]
+enum BadJob {
+    /// Not a job's message.
+    #[error(transparent)]
+    Wire(#[from] WireError),
+    /// A job whose run or attempt cannot be part of a subject.
+    #[error(transparent)]
+    Name(#[from] ClusterError),
+}
+
+/// A job read from its message, its run and attempt usable in the results subject.
+fn read_job(bytes: &[u8]) -> Result<Job, BadJob> {
+    let job: Job = crate::wire::decode(bytes)?;
+    check_token("run id", &job.id.run)?;
+    check_token("attempt", &job.id.attempt)?;
+    Ok(job)
+}
+
+/// What became of a job message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Handled {
+    /// Done, refused or dropped, and acknowledged accordingly.
+    Done,
+    /// Its result is stored but it is left unacknowledged: the worker stops now.
+    Vanish,
+}
+
 async fn handle(
     message: jetstream::Message,
     js: &jetstream::Context,
     names: &Names,
     options: &WorkerOptions,
     state: &Mutex<State>,
-) {
+) -> Handled {
     let who = &options.name;
     let subject = message.subject.to_string();
-    let job = crate::wire::decode::<Job>(&message.payload).and_then(|job| {
-        check_token("run id", &job.id.run).map_err(|e| e.to_string())?;
-        check_token("attempt", &job.id.attempt).map_err(|e| e.to_string())?;
-        Ok(job)
-    });
-    let job = match job {
+    let job = match read_job(&message.payload) {
         Ok(job) => job,
         Err(error) => {
             eprintln!(
@@ -237,7 +285,7 @@ async fn handle(
             if let Ok(mut s) = state.lock() {
                 s.stats.malformed += 1;
             }
-            return;
+            return Handled::Done;
         }
     };
     let results = names.results(&job.id.run, &job.id.attempt);
@@ -271,7 +319,7 @@ async fn handle(
             .await;
         // Leaves the job to other workers for a while.
         tokio::time::sleep(Duration::from_secs(2)).await;
-        return;
+        return Handled::Done;
     }
     if let Ok(mut s) = state.lock() {
         s.running += 1;
@@ -302,12 +350,12 @@ async fn handle(
         build: options.build.clone(),
         outcome,
     };
-    let bytes = match crate::wire::encode(&result) {
+    let bytes = match sendable(result) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("worker {who}: cannot encode the result of {id}: {e}");
             let _ = message.ack_with(AckKind::Term).await;
-            return;
+            return Handled::Done;
         }
     };
     // The result is stored before the job is acknowledged; its id is the job's, so a job done
@@ -321,6 +369,17 @@ async fn handle(
     };
     match stored {
         Ok(()) => {
+            let vanish = state
+                .lock()
+                .map(|mut s| {
+                    s.stored += 1;
+                    options.vanish_after == Some(s.stored)
+                })
+                .unwrap_or(false);
+            if vanish {
+                eprintln!("worker {who}: stored the result of {id}; stopping before acknowledging the job (--vanish-after)");
+                return Handled::Vanish;
+            }
             let _ = message.double_ack().await;
             if let Ok(mut s) = state.lock() {
                 s.stats.done += 1;
@@ -332,5 +391,59 @@ async fn handle(
             );
             let _ = message.ack_with(AckKind::Nak(None)).await;
         }
+    }
+    Handled::Done
+}
+
+/// The message of `result`, or, when it would be more than a coordinator reads, the message of
+/// a failure that says so: the job then ends with that error instead of waiting for ever.
+fn sendable(result: JobResult) -> Result<Vec<u8>, WireError> {
+    match crate::wire::encode(&result) {
+        Err(e @ (WireError::JsonTooLarge { .. } | WireError::TooLarge { .. })) => {
+            crate::wire::encode(&JobResult {
+                outcome: Outcome::Failed(format!("the result is too large to send: {e}")),
+                ..result
+            })
+        }
+        other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wire::{JobId, MAX_DECODED_BYTES};
+
+    #[test]
+    fn a_result_too_large_to_read_is_sent_as_a_failure_that_says_so() {
+        let result = JobResult {
+            id: JobId {
+                run: "r1".into(),
+                generation: 0,
+                attempt: "a1".into(),
+                index: 3,
+            },
+            worker: "w".into(),
+            build: BuildDigest::current(),
+            outcome: Outcome::Failed("x".repeat(MAX_DECODED_BYTES)),
+        };
+        let bytes = sendable(result.clone()).expect("a failure is sent");
+        let sent: JobResult = crate::wire::decode(&bytes).expect("readable");
+        assert_eq!(sent.id, result.id);
+        match sent.outcome {
+            Outcome::Failed(m) => assert!(
+                m.starts_with("the result is too large to send: ") && m.contains("limit"),
+                "{m}"
+            ),
+            other => panic!("{other:?}"),
+        }
+        // A result of a readable size goes as it is.
+        let small = JobResult {
+            outcome: Outcome::Failed("small".into()),
+            ..result
+        };
+        let sent: JobResult =
+            crate::wire::decode(&sendable(small.clone()).expect("sent")).expect("readable");
+        assert_eq!(sent, small);
     }
 }

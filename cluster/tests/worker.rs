@@ -31,6 +31,7 @@ fn a_malformed_job_is_dropped_and_the_worker_goes_on() {
         name: "w1".to_string(),
         build: BuildDigest::current(),
         status_every: Duration::from_secs(3600),
+        vanish_after: None,
     };
     let worker = rt.spawn(async move {
         let client = options.nats.connect("test worker").await.expect("connect");

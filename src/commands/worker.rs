@@ -35,6 +35,10 @@ pub struct Args {
     /// Tests only: claim to be a build of this commit, to see jobs refused.
     #[arg(long, hide = true, value_name = "COMMIT")]
     pub claim_commit: Option<String>,
+    /// Tests only: right after storing the Nth result, stop without acknowledging its job, as a
+    /// worker that dies between the two would.
+    #[arg(long, hide = true, value_name = "N")]
+    pub vanish_after: Option<u64>,
 }
 
 /// Runs the command.
@@ -65,6 +69,7 @@ pub fn run(args: Args) -> Result<()> {
         name,
         build,
         status_every: Duration::from_secs_f64(args.status_every),
+        vanish_after: args.vanish_after,
     };
     cluster::worker::run_worker(options)?;
     Ok(())
