@@ -2,82 +2,202 @@
 
 use std::path::Path;
 
-use anyhow::{anyhow, Result};
-use controller::Architecture;
+use anyhow::Result;
+use controller::{Architecture, Bump};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// Draws one panel per field into a PNG at `path`.
-pub fn draw(arch: &Architecture, path: &Path) -> Result<()> {
-    let count = arch.field_count();
-    let height = 220 * count as u32;
-    let root = BitMapBackend::new(path, (900, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-    let panels = root.split_evenly((count, 1));
+use super::plot::figure::{
+    self, draw_legend, fail, split_legend, whole_ticks, Entry, Figure, Mark, Ticked, AXIS_NAME_PX,
+    CAPTION_PX, DASH_PX, FONT, GRID, TICK_PX, TITLE_PX,
+};
+
+/// Width of the figure, px.
+const WIDTH: u32 = 900;
+/// Height of one field's panel, px.
+const PANEL_PX: u32 = 220;
+/// Height of the title and the legend above the panels, px.
+const HEADER_PX: u32 = 80;
+/// Margin of each panel, px (wide enough for a tick label centred on the axis' end).
+const MARGIN_PX: u32 = 16;
+/// Most position ticks.
+const MOST_TICKS: usize = 8;
+/// Share of the activation range added above and below it.
+const PAD_SHARE: f64 = 0.1;
+/// Least padding above and below the activation range.
+const MIN_PAD: f64 = 0.5;
+/// The activation u(x).
+const ACTIVATION: RGBColor = RGBColor(30, 80, 200);
+/// The bump threshold u = 0.
+const THRESHOLD: RGBColor = RGBColor(210, 50, 50);
+/// The resting level h.
+const RESTING: RGBColor = RGBColor(110, 110, 110);
+/// Bumps: their width bar and peak marker.
+const BUMP: RGBColor = RGBColor(0, 160, 70);
+/// Width of a bump's bar, px.
+const BUMP_BAR_PX: u32 = 5;
+/// Size of a bump's peak marker, px.
+const PEAK_PX: u32 = 7;
+
+/// One field, as drawn.
+struct Panel {
+    caption: String,
+    /// (position, u) of every sample.
+    u: Vec<(f64, f64)>,
+    resting: f64,
+    bumps: Vec<Bump>,
+}
+
+/// Every field of an architecture after a simulation.
+struct FieldFigure {
+    title: String,
+    panels: Vec<Panel>,
+}
+
+/// Draws one panel per field of `arch` into `path`: SVG if it ends in `.svg`, else PNG.
+pub fn draw(arch: &Architecture, title: &str, path: &Path) -> Result<()> {
     let settings = arch.settings();
-    let size = settings.size;
-    for (i, panel) in panels.iter().enumerate() {
-        let id = arch.field_ids()[i];
-        let u: Vec<f64> = arch.activation(i).iter().map(|&v| v as f64).collect();
-        let (lo, hi) = u
-            .iter()
-            .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        let pad = ((hi - lo) * 0.1).max(0.5);
-        let mut chart = ChartBuilder::on(panel)
-            .caption(
-                format!("nf{id}: {}", evolution::genome::ids::describe(id)),
-                ("sans-serif", 18),
-            )
-            .margin(8)
-            .x_label_area_size(28)
-            .y_label_area_size(44)
-            .build_cartesian_2d(
-                settings.coordinate(0)..settings.coordinate(size - 1),
-                (lo - pad)..(hi + pad),
-            )
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .x_desc("position")
-            .y_desc("u")
-            .draw()
-            .map_err(|e| anyhow!("{e}"))?;
-        let x0 = settings.coordinate(0);
-        let x1 = settings.coordinate(size - 1);
-        chart
-            .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], RED.mix(0.6)))
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .draw_series(LineSeries::new(
-                [(x0, arch.resting_level(i)), (x1, arch.resting_level(i))],
-                BLACK.mix(0.25),
-            ))
-            .map_err(|e| anyhow!("{e}"))?;
-        chart
-            .draw_series(LineSeries::new(
-                u.iter()
+    let panels = (0..arch.field_count())
+        .map(|i| {
+            let id = arch.field_ids()[i];
+            Panel {
+                caption: format!("nf{id}: {}", evolution::genome::ids::describe(id)),
+                u: arch
+                    .activation(i)
+                    .iter()
                     .enumerate()
-                    .map(|(j, &v)| (settings.coordinate(j), v)),
-                BLUE.stroke_width(2),
-            ))
-            .map_err(|e| anyhow!("{e}"))?;
-        for bump in arch.bumps(i) {
-            chart
-                .draw_series(std::iter::once(TriangleMarker::new(
-                    (bump.centroid, bump.amplitude),
-                    7,
-                    GREEN.filled(),
-                )))
-                .map_err(|e| anyhow!("{e}"))?;
-            let half = bump.width / 2.0;
-            chart
-                .draw_series(LineSeries::new(
-                    [(bump.centroid - half, 0.0), (bump.centroid + half, 0.0)],
-                    GREEN.stroke_width(4),
-                ))
-                .map_err(|e| anyhow!("{e}"))?;
-        }
+                    .map(|(j, &v)| (settings.coordinate(j), v as f64))
+                    .collect(),
+                resting: arch.resting_level(i),
+                bumps: arch.bumps(i),
+            }
+        })
+        .collect();
+    figure::save_as(
+        &FieldFigure {
+            title: title.to_string(),
+            panels,
+        },
+        path,
+    )
+}
+
+impl Figure for FieldFigure {
+    fn size(&self) -> (u32, u32) {
+        (
+            WIDTH,
+            HEADER_PX + PANEL_PX * self.panels.len().max(1) as u32,
+        )
     }
-    root.present().map_err(|e| anyhow!("{e}"))?;
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
+        let entries: Vec<Entry> = vec![
+            (Mark::Line(ACTIVATION, 2), "activation u(x)".into()),
+            (Mark::Line(THRESHOLD, 1), "u = 0: bump threshold".into()),
+            (Mark::Dashed(RESTING, 1), "resting level h".into()),
+            (
+                Mark::Line(BUMP, BUMP_BAR_PX),
+                "bump width (where u is above 0)".into(),
+            ),
+            (Mark::Triangle(BUMP), "bump peak (at its centre)".into()),
+        ];
+        let area = area.titled(&self.title, (FONT, TITLE_PX)).map_err(fail)?;
+        // The legend goes above the panels, so it is read before them.
+        let (_, strip) = split_legend(&area, &entries)?;
+        let (strip, area) = area.split_vertically(strip.dim_in_pixel().1);
+        draw_legend(&strip, &entries)?;
+        if self.panels.is_empty() {
+            return figure::note(&area, "no fields");
+        }
+        for (panel, region) in self
+            .panels
+            .iter()
+            .zip(area.split_evenly((self.panels.len(), 1)))
+        {
+            draw_panel(panel, &region)?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
+    let (lo, hi) = panel
+        .u
+        .iter()
+        .fold((0.0f64, 0.0f64), |(lo, hi), &(_, v)| (lo.min(v), hi.max(v)));
+    let (lo, hi) = (lo.min(panel.resting), hi.max(panel.resting));
+    let pad = ((hi - lo) * PAD_SHARE).max(MIN_PAD);
+    let x0 = panel.u.first().map_or(0.0, |p| p.0);
+    let x1 = panel.u.last().map_or(1.0, |p| p.0).max(x0 + 1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.caption, (FONT, CAPTION_PX))
+        .margin(MARGIN_PX)
+        .margin_top(MARGIN_PX / 2)
+        .x_label_area_size(40)
+        .y_label_area_size(56)
+        .build_cartesian_2d(
+            Ticked::new(
+                x0..x1,
+                std::iter::once(x0)
+                    .chain(
+                        whole_ticks(x0, x1, MOST_TICKS)
+                            .into_iter()
+                            .filter(|&t| t > x0),
+                    )
+                    .collect(),
+            ),
+            (lo - pad)..(hi + pad),
+        )
+        .map_err(fail)?;
+    chart
+        .configure_mesh()
+        .bold_line_style(GRID)
+        .light_line_style(WHITE)
+        .label_style((FONT, TICK_PX))
+        .axis_desc_style((FONT, AXIS_NAME_PX))
+        .x_desc("position along the task section (cm)")
+        .y_desc("activation u")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_labels(6)
+        .y_label_formatter(&|v| format!("{v:.1}"))
+        .draw()
+        .map_err(fail)?;
+    chart
+        .draw_series(LineSeries::new(
+            [(x0, 0.0), (x1, 0.0)],
+            THRESHOLD.stroke_width(1),
+        ))
+        .map_err(fail)?;
+    chart
+        .draw_series(LineSeries::new(
+            panel.u.iter().copied(),
+            ACTIVATION.stroke_width(2),
+        ))
+        .map_err(fail)?;
+    // Dashed and after the activation, so that it shows where u sits at rest on top of it.
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(x0, panel.resting), (x1, panel.resting)],
+            DASH_PX,
+            DASH_PX / 2,
+            RESTING.stroke_width(1),
+        ))
+        .map_err(fail)?;
+    for bump in &panel.bumps {
+        let half = bump.width / 2.0;
+        chart
+            .draw_series(LineSeries::new(
+                [(bump.centroid - half, 0.0), (bump.centroid + half, 0.0)],
+                BUMP.stroke_width(BUMP_BAR_PX),
+            ))
+            .map_err(fail)?;
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (bump.centroid, bump.amplitude),
+                PEAK_PX,
+                BUMP.filled(),
+            )))
+            .map_err(fail)?;
+    }
     Ok(())
 }

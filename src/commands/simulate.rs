@@ -1,7 +1,7 @@
 //! `neatfield simulate`: an architecture from rest under fixed stimuli.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use anyhow::{bail, Context, Result};
@@ -75,8 +75,9 @@ pub struct Args {
     /// Print JSON: {"steps", "fields": [{"id", "u", "bumps"}]}.
     #[arg(long)]
     pub json: bool,
-    /// Draw every field's final activation, threshold and bumps into this PNG file.
-    #[arg(long, value_name = "FILE.png")]
+    /// Draw every field's final activation, threshold, resting level and bumps into this file
+    /// (SVG if it ends in .svg, else PNG).
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub simulation: SimulationOptions,
@@ -117,7 +118,18 @@ pub fn run(args: Args) -> Result<()> {
     }
     arch.run(args.steps);
     if let Some(path) = &args.plot {
-        field_plot::draw(&arch, path).with_context(|| format!("cannot draw {}", path.display()))?;
+        // A genome file is named by its file name: a long path would crowd the title.
+        let genome_name = Path::new(&args.genome)
+            .file_name()
+            .map_or_else(|| args.genome.clone(), |n| n.to_string_lossy().into_owned());
+        let title = format!(
+            "Fields of {genome_name} after {} steps from rest (seed {}{})",
+            args.steps,
+            args.seed,
+            if settings.noise { "" } else { ", no noise" }
+        );
+        field_plot::draw(&arch, &title, path)
+            .with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {
         let fields: Vec<_> = (0..arch.field_count())
