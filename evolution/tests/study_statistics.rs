@@ -139,7 +139,7 @@ fn a_comparison_of_hand_made_studies_gives_the_hand_computed_tests() {
     assert!(c.tests[0].generations.is_none());
     let md = c.to_markdown();
     assert!(
-        md.contains("| b | a | 1.000 | 0.100 | U 9 (p 0.100) |"),
+        md.contains("| b | a | 1.000 | 0.100 | 1.000 | U 9 (p 0.100) |"),
         "{md}"
     );
     assert!(md.contains("3 of 4 (75.0%)"), "{md}");

@@ -105,6 +105,8 @@ pub struct PairTests {
     pub success: Option<TestResult>,
     /// Fisher's exact test on the shares of minimal champions among the successful.
     pub minimal: Option<TestResult>,
+    /// Fisher's exact test on the shares of champions below the minimal architecture.
+    pub below_minimal: Option<TestResult>,
     /// Mann-Whitney U on the generations of the successful runs (none against the paper, which
     /// gives no per-run figures).
     pub generations: Option<TestResult>,
@@ -140,6 +142,12 @@ impl Comparison {
                     paper::MINIMAL,
                     paper::SUCCESSES,
                 ),
+                below_minimal: fisher_exact(
+                    row.below_minimal.count,
+                    row.below_minimal.of,
+                    paper::BELOW_MINIMAL,
+                    paper::SUCCESSES,
+                ),
                 generations: None,
             });
         }
@@ -166,6 +174,12 @@ impl Comparison {
                         row.minimal.of,
                         a_rows.minimal.count,
                         a_rows.minimal.of,
+                    ),
+                    below_minimal: fisher_exact(
+                        row.below_minimal.count,
+                        row.below_minimal.of,
+                        a_rows.below_minimal.count,
+                        a_rows.below_minimal.of,
                     ),
                     generations: mann_whitney_u(&gens(summary), &a_gens),
                 });
@@ -326,7 +340,7 @@ impl Comparison {
         }
         out.push_str("\n## Do they differ?\n\n");
         out.push_str(
-            "| study | against | success rate (Fisher p) | minimal share (Fisher p) | generations (Mann-Whitney U, p) |\n| --- | --- | --- | --- | --- |\n",
+            "| study | against | success rate (Fisher p) | minimal share (Fisher p) | below-minimal share (Fisher p) | generations (Mann-Whitney U, p) |\n| --- | --- | --- | --- | --- | --- |\n",
         );
         let p = |t: &Option<TestResult>| t.map_or("-".to_string(), |t| p_value(t.p));
         for t in &self.tests {
@@ -334,11 +348,12 @@ impl Comparison {
                 format!("U {} (p {})", g.statistic, p_value(g.p))
             });
             out.push_str(&format!(
-                "| {} | {} | {} | {} | {g} |\n",
+                "| {} | {} | {} | {} | {} | {g} |\n",
                 t.study,
                 t.against,
                 p(&t.success),
-                p(&t.minimal)
+                p(&t.minimal),
+                p(&t.below_minimal)
             ));
         }
         out
