@@ -176,8 +176,8 @@ fn a_protocol_of_a_million_steps_is_accepted_and_one_more_refused() {
         "{message}"
     );
     // The moves count too: 10 changes of 125 steps on top of a 999,000-step settle.
-    let text = format!(
-        "name = \"p\"\n[[phases]]\nname = \"a\"\nsettle = 999000\nactions = [{{ add = \"s\", field = 1, at = 0.0 }}, {{ move = \"s\", to = 50.0 }}]\nchecks = [{{ name = \"f\", kind = \"no_bump\", field = 4 }}]\n"
+    let text = String::from(
+        "name = \"p\"\n[[phases]]\nname = \"a\"\nsettle = 999000\nactions = [{ add = \"s\", field = 1, at = 0.0 }, { move = \"s\", to = 50.0 }]\nchecks = [{ name = \"f\", kind = \"no_bump\", field = 4 }]\n"
     );
     let message = read(text).expect_err("over the limit");
     assert!(message.contains("runs 1000250 Euler steps"), "{message}");

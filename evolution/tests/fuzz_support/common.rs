@@ -131,7 +131,7 @@ fn position(at: u32, len: usize) -> usize {
 /// Nesting `depth` deep: `[[[...]]]` or `{"a":{"a":...}}` (JSON) or `a = [[...]]` shapes.
 fn nesting(param: u32) -> String {
     let depth = 8 + (param % 400) as usize;
-    if param % 2 == 0 {
+    if param.is_multiple_of(2) {
         format!("{}{}", "[".repeat(depth), "]".repeat(depth))
     } else {
         format!("{}1{}", "{\"a\":".repeat(depth), "}".repeat(depth))
