@@ -12,6 +12,9 @@ pub enum ControllerError {
         value: f64,
         why: String,
     },
+    /// A settings file is not TOML of the settings, or holds an unusable setting.
+    #[error("DNF settings {origin}: {message}")]
+    SettingsFile { origin: String, message: String },
     /// A field's parameter is unusable.
     #[error("field {field}: `{name}` = {value} {why}")]
     FieldParameter {

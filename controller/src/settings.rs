@@ -15,6 +15,13 @@ pub enum ConvolutionMethod {
     Fft,
 }
 
+/// The fewest samples a field may have: a bump needs a neighbour.
+pub const MIN_SIZE: usize = 2;
+
+/// The most samples a field may have: the task's fields have 60, and each step's cost grows
+/// with the samples, so 100,000 is room for any field while a size of billions is refused.
+pub const MAX_SIZE: usize = 100_000;
+
 /// Grid, time step, noise and read-out settings shared by every field of an architecture.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -56,6 +63,19 @@ impl Default for DnfSettings {
 }
 
 impl DnfSettings {
+    /// Reads settings from TOML text, as a `--settings` file holds them (missing keys keep
+    /// their defaults), and checks them; `origin` names the text in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ControllerError> {
+        let file_error = |message: String| ControllerError::SettingsFile {
+            origin: origin.to_string(),
+            message,
+        };
+        let settings: Self =
+            toml::from_str(text).map_err(|e| file_error(e.to_string().trim_end().to_string()))?;
+        settings.validate().map_err(|e| file_error(e.to_string()))?;
+        Ok(settings)
+    }
+
     /// Checks that every setting is usable, naming the first one that is not.
     pub fn validate(&self) -> Result<(), ControllerError> {
         let bad = |name: &str, value: f64, why: &str| {
@@ -65,11 +85,11 @@ impl DnfSettings {
                 why: why.to_string(),
             })
         };
-        if self.size < 2 || self.size > 100_000 {
+        if !(MIN_SIZE..=MAX_SIZE).contains(&self.size) {
             return bad(
                 "size",
                 self.size as f64,
-                "must be between 2 and 100000 samples",
+                &format!("must be between {MIN_SIZE} and {MAX_SIZE} samples"),
             );
         }
         if !(self.dx.is_finite() && self.dx > 0.0) {
