@@ -17,7 +17,7 @@ use crate::error::SceneError;
 use crate::perception::{Perception, PerceptionSettings};
 use crate::scene::{FrameState, Scene};
 use crate::scripted::{report, SceneReport};
-use crate::settings::SceneSettings;
+use crate::settings::{PhysicsSettings, SceneSettings};
 
 /// Where the output field sits in an episode's `fields` (small, large, hand, output: the order
 /// of [`FieldRoles`] and of the percept's stimuli).
@@ -82,6 +82,33 @@ pub struct LoopSettings {
     pub fields: FieldRoles,
     /// The camera.
     pub perception: PerceptionSettings,
+}
+
+impl LoopSettings {
+    /// Every problem of the settings, with the scene's physics: the camera's, the control rate
+    /// and the episode's length (see [`crate::settings::MAX_EPISODE_S`]).
+    pub fn problems(&self, physics: &PhysicsSettings) -> Vec<String> {
+        let mut problems = self.perception.problems();
+        if !(self.control_hz.is_finite() && self.control_hz > 0.0) {
+            problems.push(format!(
+                "control_hz must be positive, not {}",
+                self.control_hz
+            ));
+            return problems;
+        }
+        problems.extend(physics.episode_problems(
+            "control.max_time_s",
+            self.max_time_s,
+            self.physics_per_cycle(physics),
+        ));
+        problems
+    }
+
+    /// Physics steps per control cycle: a whole number, at least 1.
+    fn physics_per_cycle(&self, physics: &PhysicsSettings) -> f64 {
+        let physics_hz = 1.0 / physics.dt_s;
+        (physics_hz / self.control_hz).round().max(1.0)
+    }
 }
 
 impl Default for LoopSettings {
@@ -159,21 +186,14 @@ impl Episode {
         settings: LoopSettings,
         seed: u64,
     ) -> Result<Self, SceneError> {
-        let problems = settings.perception.problems();
+        let problems = settings.problems(&scene_settings.physics);
         if !problems.is_empty() {
             return Err(SceneError::Settings {
                 origin: "loop settings".to_string(),
                 message: problems.join("; "),
             });
         }
-        if !(settings.control_hz.is_finite() && settings.control_hz > 0.0) {
-            return Err(SceneError::Settings {
-                origin: "loop settings".to_string(),
-                message: format!("control_hz must be positive, not {}", settings.control_hz),
-            });
-        }
-        let physics_hz = 1.0 / scene_settings.physics.dt_s;
-        let physics_per_cycle = (physics_hz / settings.control_hz).round().max(1.0) as usize;
+        let physics_per_cycle = settings.physics_per_cycle(&scene_settings.physics) as usize;
         let arch = Architecture::new(spec, *dnf, seed)?;
         let roles = &settings.fields;
         let mut fields = [0; 4];

@@ -197,6 +197,76 @@ pub struct EmbodiedSettings {
     pub scene: SceneSettings,
 }
 
+/// The most episodes an embodied evaluation may run from `episodes.random`: the default is 32,
+/// and a stop candidate's confirmation about a thousand, so 100,000 is room for any study while
+/// a count of billions (drawn up front) is refused.
+pub const MAX_RANDOM_EPISODES: usize = 100_000;
+
+impl EmbodiedSettings {
+    /// Reads settings from TOML text as an `--embodied` file or a run folder's `embodied.toml`
+    /// holds them (missing keys keep their defaults) and checks them; `origin` names the text
+    /// in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, SceneError> {
+        let settings: Self = toml::from_str(text).map_err(|source| SceneError::SettingsToml {
+            origin: origin.to_string(),
+            source,
+        })?;
+        let problems = settings.problems();
+        if problems.is_empty() {
+            Ok(settings)
+        } else {
+            Err(SceneError::Settings {
+                origin: origin.to_string(),
+                message: problems.join("; "),
+            })
+        }
+    }
+
+    /// Every problem of the settings: the scene's, the closed loop's (with the episode's length)
+    /// and the episode set's and weights' own.
+    pub fn problems(&self) -> Vec<String> {
+        let mut problems = self.scene.problems();
+        problems.extend(self.control.problems(&self.scene.physics));
+        let e = &self.episodes;
+        if e.random > MAX_RANDOM_EPISODES {
+            problems.push(format!(
+                "episodes.random = {} is more than the limit of {MAX_RANDOM_EPISODES}",
+                e.random
+            ));
+        }
+        for (name, v) in [
+            ("episodes.max_failure_rate", e.max_failure_rate),
+            ("episodes.confidence", e.confidence),
+        ] {
+            if !(0.0..=1.0).contains(&v) {
+                problems.push(format!("{name} must be in [0, 1], not {v}"));
+            }
+        }
+        let w = &self.weights;
+        for (name, v) in [
+            ("correctness", w.correctness),
+            ("packed", w.packed),
+            ("safety", w.safety),
+            ("time", w.time),
+            ("promptness", w.promptness),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                problems.push(format!(
+                    "weights.{name} must be finite and not negative, not {v}"
+                ));
+            }
+        }
+        // Safety divides by it.
+        if !(w.safe_distance_m.is_finite() && w.safe_distance_m > 0.0) {
+            problems.push(format!(
+                "weights.safe_distance_m must be a positive number, not {}",
+                w.safe_distance_m
+            ));
+        }
+        problems
+    }
+}
+
 /// The components of an embodied score, each in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct FitnessComponents {

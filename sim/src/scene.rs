@@ -79,6 +79,15 @@ impl Scene {
             });
         }
         script.validate(layout.objects.len())?;
+        // A layout that did not come through the parser (a network job's) has its size checked
+        // here: the scene builds a body per frame.
+        if layout.objects.len() > scenarios::MAX_LAYOUT_FRAMES {
+            return Err(scenarios::LayoutError::TooMany {
+                count: layout.objects.len(),
+                max: scenarios::MAX_LAYOUT_FRAMES,
+            }
+            .into());
+        }
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -settings.physics.gravity as f32);
         world.integration_parameters.dt = settings.physics.dt_s as f32;

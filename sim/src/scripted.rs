@@ -88,6 +88,15 @@ pub fn run_scripted(
     settings: SceneSettings,
     options: &ScriptedOptions,
 ) -> Result<SceneReport, SceneError> {
+    let problems = settings
+        .physics
+        .episode_problems("max_time_s", options.max_time_s, 1.0);
+    if !problems.is_empty() {
+        return Err(SceneError::Settings {
+            origin: "scripted episode".to_string(),
+            message: problems.join("; "),
+        });
+    }
     let mut robot = RobotScript::parse(robot_script)?;
     let mut scene = Scene::new(layout, hand_script, settings)?;
     robot.check(&scene, options.tolerance_cm)?;

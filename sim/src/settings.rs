@@ -85,6 +85,52 @@ pub struct PhysicsSettings {
     pub friction_in_bias_pass: bool,
 }
 
+/// The longest episode, simulated seconds: a packing episode lasts about 10 to 60 s, so an
+/// hour is room for any study, while an episode of days (a typing slip) is refused.
+pub const MAX_EPISODE_S: f64 = 3_600.0;
+
+/// The most physics substeps (steps times solver iterations) an episode may take: the default
+/// episode of 60 s takes 28,800 and an hour at the default rate 1.7 million; ten million keep
+/// an episode within minutes of wall time (about 30,000 substeps a second on one core).
+pub const MAX_EPISODE_SUBSTEPS: f64 = 1e7;
+
+impl PhysicsSettings {
+    /// Problems of an episode of up to `max_time_s` simulated seconds with these physics, a
+    /// control cycle taking `steps_per_cycle` physics steps (1 without a controller): the
+    /// duration within [`MAX_EPISODE_S`], the substeps within [`MAX_EPISODE_SUBSTEPS`]
+    /// (the last cycle may overrun the duration by a cycle).
+    pub fn episode_problems(
+        &self,
+        what: &str,
+        max_time_s: f64,
+        steps_per_cycle: f64,
+    ) -> Vec<String> {
+        if !(max_time_s.is_finite() && max_time_s > 0.0) {
+            return vec![format!(
+                "{what} must be a positive number of seconds, not {max_time_s}"
+            )];
+        }
+        if max_time_s > MAX_EPISODE_S {
+            return vec![format!(
+                "{what} = {max_time_s} s is more than the limit of {MAX_EPISODE_S} s"
+            )];
+        }
+        let (dt, iterations) = (self.dt_s, self.solver_iterations);
+        let substeps = ((max_time_s / dt).ceil() + steps_per_cycle) * iterations as f64;
+        // `within` is false for NaN too; an unusable dt_s or no iterations is reported on its own.
+        let within = substeps <= MAX_EPISODE_SUBSTEPS;
+        let usable = dt > 0.0 && iterations > 0;
+        if usable && !within {
+            return vec![format!(
+                "an episode of {max_time_s} s at physics.dt_s = {dt} s with {iterations} solver \
+                 iterations takes {substeps} substeps, more than the limit of \
+                 {MAX_EPISODE_SUBSTEPS}"
+            )];
+        }
+        Vec::new()
+    }
+}
+
 impl Default for PhysicsSettings {
     fn default() -> Self {
         Self {
@@ -328,6 +374,33 @@ impl Default for SafetySettings {
     }
 }
 
+/// Reports every non-finite number in `value`, naming its key path.
+fn non_finite(path: &str, value: &toml::Value, problems: &mut Vec<String>) {
+    let join = |key: &str| {
+        if path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{path}.{key}")
+        }
+    };
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => {
+            problems.push(format!("{path} must be a finite number, not {x}"));
+        }
+        toml::Value::Table(table) => {
+            for (key, item) in table {
+                non_finite(&join(key), item, problems);
+            }
+        }
+        toml::Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                non_finite(&format!("{path}[{i}]"), item, problems);
+            }
+        }
+        _ => {}
+    }
+}
+
 impl SceneSettings {
     /// Reads settings from TOML text (missing keys keep their defaults).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, crate::SceneError> {
@@ -350,6 +423,10 @@ impl SceneSettings {
     /// Every problem with the settings.
     pub fn problems(&self) -> Vec<String> {
         let mut problems = self.skills.problems();
+        // Every number of the scene goes into the physics, where NaN or infinity has no meaning.
+        if let Ok(tree) = toml::Value::try_from(self) {
+            non_finite("", &tree, &mut problems);
+        }
         if let Err(e) = self.hand.validate() {
             problems.push(e.to_string());
         }
