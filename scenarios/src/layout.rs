@@ -103,6 +103,17 @@ pub enum LayoutError {
         distance: f64,
         min: f64,
     },
+    /// Two frames fall on one sample of the periodic field (0 cm and 60 cm are one position).
+    #[error(
+        "layout items {first} and {second} ({a} cm and {b} cm) fall on the same position of the periodic {section} cm field, so the robot could not tell them apart"
+    )]
+    SameFieldPosition {
+        first: usize,
+        second: usize,
+        a: f64,
+        b: f64,
+        section: f64,
+    },
     /// A layout has no frames.
     #[error("a layout needs at least one frame")]
     Empty,
@@ -113,6 +124,9 @@ pub enum LayoutError {
     #[error("layout rules: {0}")]
     Rules(String),
 }
+
+/// Frames closer than this the periodic way round fall on one field sample (1 cm each).
+pub const SAME_FIELD_POSITION_CM: f64 = 1.0;
 
 /// The most frames a layout may have: the 60 cm section holds 6 frames 12 cm apart, so 100 is
 /// room for a section many times as wide, while refusing a layout of thousands (whose
@@ -196,6 +210,17 @@ impl Layout {
         for (first, a) in self.objects.iter().enumerate() {
             for (second, b) in self.objects.iter().enumerate().skip(first + 1) {
                 let distance = (a.p - b.p).abs();
+                // The ends of the section are one sample of the field the camera fills.
+                let around = (rules.section_cm - distance).abs();
+                if around < SAME_FIELD_POSITION_CM && distance >= rules.min_separation_cm {
+                    return Err(LayoutError::SameFieldPosition {
+                        first,
+                        second,
+                        a: a.p,
+                        b: b.p,
+                        section: rules.section_cm,
+                    });
+                }
                 if distance < rules.min_separation_cm {
                     return Err(LayoutError::TooClose {
                         first,
@@ -292,6 +317,27 @@ impl fmt::Display for Layout {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_two_ends_of_the_section_are_one_field_position() {
+        let rules = LayoutRules::default();
+        let e = Layout::parse("s:0,s:60", &rules).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                LayoutError::SameFieldPosition {
+                    first: 0,
+                    second: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("same position"), "{e}");
+        // Frames far apart both ways stay valid, as do the random layouts' extremes.
+        Layout::parse("s:5,s:55", &rules).unwrap();
+        Layout::parse("s:0,l:30", &rules).unwrap();
+    }
 
     #[test]
     fn parses_and_prints_the_layout_text() {
