@@ -41,6 +41,10 @@ enum Command {
     Regress(commands::regress::Args),
     /// Read a recorded episode (MCAP) back: print it, check it by running it again, or plot it.
     Replay(commands::replay::Args),
+    /// Write a recording cut by a crash as a finished MCAP file (summary and index) to open in
+    /// viewers that need them: `neatfield repair CUT.mcap -o FIXED.mcap`.
+    #[command(visible_alias = "recover")]
+    Repair(commands::repair::Args),
     /// Evaluate the jobs of coordinators (`--nats` on evolve, regress, experiment) from NATS.
     Worker(commands::worker::Args),
 }
@@ -95,6 +99,7 @@ fn main() {
         Command::Episode(args) => commands::episode::run(args),
         Command::Regress(args) => commands::regress::run(args),
         Command::Replay(args) => commands::replay::run(args),
+        Command::Repair(args) => commands::repair::run(args),
         Command::Worker(args) => commands::worker::run(args),
     };
     if let Err(error) = result {

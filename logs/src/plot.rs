@@ -19,6 +19,10 @@ const SCALE_WIDTH: u32 = 150;
 const SCALE_STEPS: usize = 120;
 /// Rows the action labels are spread over, so that close actions do not overlap.
 const LABEL_ROWS: usize = 3;
+/// Size of an action label's box, pixels: per character, padding, half its height.
+const LABEL_CHAR_PX: i32 = 7;
+const LABEL_PAD_PX: i32 = 3;
+const LABEL_HALF_HEIGHT_PX: i32 = 9;
 /// Colour of the robot's actions.
 const ACTION: RGBColor = RGBColor(0, 140, 60);
 /// Font of the caption and of the labels.
@@ -212,6 +216,8 @@ impl Figure<'_> {
             .disable_mesh()
             .x_desc("simulated time (s)")
             .y_desc("field position x (cm)")
+            .x_label_formatter(&|t| format!("{t:.0}"))
+            .y_label_formatter(&|x| format!("{x:.0}"))
             .axis_desc_style((FONT, 16))
             .draw()
             .map_err(e)?;
@@ -256,10 +262,24 @@ impl Figure<'_> {
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], ACTION.stroke_width(2)));
         let label_style = TextStyle::from((FONT, 14).into_font()).color(&ACTION);
         let labels = actions.iter().enumerate().map(|(i, (t, text))| {
-            // Spread over a few rows under the top edge, so close actions stay legible.
+            // Spread over a few rows under the top edge, so close actions stay legible; on a
+            // light box, so they read over any colour of the map.
             let row = (i % LABEL_ROWS) as f64;
             let y = top - 1.5 - 2.5 * row;
-            Text::new(format!(" {text}"), (*t, y), label_style.clone())
+            let width = LABEL_CHAR_PX * text.chars().count() as i32 + 2 * LABEL_PAD_PX;
+            EmptyElement::at((*t, y))
+                + Rectangle::new(
+                    [
+                        (2, -LABEL_HALF_HEIGHT_PX),
+                        (2 + width, LABEL_HALF_HEIGHT_PX),
+                    ],
+                    WHITE.mix(0.85).filled(),
+                )
+                + Text::new(
+                    text.clone(),
+                    (2 + LABEL_PAD_PX, -LABEL_HALF_HEIGHT_PX + 2),
+                    label_style.clone(),
+                )
         });
         chart.draw_series(labels).map_err(e)?;
         chart

@@ -370,10 +370,8 @@ pub fn salvage(bytes: &[u8]) -> Result<Salvaged, SalvageError> {
         limit: record_limit(bytes.len()),
     };
     let mut at = MAGIC.len();
-    loop {
-        let Some(head) = bytes.get(at..at + OPCODE_LEN) else {
-            break; // cut between records, or in a record's opcode and length
-        };
+    // Ends where the file is cut between records, or in a record's opcode and length.
+    while let Some(head) = bytes.get(at..at + OPCODE_LEN) {
         let opcode = head[0];
         let len = u64::from_le_bytes(head[1..].try_into().unwrap_or([0xff; 8]));
         let end = usize::try_from(len)

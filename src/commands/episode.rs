@@ -35,9 +35,13 @@ pub struct Args {
     /// Print JSON: {"responses", "counts", "fitness", "packed", "sim_time_s", "wall_time_s"}.
     #[arg(long)]
     pub json: bool,
-    /// Record the episode to a new MCAP file (open it in Foxglove; see `neatfield replay`).
+    /// Record the episode to a new MCAP file (open it in Foxglove; see `neatfield replay`). An
+    /// existing file or a missing folder is refused before the episode runs.
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
+    /// With --record: replace the file if it exists.
+    #[arg(long, requires = "record")]
+    pub force: bool,
     #[command(flatten)]
     pub live: LiveOptions,
     #[command(flatten)]
@@ -50,6 +54,11 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    let overwrite = logs::output::Overwrite::from_force(args.force);
+    // Before the work: an episode should not run only to find it cannot be recorded.
+    if let Some(path) = &args.record {
+        logs::output::check(path, overwrite)?;
+    }
     let genome = load_genome(&args.genome)?;
     let dnf = args.simulation.settings()?;
     let mut settings = args.episodes.settings()?;
@@ -92,16 +101,24 @@ pub fn run(args: Args) -> Result<()> {
             settings,
             seed,
         };
-        let recorded = match (&live, &args.record) {
-            (Some(server), path) => {
+        // Created now, before the episode: a file that appeared since the check is refused
+        // here, not after the episode.
+        let file = match &args.record {
+            Some(path) => Some((logs::output::create(path, overwrite)?, path.as_path())),
+            None => None,
+        };
+        let recorded = match (&live, file) {
+            (Some(server), file) => {
                 let live = logs::Live {
                     server: server.clone(),
                     speed,
                     cancel: None,
                 };
-                logs::episode::run_live(&inputs, live, path.as_deref())
+                logs::episode::run_live_into(&inputs, live, file)
             }
-            (None, Some(path)) => logs::record_scenario(&inputs, path),
+            (None, Some((file, path))) => {
+                logs::episode::record_scenario_to_file(&inputs, file, path)
+            }
             (None, None) => unreachable!("an episode without a recording runs above"),
         };
         // Live only, there is no file to report.

@@ -13,6 +13,7 @@ pub mod legend;
 pub mod options;
 pub mod plot;
 pub mod regress;
+pub mod repair;
 pub mod replay;
 pub mod scene;
 pub mod simulate;
