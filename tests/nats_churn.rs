@@ -380,7 +380,9 @@ fn regress_under_churn_and_bad_messages_is_the_local_run_with_every_job_counted_
     // Genuine jobs once more: done again, their results stored once (the job id is the result's
     // message id).
     for (subject, bytes) in &peer.real_jobs[..REPLAYED_JOBS] {
-        peer.peer.store(subject, bytes.clone()).expect("a replayed job");
+        peer.peer
+            .store(subject, bytes.clone())
+            .expect("a replayed job");
     }
 
     // The workers: four churned, one that stops between storing its first result and
