@@ -163,28 +163,26 @@ fn check_data_crc(bytes: &[u8]) -> Result<(), String> {
 }
 
 /// Checks the summary section's CRC (kept in the footer): damage to the schemas, channels,
-/// statistics or indexes of the summary is found before any of it is used.
-fn check_summary_crc(bytes: &[u8]) -> Result<(), String> {
+/// statistics or indexes of the summary is found before any of it is used. `corrupt` makes
+/// the error naming the file.
+fn check_summary_crc(bytes: &[u8], corrupt: impl Fn(String) -> ReadError) -> Result<(), ReadError> {
     /// The footer's CRC field and the closing magic.
     const CRC_AND_MAGIC: usize = 4 + 8;
-    let footer = mcap::read::footer(bytes).map_err(|e| e.to_string())?;
+    let footer = mcap::read::footer(bytes).map_err(|e| corrupt(e.to_string()))?;
     if footer.summary_crc == 0 {
         return Ok(()); // the writer did not compute one
     }
-    let start = usize::try_from(footer.summary_start).map_err(|e| e.to_string())?;
-    let end = bytes
-        .len()
-        .checked_sub(CRC_AND_MAGIC)
-        .ok_or("the file is shorter than its footer")?;
-    let covered = bytes
-        .get(start..end)
-        .ok_or("the summary start is past the end of the file")?;
+    let covered = usize::try_from(footer.summary_start)
+        .ok()
+        .zip(bytes.len().checked_sub(CRC_AND_MAGIC))
+        .and_then(|(start, end)| bytes.get(start..end))
+        .ok_or_else(|| corrupt("the summary start is past the end of the file".to_string()))?;
     let computed = crc32fast::hash(covered);
     if computed != footer.summary_crc {
-        return Err(format!(
+        return Err(corrupt(format!(
             "summary section CRC mismatch (saved {:08x}, computed {computed:08x})",
             footer.summary_crc
-        ));
+        )));
     }
     Ok(())
 }
@@ -236,7 +234,7 @@ impl Recording {
             message,
         };
         // Both CRCs first: nothing damaged is parsed.
-        check_summary_crc(&bytes).map_err(corrupt)?;
+        check_summary_crc(&bytes, corrupt)?;
         let summary = Summary::read(&bytes)
             .map_err(|e| corrupt(e.to_string()))?
             .ok_or_else(|| {

@@ -133,7 +133,7 @@ impl FileSink {
     /// [`CHUNK_NS`] already, so that it reaches the file. Chunks the MCAP writer closed at its
     /// size limit are left as they are: a recording whose chunks fill within a second is the
     /// same file as without this rule.
-    fn before_message(&mut self, t: u64) -> Result<(), String> {
+    fn before_message(&mut self, t: u64) -> Result<(), foxglove::FoxgloveError> {
         if self.state.rewinds() != self.rewinds {
             self.chunk_since = None;
         }
@@ -141,7 +141,7 @@ impl FileSink {
             .chunk_since
             .is_some_and(|since| t >= since.saturating_add(CHUNK_NS))
         {
-            self.handle.flush().map_err(|e| e.to_string())?;
+            self.handle.flush()?;
             self.chunk_since = None;
         }
         if self.chunk_since.is_none() {
@@ -153,9 +153,9 @@ impl FileSink {
 
     /// After an attachment or a metadata record (written outside the chunks): on to the
     /// operating system, so that a crash keeps the episode's inputs. Adds no bytes.
-    fn flushed(&mut self) -> Result<(), String> {
+    fn flushed(&mut self) -> Result<(), foxglove::FoxgloveError> {
         self.chunk_since = None;
-        self.handle.flush().map_err(|e| e.to_string())
+        self.handle.flush()
     }
 }
 
@@ -323,7 +323,7 @@ fn write_all(
         }
         if let (Some(f), Some(t)) = (file.as_mut(), message.log_time()) {
             if let Err(e) = f.before_message(t) {
-                first_error = Some(e);
+                first_error = Some(e.to_string());
                 continue;
             }
         }
@@ -387,16 +387,16 @@ fn write_all(
                         media_type,
                         data: Cow::Owned(data),
                     })
-                    .map_err(|e| e.to_string())
-                    .and_then(|()| f.flushed()),
+                    .and_then(|()| f.flushed())
+                    .map_err(|e| e.to_string()),
                 None => Ok(()),
             },
             Outgoing::Metadata(name, entries) => match file.as_mut() {
                 Some(f) => f
                     .handle
                     .write_metadata(&name, entries)
-                    .map_err(|e| e.to_string())
-                    .and_then(|()| f.flushed()),
+                    .and_then(|()| f.flushed())
+                    .map_err(|e| e.to_string()),
                 None => Ok(()),
             },
         };
