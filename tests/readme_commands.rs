@@ -49,11 +49,10 @@ fn shorten(args: &mut Vec<String>) {
         };
     let resumes = args.iter().any(|a| a == "--resume");
     match command.as_str() {
-        "evolve" if resumes => {
-            if args.iter().any(|a| a == "--generations") {
-                set(args, "--generations", "4");
-            }
+        "evolve" if resumes && args.iter().any(|a| a == "--generations") => {
+            set(args, "--generations", "4");
         }
+        "evolve" if resumes => {}
         "evolve" => {
             set(args, "--population", "60");
             set(args, "--generations", "2");
