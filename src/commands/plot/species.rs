@@ -196,7 +196,7 @@ impl Figure for SpeciesFigure {
             below = above;
         }
         // The largest bands named, each where it is tallest, never over another name.
-        peaks.sort_by(|a, b| b.0.cmp(&a.0));
+        peaks.sort_by_key(|p| std::cmp::Reverse(p.0));
         let style =
             TextStyle::from((FONT, TICK_PX).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
         let mut placed: Vec<PixelBox> = Vec::new();
