@@ -9,7 +9,7 @@
 
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use cluster::testing::{zstd_bomb, TestPeer, TestServer, Watch};
@@ -50,7 +50,8 @@ const REPLAYED_JOBS: usize = 2;
 /// The server's largest message, above the streams' limit so that the streams refuse what is
 /// larger than that limit, not the server.
 const SERVER_MAX_PAYLOAD: usize = 12 << 20;
-/// Hang bounds: nothing here waits longer.
+/// Hang bounds, nothing here waits longer: for the coordinator's first jobs, for the regression
+/// (locally and through the cluster), for the workers' reports of the bad jobs.
 const FIRST_JOB_LIMIT: Duration = Duration::from_secs(30);
 const RUN_LIMIT: Duration = Duration::from_secs(100);
 const REPORTS_LIMIT: Duration = Duration::from_secs(30);
@@ -127,6 +128,21 @@ impl Process {
 
     fn log(&self) -> String {
         std::fs::read_to_string(&self.log).unwrap_or_default()
+    }
+
+    /// Its exit status, killing it if it runs for longer than `limit`.
+    fn wait(&mut self, limit: Duration) -> ExitStatus {
+        let start = Instant::now();
+        loop {
+            if let Ok(Some(status)) = self.child.try_wait() {
+                return status;
+            }
+            if start.elapsed() > limit {
+                self.kill();
+                panic!("still running after {limit:?}:\n{}", self.log());
+            }
+            std::thread::sleep(TICK);
+        }
     }
 
     fn exited(&mut self) -> bool {
@@ -280,13 +296,13 @@ fn books(stderr: &str) -> BTreeMap<&'static str, u64> {
 fn regress_under_churn_and_bad_messages_is_the_local_run_with_every_job_counted_once() {
     let began = Instant::now();
     let dir = temp("run");
-    let local = Command::new(env!("CARGO_BIN_EXE_neatfield"))
-        .args(REGRESS)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run neatfield");
-    let local_stderr = String::from_utf8_lossy(&local.stderr).to_string();
-    let local_json = regress_json(&local.stdout, &local_stderr);
+    let stdout = std::fs::File::create(dir.join("local.json")).expect("stdout file");
+    let mut local = Process::spawn(&REGRESS, &dir.join("local.log"), stdout.into());
+    let local_status = local.wait(RUN_LIMIT);
+    let local_json = regress_json(
+        &std::fs::read(dir.join("local.json")).expect("local.json"),
+        &local.log(),
+    );
 
     let config = dir.join("server.conf");
     std::fs::write(&config, format!("max_payload: {SERVER_MAX_PAYLOAD}\n")).expect("write");
@@ -443,11 +459,11 @@ fn regress_under_churn_and_bad_messages_is_the_local_run_with_every_job_counted_
         }
     }
     let stderr = coordinator.log();
-    let output = coordinator.child.wait().expect("the coordinator's status");
+    let output = coordinator.wait(RUN_LIMIT);
     let remote_stdout = std::fs::read(dir.join("regress.json")).expect("regress.json");
     let remote_json = regress_json(&remote_stdout, &stderr);
     assert_eq!(
-        local.status.code(),
+        local_status.code(),
         output.code(),
         "exit status differs:\n{stderr}"
     );
