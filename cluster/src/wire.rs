@@ -235,13 +235,14 @@ const ZSTD_MAGIC: [u8; 4] = [0x28, 0xb5, 0x2f, 0xfd];
 const ZSTD_LEVEL: i32 = 3;
 
 /// The most a message may weigh as received, before it is decompressed: compressed, the
-/// largest real result (an episode that runs to its time limit) is under 0.3 MB, so this only
-/// turns away junk. It is also the streams' `max_message_size`, so the server refuses to
+/// largest real result (an episode that runs to its 60 s limit, about 1.2 MB of JSON) is some
+/// 64 kB, so this only turns away junk. It is also the streams' `max_message_size`, so the server refuses to
 /// store anything larger, and the size nats-server warns about as a `max_payload`.
 pub const MAX_MESSAGE_BYTES: usize = 8 << 20;
 
-/// The most a message may expand to: about fifty times the largest real job or result (a
-/// Table 1 episode's outcome is 1.2 MB of JSON), it keeps a zstd bomb from exhausting memory.
+/// The most a message may expand to: about fifty times the largest real job or result (an
+/// episode that runs to its 60 s limit, about 1.2 MB of JSON), it keeps a zstd bomb from
+/// exhausting memory.
 /// A sender refuses to send more.
 pub const MAX_DECODED_BYTES: usize = 64 << 20;
 
