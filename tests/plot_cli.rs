@@ -14,8 +14,6 @@ use common::neatfield;
 const MET: &str = "#288C3C";
 /// The fill of a missed objective's bar (`fitness::MISSED`, 200 50 40).
 const MISSED: &str = "#C83228";
-/// Legend swatches are this wide; a bar of a value above 0.15 is wider.
-const SWATCH_PX: f64 = 30.0;
 /// Objective names are drawn at 14 px: two rows closer than this overlap.
 const NAME_ROW_PX: f64 = 14.0;
 /// An underestimate of a character's width in the SVG's font, in em (so that a text found
@@ -203,14 +201,27 @@ impl Drawn {
         }
     }
 
-    /// The bars of the objectives: rectangles of a bar colour wider than a legend swatch.
+    /// The bars of the objectives: the rectangles of a bar colour that start where the score
+    /// axis does (the legend's swatches start elsewhere), whatever their width.
     fn bars(&self) -> Vec<&Element> {
-        self.rects
+        let coloured: Vec<&Element> = self
+            .rects
             .iter()
             .filter(|r| {
                 let fill = r.attrs.get("fill").map(String::as_str);
-                (fill == Some(MET) || fill == Some(MISSED)) && r.num("width") > SWATCH_PX
+                fill == Some(MET) || fill == Some(MISSED)
             })
+            .collect();
+        let mut starts: BTreeMap<&str, usize> = BTreeMap::new();
+        for r in &coloured {
+            *starts.entry(r.attrs["x"].as_str()).or_default() += 1;
+        }
+        let Some((axis, _)) = starts.iter().max_by_key(|(_, &n)| n) else {
+            return Vec::new();
+        };
+        coloured
+            .into_iter()
+            .filter(|r| r.attrs["x"] == *axis)
             .collect()
     }
 }
@@ -432,5 +443,43 @@ fn simulate_plot_has_a_legend_and_keeps_its_tick_labels() {
     ]);
     drawn.assert_whole_ticks_unique();
     drawn.assert_nothing_cut_off();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_total_rule_run_draws_its_threshold_on_the_total() {
+    let dir = scratch("total");
+    let run = dir.join("run");
+    ok(&neatfield(&[
+        "evolve",
+        "--config",
+        "authors-code",
+        "--seed",
+        "3",
+        "--generations",
+        "2",
+        "--population",
+        "50",
+        "--out",
+        path(&run),
+    ]));
+    ok(&neatfield(&["plot", path(&run)]));
+    let fitness = figure(&run, "fitness");
+    // The authors' code succeeds on the total, so the threshold is drawn on the total's curves
+    // and the bars' line says it is not asked of each objective.
+    fitness.assert_has(&[
+        "success threshold 0.90 (the total)",
+        "threshold 0.90 (the run's rule asks it of the total)",
+        "small objects at rest",
+    ]);
+    assert!(!fitness.has("(every objective)"));
+    // Its protocol names objectives in words already: they are not explained again.
+    assert!(
+        !fitness.has("small objects at rest  "),
+        "a descriptive name gets no meaning beside it"
+    );
+    assert_eq!(fitness.bars().len(), 16);
+    fitness.assert_whole_ticks_unique();
+    fitness.assert_nothing_cut_off();
     let _ = std::fs::remove_dir_all(&dir);
 }

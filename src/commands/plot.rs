@@ -133,6 +133,7 @@ pub fn draw_run(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>> {
             objectives,
             champion_generation: run.champion.as_ref().map(|c| c.generation),
             threshold: run.config.stop.objective_threshold,
+            rule: run.config.stop.rule,
             embodied: run.info.fitness == EMBODIED,
         },
         out,

@@ -2,6 +2,7 @@
 //! one named bar each.
 
 use anyhow::Result;
+use evolution::config::StopRule;
 use evolution::run::records::GenerationRecord;
 use plotters::coord::ranged1d::SegmentValue;
 use plotters::coord::Shift;
@@ -85,8 +86,10 @@ pub struct FitnessFigure {
     pub objectives: Vec<Objective>,
     /// The generation the champion comes from, if there is one.
     pub champion_generation: Option<usize>,
-    /// The success threshold of every objective.
+    /// The success threshold.
     pub threshold: f64,
+    /// What must reach it: every objective (the paper) or the total (the authors' code).
+    pub rule: StopRule,
     /// Whether the run is embodied (a total above 1 means the genome ran episodes).
     pub embodied: bool,
 }
@@ -134,6 +137,14 @@ impl FitnessFigure {
                 "1: above it, the genome ran episodes".into(),
             ));
         }
+        // Under the total rule the threshold is the total's, so it goes on these curves.
+        let total_rule = self.rule == StopRule::Total;
+        if total_rule {
+            entries.push((
+                Mark::Dashed(BLACK, 2),
+                format!("success threshold {:.2} (the total)", self.threshold),
+            ));
+        }
         let (area, legend) = split_legend(area, &entries)?;
         let first = self.records.first().map_or(0, |r| r.generation) as f64;
         let last = self.records.last().map_or(1, |r| r.generation) as f64;
@@ -178,6 +189,16 @@ impl FitnessFigure {
                 ))
                 .map_err(fail)?;
         }
+        if total_rule {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(first, self.threshold), (last, self.threshold)],
+                    figure::DASH_PX,
+                    figure::DASH_PX / 2,
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(fail)?;
+        }
         type Value = fn(&GenerationRecord) -> f64;
         let series: [(RGBColor, Value); 2] =
             [(BEST, |r| r.best_fitness), (MEAN, |r| r.mean_fitness)];
@@ -202,7 +223,14 @@ impl FitnessFigure {
             ),
             (
                 Mark::Dashed(BLACK, 2),
-                format!("success threshold {threshold:.2} (every objective)"),
+                match self.rule {
+                    StopRule::EveryObjective => {
+                        format!("success threshold {threshold:.2} (every objective)")
+                    }
+                    StopRule::Total => {
+                        format!("threshold {threshold:.2} (the run's rule asks it of the total)")
+                    }
+                },
             ),
         ];
         let (area, legend) = split_legend(area, &entries)?;
