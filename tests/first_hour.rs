@@ -1,15 +1,12 @@
 //! What a new user meets in the first hour: extending a run, reproducing a champion's score,
 //! and bad options refused with a message that says what to write instead.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn neatfield(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_neatfield"))
-        .args(args)
-        .output()
-        .expect("the neatfield binary runs")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use common::neatfield;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(

@@ -107,7 +107,6 @@ pub fn run(args: Args) -> Result<()> {
     if settle_early {
         protocol.settle_early.enabled = true;
     }
-    let args_seed = seed;
     let evaluation = scenarios::evaluate(&genome.architecture(), &protocol, &settings, seed)?;
     if args.json {
         let out = json!({
@@ -116,7 +115,7 @@ pub fn run(args: Args) -> Result<()> {
             "objective_names": evaluation.objectives.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
             "total": evaluation.total,
             "success": evaluation.success,
-            "seed": args_seed,
+            "seed": seed,
             "steps": evaluation.steps,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -124,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!(
         "protocol `{}`, seed {}, {} Euler steps",
-        evaluation.protocol, args_seed, evaluation.steps
+        evaluation.protocol, seed, evaluation.steps
     );
     let threshold = protocol.success.threshold;
     for objective in &evaluation.objectives {

@@ -208,10 +208,8 @@ pub fn student_t_quantile_95(df: f64) -> f64 {
 
 /// The t interval (95%) of the mean of `values`; `None` below two values.
 pub fn mean_interval(values: &[f64]) -> Option<Interval> {
+    // std_dev is none below two values.
     let (m, s) = (mean(values)?, std_dev(values)?);
-    if values.len() < 2 {
-        return None;
-    }
     let half = student_t_quantile_95(values.len() as f64 - 1.0) * s / (values.len() as f64).sqrt();
     Some(Interval {
         low: m - half,

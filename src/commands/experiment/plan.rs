@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
 use evolution::run::folder::{RunFolder, RunInfo, CHECKPOINT_FILE, CONFIG_FILE};
-use evolution::study::{run_name, run_seed, FinalState, RunOutcome, RunState, FINAL_FILE};
+use evolution::study::{run_name, run_seed, RunOutcome, RunState, FINAL_FILE};
 
 use super::setup::{config_difference, same_but_generations, write, Experiment};
 
@@ -68,19 +68,16 @@ fn compacted_step(
             config_difference(&outcome.config, config)
         ));
     }
-    let end = FinalState::load(dir)
-        .map_err(|e| format!("{name}: {e}"))?
-        .ok_or_else(|| format!("{name}: {FINAL_FILE} vanished while it was read"))?;
-    let success = end.state == RunState::Succeeded;
-    if !success && config.population.generations > end.generations {
+    let success = outcome.state == RunState::Succeeded;
+    if !success && config.population.generations > outcome.generations {
         return Err(format!(
             "{name}: failed after {} generations and was compacted (its checkpoint removed), so it cannot run to {}",
-            end.generations, config.population.generations
+            outcome.generations, config.population.generations
         ));
     }
     Ok(Step::Done {
         success,
-        generations: end.generations,
+        generations: outcome.generations,
     })
 }
 
