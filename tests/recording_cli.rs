@@ -1,7 +1,7 @@
 //! The recording commands' output files and messages: `episode --record` and `import -o`
 //! refuse an existing file (unless --force) or a missing folder before any work; `replay
 //! --plot` names the file it could not write and writes SVG too; `replay` prints its events in
-//! time order; `episode --live` runs at the pace asked for.
+//! time order and the episode's fluency; `episode --live` runs at the pace asked for.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -203,6 +203,36 @@ fn replay_prints_events_in_time_order() {
     assert!(
         verdict + 1 < texts.len(),
         "the verdict is not last: {texts:?}"
+    );
+}
+
+#[test]
+fn a_recording_carries_the_episodes_fluency() {
+    let out = neatfield(&["replay", arg(recording()), "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let recorded: serde_json::Value = report["outcome"]["fluency"]
+        .as_str()
+        .map(|s| serde_json::from_str(s).expect("fluency JSON"))
+        .expect("the episode metadata has its fluency");
+    let out = neatfield(&[
+        "episode",
+        "--genome",
+        "paper-fig5",
+        "--scenario",
+        "table1-s1l0",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let episode: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(recorded, episode["fluency"]);
+    let out = neatfield(&["replay", arg(recording())]);
+    let printed = text(&out.stdout);
+    assert!(
+        printed
+            .lines()
+            .any(|l| l.starts_with("fluency: human idle") && l.contains("functional delay")),
+        "{printed}"
     );
 }
 

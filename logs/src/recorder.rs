@@ -607,6 +607,10 @@ fn metadata(
             );
             put("responses", r.judgement.responses.len().to_string());
             put("wrong", r.judgement.wrong.to_string());
+            // The fluency metrics (docs/fluency.md) as JSON, absent when not measurable.
+            if let Some(fluency) = &r.fluency {
+                put("fluency", json!(fluency).to_string());
+            }
             let outcome = match (&r.outcome.report.failure, r.judgement.wrong) {
                 (Some(f), _) => format!("failed: {f}"),
                 (None, 0) => "correct".to_string(),

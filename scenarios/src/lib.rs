@@ -3,6 +3,7 @@
 
 pub mod error;
 pub mod evaluation;
+pub mod fluency;
 pub mod genomes;
 pub mod layout;
 pub mod oracle;
@@ -12,6 +13,7 @@ pub mod scoring;
 
 pub use error::ScenarioError;
 pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};
+pub use fluency::Fluency;
 pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules, MAX_LAYOUT_FRAMES};
 pub use oracle::{
     expected, judge, render_table1, table1, Counts, EpisodeRecord, Expectation, Expected,

@@ -738,6 +738,7 @@ fn malformed_records_do_not_panic() {
             robot_busy: false,
             hand_cm: Some(f64::NAN),
             frame_cm: vec![],
+            human_active: false,
         },
         Sample {
             t: f64::NAN,
@@ -746,6 +747,7 @@ fn malformed_records_do_not_panic() {
             robot_busy: false,
             hand_cm: Some(10.0),
             frame_cm: vec![f64::NAN],
+            human_active: true,
         },
         Sample {
             t: 1.0,

@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use controller::{Architecture, ArchitectureSpec, DnfSettings};
-use human_model::Script;
+use human_model::{HandPhase, Script};
 use robot::{Skill, SkillStatus};
 use scenarios::oracle::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sample};
 use scenarios::{FrameKind, Layout};
@@ -422,6 +422,13 @@ impl Episode {
             human_target: self.scene.hand().target().filter(|_| hand_cm.is_some()),
             available,
             robot_busy: matches!(self.intent, Intent::Approaching(_) | Intent::Committed(_)),
+            human_active: matches!(
+                self.scene.hand().phase(),
+                HandPhase::Reaching { .. }
+                    | HandPhase::Grasping { .. }
+                    | HandPhase::Carrying { .. }
+                    | HandPhase::Rising
+            ),
             hand_cm,
             frame_cm,
         });

@@ -5,7 +5,7 @@
 use controller::{ArchitectureSpec, DnfSettings};
 use rayon::prelude::*;
 use scenarios::oracle::{judge, Judgement, OracleSettings};
-use scenarios::{LayoutRules, Scenario};
+use scenarios::{Fluency, LayoutRules, Scenario};
 use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::{Episode, EpisodeOutcome, LoopSettings};
@@ -30,6 +30,36 @@ pub struct FitnessWeights {
     pub promptness: f64,
     /// Below this robot-hand distance safety falls linearly to 0 at contact, m.
     pub safe_distance_m: f64,
+    /// Weight of the human's working share of the task time (1 - human idle time).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub human_idle: f64,
+    /// Weight of the robot's working share of the task time (1 - robot idle time).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub robot_idle: f64,
+    /// Weight of the share of the task time both work at once.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub concurrent_activity: f64,
+    /// Weight of 1 - the functional delay (the share of the task time one waits for the other).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub functional_delay: f64,
+}
+
+/// Fluency weights default to 0 and are left out of a written configuration then, so settings
+/// (and their digests) from before the fluency objectives read and write unchanged.
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl FitnessWeights {
+    /// The fluency objectives' weights, in the order of [`Fluency::scores`].
+    pub fn fluency(&self) -> [f64; 4] {
+        [
+            self.human_idle,
+            self.robot_idle,
+            self.concurrent_activity,
+            self.functional_delay,
+        ]
+    }
 }
 
 impl Default for FitnessWeights {
@@ -41,6 +71,10 @@ impl Default for FitnessWeights {
             time: 0.1,
             promptness: 0.3,
             safe_distance_m: 0.05,
+            human_idle: 0.0,
+            robot_idle: 0.0,
+            concurrent_activity: 0.0,
+            functional_delay: 0.0,
         }
     }
 }
@@ -249,6 +283,10 @@ impl EmbodiedSettings {
             ("safety", w.safety),
             ("time", w.time),
             ("promptness", w.promptness),
+            ("human_idle", w.human_idle),
+            ("robot_idle", w.robot_idle),
+            ("concurrent_activity", w.concurrent_activity),
+            ("functional_delay", w.functional_delay),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 problems.push(format!(
@@ -283,12 +321,16 @@ pub struct FitnessComponents {
     /// 1 - the mean delay in giving way to the human, as a share of the reaction time (1 when
     /// the robot never had to give way).
     pub promptness: f64,
+    /// The fluency scores' weighted mean (docs/fluency.md), only when a fluency weight is set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fluency: Option<f64>,
 }
 
 /// The score of one episode.
 pub fn score_episode(
     outcome: &EpisodeOutcome,
     judgement: &Judgement,
+    fluency: Option<&Fluency>,
     weights: &FitnessWeights,
     max_time_s: f64,
 ) -> FitnessComponents {
@@ -311,18 +353,26 @@ pub fn score_episode(
         .finished_at
         .map_or(0.0, |t| (1.0 - t / max_time_s).clamp(0.0, 1.0));
     let promptness = judgement.promptness();
-    let sum =
+    let mut sum =
         weights.correctness + weights.packed + weights.safety + weights.time + weights.promptness;
-    let total = if sum > 0.0 {
-        (weights.correctness * correctness
-            + weights.packed * packed
-            + weights.safety * safety
-            + weights.time * time
-            + weights.promptness * promptness)
-            / sum
-    } else {
-        0.0
-    };
+    let mut weighted = weights.correctness * correctness
+        + weights.packed * packed
+        + weights.safety * safety
+        + weights.time * time
+        + weights.promptness * promptness;
+    let fluency_weights = weights.fluency();
+    let fluency_sum: f64 = fluency_weights.iter().sum();
+    // Only with a fluency weight set does the total change at all, so the default scores are
+    // bit for bit those from before the fluency objectives.
+    let fluency = (fluency_sum > 0.0).then(|| {
+        // An episode too short to measure is not fluent.
+        let scores = fluency.map_or([0.0; 4], Fluency::scores);
+        let score: f64 = fluency_weights.iter().zip(scores).map(|(w, s)| w * s).sum();
+        sum += fluency_sum;
+        weighted += score;
+        score / fluency_sum
+    });
+    let total = if sum > 0.0 { weighted / sum } else { 0.0 };
     FitnessComponents {
         total,
         correctness,
@@ -330,6 +380,7 @@ pub fn score_episode(
         safety,
         time,
         promptness,
+        fluency,
     }
 }
 
@@ -344,6 +395,8 @@ pub struct ScenarioResult {
     pub judgement: Judgement,
     /// Its score.
     pub fitness: FitnessComponents,
+    /// Its fluency (None for a record that spans no time).
+    pub fluency: Option<Fluency>,
 }
 
 /// Runs one scenario in closed loop and judges it.
@@ -369,9 +422,11 @@ pub fn run_scenario(
 /// An episode's outcome judged by the oracle and scored (however the episode was run).
 pub fn judged(name: &str, outcome: EpisodeOutcome, settings: &EmbodiedSettings) -> ScenarioResult {
     let judgement = judge(&outcome.record, &settings.oracle);
+    let fluency = Fluency::measure(&outcome.record);
     let fitness = score_episode(
         &outcome,
         &judgement,
+        fluency.as_ref(),
         &settings.weights,
         settings.control.max_time_s,
     );
@@ -380,6 +435,7 @@ pub fn judged(name: &str, outcome: EpisodeOutcome, settings: &EmbodiedSettings) 
         outcome,
         judgement,
         fitness,
+        fluency,
     }
 }
 
@@ -406,6 +462,9 @@ pub fn embodied_fitness(
         mean.safety += r.fitness.safety / n;
         mean.time += r.fitness.time / n;
         mean.promptness += r.fitness.promptness / n;
+        if let Some(f) = r.fitness.fluency {
+            *mean.fluency.get_or_insert(0.0) += f / n;
+        }
     }
     Ok((mean, results))
 }

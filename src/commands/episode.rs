@@ -199,6 +199,7 @@ pub fn episode_json(scenario: &Scenario, result: &ScenarioResult) -> Value {
         "counts": j.counts,
         "wrong": j.wrong,
         "fitness": result.fitness,
+        "fluency": result.fluency,
         "packed": result.outcome.packed,
         "failure": result.outcome.report.failure,
         "skill_failures": result.outcome.report.skill_failures().iter()
@@ -249,6 +250,10 @@ fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
         result.outcome.packed,
         scenario.layout.objects.len()
     );
+    match &result.fluency {
+        Some(fluency) => println!("fluency: {fluency}"),
+        None => println!("fluency: not measured (the record spans no time)"),
+    }
     let report = &result.outcome.report;
     println!(
         "{:.2} s simulated in {:.3} s{}",

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
+use scenarios::fluency::{fluency_rows, render_fluency_table};
 use scenarios::oracle::{render_table1, table1};
 use scenarios::{LayoutRules, Scenario};
 use serde_json::json;
@@ -172,6 +173,12 @@ pub fn run(args: Args) -> Result<()> {
             .zip(&results)
             .map(|(s, r)| (s.layout.clone(), r.judgement.clone())),
     );
+    let fluency = fluency_rows(
+        scenarios
+            .iter()
+            .zip(&results)
+            .map(|(s, r)| (s.layout.clone(), r.fluency)),
+    );
     let wrong: usize = results.iter().map(|r| r.judgement.wrong).sum();
     let failures: Vec<String> = scenarios
         .iter()
@@ -197,6 +204,7 @@ pub fn run(args: Args) -> Result<()> {
             "unfinished": unfinished,
             "episodes": scenarios.iter().zip(&results).map(|(s, r)| episode_json(s, r)).collect::<Vec<_>>(),
             "table": rows,
+            "fluency": fluency,
             "wrong": wrong,
             "failures": failures,
         });
@@ -227,6 +235,8 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         println!("{}", render_table1(&rows));
+        println!("fluency (mean ± sd per configuration; docs/fluency.md):");
+        println!("{}", render_fluency_table(&fluency));
         print_skill_failures(&results);
         if !unfinished.is_empty() {
             println!(

@@ -300,4 +300,11 @@ fn print_report(report: &Value) {
         s(&o["responses"]),
         s(&o["wrong"])
     );
+    // Recordings from before the fluency metrics have none.
+    if let Some(fluency) = o["fluency"]
+        .as_str()
+        .and_then(|text| serde_json::from_str::<scenarios::Fluency>(text).ok())
+    {
+        println!("fluency: {fluency}");
+    }
 }

@@ -27,4 +27,5 @@ pub use expectation::{expected, Expectation, Expected};
 pub use judge::{judge, Counts, Judgement, Response, RobotResponse};
 pub use record::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sample};
 pub use settings::OracleSettings;
+pub(crate) use table::row_order;
 pub use table::{render_table1, table1, FrameCounts, Table1Row};

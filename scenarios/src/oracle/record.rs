@@ -35,6 +35,11 @@ pub struct Sample {
     pub available: Vec<bool>,
     /// The robot is carrying out an action on some frame.
     pub robot_busy: bool,
+    /// The human is working on a frame: reaching for it, grasping it, carrying it to the
+    /// container or rising out of it (not waiting, hovering or leaving); the fluency metrics'
+    /// human activity (docs/fluency.md).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub human_active: bool,
     /// Where the hand is seen along the task axis, cm (None: not seen, or not recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hand_cm: Option<f64>,

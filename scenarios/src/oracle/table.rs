@@ -84,7 +84,7 @@ impl<T: FrameCounts + ?Sized> FrameCounts for &T {
 
 /// Where a configuration goes: the paper's rows first in its order, then the rest by total frames
 /// and, within a total, more small frames first (as the paper puts 2-1 before 1-2).
-fn row_order((small, large): (usize, usize)) -> (usize, usize, Reverse<usize>) {
+pub(crate) fn row_order((small, large): (usize, usize)) -> (usize, usize, Reverse<usize>) {
     match PAPER_ORDER.iter().position(|&c| c == (small, large)) {
         Some(i) => (0, i, Reverse(0)),
         None => (1, small.saturating_add(large), Reverse(small)),
