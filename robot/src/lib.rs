@@ -9,6 +9,9 @@
 //! - [`trajectory`]: joint motion within velocity and acceleration limits, goals changeable at any step;
 //! - [`skills`] and [`skill_runtime`]: the skills (home, move_to, pick, place, hold_with, withdraw) as
 //!   state machines advanced every physics step;
+//! - [`profile`]: the robot profile beside a URDF (arm and gripper joints, tool frame, home
+//!   pose, limits, grasp geometry, collision approximations, package map);
+//! - [`package`]: `package://`, `file://` and relative mesh URIs resolved to files, or an error;
 //! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
 
 #![warn(missing_docs)]
@@ -19,7 +22,9 @@ pub mod error;
 pub mod ik;
 pub mod model;
 pub mod motion;
+pub mod package;
 pub mod physics;
+pub mod profile;
 pub mod skill_runtime;
 pub mod skills;
 pub mod trajectory;
@@ -28,6 +33,7 @@ pub use chain::Chain;
 pub use error::{IkError, RobotError, SkillError};
 pub use ik::{IkOptions, IkSolution};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
+pub use profile::{ProfileError, RobotProfile};
 pub use skill_runtime::Robot;
 pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 
