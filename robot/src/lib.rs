@@ -12,14 +12,21 @@
 //! - [`profile`]: the robot profile beside a URDF (arm and gripper joints, tool frame, home
 //!   pose, limits, grasp geometry, collision approximations, package map);
 //! - [`package`]: `package://`, `file://` and relative mesh URIs resolved to files, or an error;
+//! - [`loader`]: a robot loaded through its profile (URDF parsed, meshes resolved, model checked);
+//! - [`mesh_file`], [`convex_parts`] and [`collision_cache`]: collision meshes (STL, OBJ) made
+//!   convex (hull or VHACD decomposition) once, and cached on disk keyed by mesh bytes and settings;
 //! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
 
 #![warn(missing_docs)]
 
 pub mod chain;
+pub mod collision_cache;
+pub mod convex_parts;
 pub mod description;
 pub mod error;
 pub mod ik;
+pub mod loader;
+pub mod mesh_file;
 pub mod model;
 pub mod motion;
 pub mod package;
@@ -32,6 +39,7 @@ pub mod trajectory;
 pub use chain::Chain;
 pub use error::{IkError, RobotError, SkillError};
 pub use ik::{IkOptions, IkSolution};
+pub use loader::{load, LoadError, LoadedRobot};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
 pub use profile::{ProfileError, RobotProfile};
 pub use skill_runtime::Robot;

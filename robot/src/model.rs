@@ -55,6 +55,10 @@ pub struct Mimic {
     pub multiplier: f64,
     /// Added offset.
     pub offset: f64,
+    /// Whether the joint's limits are its leader's mapped through the mimic, because the URDF
+    /// gives it none of its own (limits `lower == upper`, as CAD exporters write `0..0` for a
+    /// joint that only follows): such a joint moves as the mimic says, never locked.
+    pub limits_from_leader: bool,
 }
 
 /// One joint of the model.
@@ -72,7 +76,8 @@ pub struct Joint {
     pub origin: Pose,
     /// The motion axis in the joint frame (unit length; meaningless for fixed joints).
     pub axis: Unit<Vector3<f64>>,
-    /// Position, velocity and effort limits; `Some` exactly for revolute and prismatic joints.
+    /// Position, velocity and effort limits; `Some` exactly for revolute and prismatic joints
+    /// (a follower without limits of its own gets its leader's, see [`Mimic::limits_from_leader`]).
     pub limits: Option<JointLimits>,
     /// The joint this one mimics, if any (the URDF `<mimic>`; rapier3d-urdf ignores it).
     pub mimic: Option<Mimic>,
@@ -185,6 +190,8 @@ impl RobotModel {
                     .map_err(|(part, problem)| invalid(format!("{element} {part}"), problem))?,
             );
         }
+        derive_follower_limits(&mut joints)
+            .map_err(|(joint, problem)| invalid(format!("joint `{joint}` <mimic>"), problem))?;
         let roots: Vec<usize> = (0..links.len())
             .filter(|&i| !joints.iter().any(|j| j.child == links[i].name))
             .collect();
@@ -325,6 +332,54 @@ impl RobotModel {
     }
 }
 
+/// Gives every joint marked `limits_from_leader` its leader's limits mapped through the mimic:
+/// range `multiplier * [lower, upper] + offset`, speed `|multiplier|` times the leader's, the
+/// leader's effort (the leader's drive moves both). The leader must have limits of its own.
+fn derive_follower_limits(joints: &mut [Joint]) -> Result<(), (String, String)> {
+    for i in 0..joints.len() {
+        let Some(mimic) = joints[i].mimic.clone().filter(|m| m.limits_from_leader) else {
+            continue;
+        };
+        let follower = joints[i].name.clone();
+        let leader = joints
+            .iter()
+            .find(|j| j.name == mimic.joint)
+            .ok_or_else(|| {
+                (
+                    follower.clone(),
+                    format!("no joint named `{}`", mimic.joint),
+                )
+            })?;
+        let own_limits = leader
+            .limits
+            .filter(|_| !leader.mimic.as_ref().is_some_and(|m| m.limits_from_leader));
+        let Some(l) = own_limits else {
+            return Err((
+                follower,
+                format!(
+                    "has no limits of its own and its leader `{}` has none to lend",
+                    leader.name
+                ),
+            ));
+        };
+        let (m, o) = (mimic.multiplier, mimic.offset);
+        let (a, b) = (m * l.lower + o, m * l.upper + o);
+        if a == b {
+            return Err((
+                follower,
+                "has no limits of its own and a multiplier of 0 gives it no range".into(),
+            ));
+        }
+        joints[i].limits = Some(JointLimits {
+            lower: a.min(b),
+            upper: a.max(b),
+            velocity: m.abs() * l.velocity,
+            effort: l.effort,
+        });
+    }
+    Ok(())
+}
+
 /// What is wrong with an `<origin>` that [`read_pose`] refuses.
 const POSE_NOT_FINITE: &str = "xyz and rpy must be finite";
 
@@ -393,7 +448,11 @@ fn read_joint(joint: &urdf_rs::Joint) -> Result<Joint, (String, String)> {
         }
         Unit::new_normalize(axis)
     };
-    let limits = if kind == JointKind::Fixed {
+    // A mimicking joint written with `lower == upper` has no range of its own: it takes its
+    // leader's, mapped through the mimic, once every joint is read (see `limits_from_leader`).
+    let follows_without_limits =
+        kind != JointKind::Fixed && joint.mimic.is_some() && joint.limit.lower == joint.limit.upper;
+    let limits = if kind == JointKind::Fixed || follows_without_limits {
         None
     } else {
         let l = &joint.limit;
@@ -438,6 +497,7 @@ fn read_joint(joint: &urdf_rs::Joint) -> Result<Joint, (String, String)> {
                 joint: m.joint.clone(),
                 multiplier,
                 offset,
+                limits_from_leader: follows_without_limits,
             })
         }
         None => None,

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::convex_parts::VhacdSettings;
 use crate::model::{JointKind, RobotModel};
 
 /// Largest profile file read, bytes: a profile is a page of names and numbers.
@@ -152,6 +153,8 @@ pub struct CollisionProfile {
     pub default: CollisionShape,
     /// Per link.
     pub links: BTreeMap<String, CollisionShape>,
+    /// The decomposition's settings, for the links decomposed (parry's defaults if omitted).
+    pub vhacd: VhacdSettings,
 }
 
 impl CollisionProfile {
@@ -302,6 +305,7 @@ impl RobotProfile {
                 ));
             }
         }
+        problems.extend(self.collision.vhacd.problems());
         problems
     }
 
