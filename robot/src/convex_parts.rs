@@ -16,6 +16,9 @@ use crate::mesh_file::TriangleMesh;
 const MIN_PART_VERTICES: usize = 4;
 /// Fewest triangles of a closed convex part (a tetrahedron).
 const MIN_PART_TRIANGLES: usize = 4;
+/// Smallest volume of a convex part, m^3 (a 0.1 mm cube): a flat mesh's hull is two-sided and
+/// encloses nothing. The vendored meshes' smallest part is far larger (~1e-5 m^3).
+const MIN_PART_VOLUME_M3: f64 = 1e-12;
 /// Largest voxel grid resolution accepted: VHACD's memory and time grow with its cube.
 pub const MAX_VHACD_RESOLUTION: u32 = 512;
 
@@ -145,7 +148,21 @@ impl ConvexPart {
         if self.triangles.iter().flatten().any(|&i| i as usize >= n) {
             return Some(format!("a triangle indexes past the {n} vertices"));
         }
+        let volume = self.volume();
+        if volume.abs() < MIN_PART_VOLUME_M3 {
+            return Some(format!("a part encloses {volume:e} m^3: it is flat"));
+        }
         None
+    }
+
+    /// The enclosed volume, m^3 (signed: positive for outward-facing triangles), as the sum of
+    /// the tetrahedra the triangles span with the origin. Indices must be in range.
+    fn volume(&self) -> f64 {
+        let v = |i: u32| nalgebra::Vector3::from(self.vertices[i as usize]);
+        self.triangles
+            .iter()
+            .map(|&[a, b, c]| v(a).dot(&v(b).cross(&v(c))) / 6.0)
+            .sum()
     }
 }
 
@@ -176,10 +193,15 @@ impl ConvexParts {
                 vec![part(vertices, triangles)]
             }
             Approximation::ConvexDecomposition(settings) => {
-                let vhacd =
-                    VHACD::decompose(&settings.parameters(), &points, &mesh.triangles, true);
-                vhacd
-                    .compute_exact_convex_hulls(&points, &mesh.triangles)
+                // parry's exact hulls panic on a degenerate part (flat, or too few points); a
+                // malformed mesh is an error here, not the end of the process.
+                let decompose = || {
+                    let vhacd =
+                        VHACD::decompose(&settings.parameters(), &points, &mesh.triangles, true);
+                    vhacd.compute_exact_convex_hulls(&points, &mesh.triangles)
+                };
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(decompose))
+                    .map_err(|_| NoConvexPart("VHACD failed on a degenerate part".into()))?
                     .into_iter()
                     .map(|(vertices, triangles)| part(vertices, triangles))
                     .filter(|p| p.problem().is_none())

@@ -13,8 +13,12 @@ pub const MAX_MESH_BYTES: u64 = 64 << 20;
 const STL_HEADER_BYTES: usize = 80;
 /// Bytes of one binary STL triangle: normal, three vertices (12 f32) and a 2-byte attribute.
 const STL_TRIANGLE_BYTES: usize = 50;
-/// Where a binary STL's triangle count sits and how long it is.
+/// Length of a binary STL's triangle count, after the header.
 const STL_COUNT_BYTES: usize = 4;
+/// Length of a binary STL triangle's normal, before its vertices.
+const STL_NORMAL_BYTES: usize = 12;
+/// Length of one f32 coordinate.
+const F32_BYTES: usize = 4;
 
 /// A triangle mesh: vertex positions (m, in the mesh file's frame) and triangles indexing them.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -180,7 +184,7 @@ fn parse_binary_stl(bytes: &[u8], count: usize) -> Result<TriangleMesh, String> 
         .enumerate()
     {
         let f = |k: usize| {
-            let at = 12 + 4 * k; // after the normal
+            let at = STL_NORMAL_BYTES + F32_BYTES * k;
             f32::from_le_bytes([record[at], record[at + 1], record[at + 2], record[at + 3]])
         };
         let mut t = [0u32; 3];
