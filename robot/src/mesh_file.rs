@@ -1,5 +1,5 @@
 //! Triangle meshes read from the files a URDF's collision elements name: STL (binary or ASCII)
-//! and Wavefront OBJ, the formats of the vendored descriptions. Vertices are shared by exact
+//! and Wavefront OBJ, the formats of the vendored descriptions, read with mesh-loader. Vertices are shared by exact
 //! position, so the meshes' per-face copies (MeshLab's OBJ, every STL) do not multiply the work
 //! of a convex hull or a decomposition. glTF is a visual format and not read here.
 
@@ -8,17 +8,6 @@ use std::path::{Path, PathBuf};
 
 /// Largest mesh file read, bytes: the vendored collision meshes are at most ~1.3 MB.
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
-
-/// Length of a binary STL's header, bytes.
-const STL_HEADER_BYTES: usize = 80;
-/// Bytes of one binary STL triangle: normal, three vertices (12 f32) and a 2-byte attribute.
-const STL_TRIANGLE_BYTES: usize = 50;
-/// Length of a binary STL's triangle count, after the header.
-const STL_COUNT_BYTES: usize = 4;
-/// Length of a binary STL triangle's normal, before its vertices.
-const STL_NORMAL_BYTES: usize = 12;
-/// Length of one f32 coordinate.
-const F32_BYTES: usize = 4;
 
 /// A triangle mesh: vertex positions (m, in the mesh file's frame) and triangles indexing them.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -108,15 +97,12 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshFileError> {
         path: path.to_path_buf(),
         problem,
     };
-    let mesh = match MeshFormat::of(path) {
-        Some(MeshFormat::Stl) => parse_stl(bytes).map_err(malformed)?,
-        Some(MeshFormat::Obj) => parse_obj(bytes).map_err(malformed)?,
-        None => {
-            return Err(MeshFileError::Unsupported {
-                path: path.to_path_buf(),
-            })
-        }
+    let Some(format) = MeshFormat::of(path) else {
+        return Err(MeshFileError::Unsupported {
+            path: path.to_path_buf(),
+        });
     };
+    let mesh = parse_with(format, path, bytes).map_err(malformed)?;
     if mesh.triangles.is_empty() {
         return Err(malformed("no triangles".into()));
     }
@@ -154,138 +140,27 @@ impl Builder {
     }
 }
 
-fn parse_stl(bytes: &[u8]) -> Result<TriangleMesh, String> {
-    // Binary when the size matches the count; many binary STLs begin with "solid" too.
-    if let Some(count) = binary_stl_count(bytes) {
-        return parse_binary_stl(bytes, count);
+/// The meshes of a file read by mesh-loader (the reader rapier3d-urdf's mesh support uses),
+/// merged into one with shared vertices.
+fn parse_with(format: MeshFormat, path: &Path, bytes: &[u8]) -> Result<TriangleMesh, String> {
+    let loader = mesh_loader::Loader::default();
+    let scene = match format {
+        MeshFormat::Stl => loader.load_stl_from_slice(bytes, path),
+        MeshFormat::Obj => loader.load_obj_from_slice(bytes, path),
     }
-    if bytes.trim_ascii_start().starts_with(b"solid") {
-        return parse_ascii_stl(bytes);
-    }
-    Err("neither a binary STL (size does not match its triangle count) nor an ASCII one".into())
-}
-
-/// The triangle count of a binary STL whose size matches it.
-fn binary_stl_count(bytes: &[u8]) -> Option<usize> {
-    let count_bytes = bytes.get(STL_HEADER_BYTES..STL_HEADER_BYTES + STL_COUNT_BYTES)?;
-    let count = u32::from_le_bytes(count_bytes.try_into().ok()?) as usize;
-    let expected = count
-        .checked_mul(STL_TRIANGLE_BYTES)?
-        .checked_add(STL_HEADER_BYTES + STL_COUNT_BYTES)?;
-    (expected == bytes.len()).then_some(count)
-}
-
-fn parse_binary_stl(bytes: &[u8], count: usize) -> Result<TriangleMesh, String> {
+    .map_err(|e| e.to_string())?;
     let mut builder = Builder::default();
-    let body = &bytes[STL_HEADER_BYTES + STL_COUNT_BYTES..];
-    for (i, record) in body
-        .chunks_exact(STL_TRIANGLE_BYTES)
-        .take(count)
-        .enumerate()
-    {
-        let f = |k: usize| {
-            let at = STL_NORMAL_BYTES + F32_BYTES * k;
-            f32::from_le_bytes([record[at], record[at + 1], record[at + 2], record[at + 3]])
-        };
-        let mut t = [0u32; 3];
-        for (corner, slot) in t.iter_mut().enumerate() {
-            let p = [f(3 * corner), f(3 * corner + 1), f(3 * corner + 2)];
-            *slot = builder
-                .vertex(p)
-                .map_err(|e| format!("triangle {i}: {e}"))?;
-        }
-        builder.triangle(t);
-    }
-    Ok(builder.mesh)
-}
-
-fn parse_ascii_stl(bytes: &[u8]) -> Result<TriangleMesh, String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| format!("ASCII STL is not UTF-8: {e}"))?;
-    let mut builder = Builder::default();
-    let mut corners = Vec::with_capacity(3);
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("vertex") => {
-                let p = three_floats(&mut words).map_err(|e| format!("line {}: {e}", n + 1))?;
-                corners.push(
-                    builder
-                        .vertex(p)
-                        .map_err(|e| format!("line {}: {e}", n + 1))?,
-                );
+    for mesh in &scene.meshes {
+        for face in &mesh.faces {
+            let mut corners = [0u32; 3];
+            for (corner, &i) in corners.iter_mut().zip(face) {
+                let p = mesh.vertices.get(i as usize).ok_or_else(|| {
+                    format!("a face indexes vertex {i} of {}", mesh.vertices.len())
+                })?;
+                *corner = builder.vertex(*p)?;
             }
-            Some("endloop") => {
-                let [a, b, c] = corners[..] else {
-                    return Err(format!(
-                        "line {}: a facet has {} vertices, not 3",
-                        n + 1,
-                        corners.len()
-                    ));
-                };
-                builder.triangle([a, b, c]);
-                corners.clear();
-            }
-            _ => {}
+            builder.triangle(corners);
         }
     }
     Ok(builder.mesh)
-}
-
-fn three_floats<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<[f32; 3], String> {
-    let mut p = [0f32; 3];
-    for v in &mut p {
-        let word = words.next().ok_or("fewer than 3 coordinates")?;
-        *v = word
-            .parse()
-            .map_err(|e| format!("coordinate `{word}`: {e}"))?;
-    }
-    Ok(p)
-}
-
-fn parse_obj(bytes: &[u8]) -> Result<TriangleMesh, String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| format!("OBJ is not UTF-8: {e}"))?;
-    let mut builder = Builder::default();
-    // OBJ indices count the `v` lines; the builder's indices count distinct positions.
-    let mut by_line: Vec<u32> = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        let at = |e: String| format!("line {}: {e}", n + 1);
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let p = three_floats(&mut words).map_err(at)?;
-                by_line.push(builder.vertex(p).map_err(at)?);
-            }
-            Some("f") => {
-                let mut face = Vec::new();
-                for word in words {
-                    face.push(obj_index(word, &by_line).map_err(at)?);
-                }
-                if face.len() < 3 {
-                    return Err(at(format!("a face has {} vertices", face.len())));
-                }
-                // A polygon as a fan of triangles (MeshLab writes triangles already).
-                for k in 1..face.len() - 1 {
-                    builder.triangle([face[0], face[k], face[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    Ok(builder.mesh)
-}
-
-/// The vertex of one `f` entry (`v`, `v/vt`, `v//vn` or `v/vt/vn`; negative counts from the end).
-fn obj_index(word: &str, by_line: &[u32]) -> Result<u32, String> {
-    let first = word.split('/').next().unwrap_or(word);
-    let i: i64 = first
-        .parse()
-        .map_err(|e| format!("face index `{word}`: {e}"))?;
-    let count = by_line.len() as i64;
-    let zero_based = if i > 0 { i - 1 } else { count + i };
-    if i == 0 || !(0..count).contains(&zero_based) {
-        return Err(format!(
-            "face index {i} is outside the {count} vertices so far"
-        ));
-    }
-    Ok(by_line[zero_based as usize])
 }

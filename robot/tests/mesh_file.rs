@@ -58,12 +58,24 @@ fn malformed_meshes_are_refused_naming_the_file_and_line() {
         (
             "a.obj",
             b"v 0 0 0\nv 1 0 0\nf 1 2 3\n",
-            "line 3: face index 3 is outside",
+            "face index out of bounds (2) (a.obj:",
         ),
-        ("b.obj", b"v 0 0 x\n", "line 1: coordinate `x`"),
+        (
+            "b.obj",
+            b"v 0 0 x\n",
+            "error while parsing a float (b.obj:1:",
+        ),
         ("c.obj", b"# nothing\n", "no triangles"),
-        ("d.stl", &[0u8; 90], "neither a binary STL"),
-        ("e.obj", b"v 0 0 NaN\n", "not finite"),
+        (
+            "d.stl",
+            &[0u8; 90],
+            "not valid ASCII STL and size is invalid as binary STL",
+        ),
+        (
+            "e.obj",
+            b"v 0 0 NaN\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "not finite",
+        ),
     ];
     for (name, bytes, expected) in cases {
         let message = match parse(Path::new(name), bytes) {
