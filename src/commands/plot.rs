@@ -3,6 +3,7 @@
 
 pub(crate) mod figure;
 mod fitness;
+mod front;
 mod generations;
 mod species;
 mod topology;
@@ -139,6 +140,7 @@ pub fn draw_run(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>> {
         out,
         "fitness",
     )?);
+    files.extend(front::draw(run, out)?);
     Ok(files)
 }
 

@@ -12,9 +12,11 @@ use serde::{Deserialize, Serialize};
 
 mod check;
 mod error;
+mod selection;
 
 use check::Checker;
 pub use error::ConfigError;
+pub use selection::{SelectionConfig, SelectionMode};
 
 /// The paper's configuration, written out with a comment per key.
 pub const PAPER_TOML: &str = include_str!("../../paper.toml");
@@ -135,6 +137,9 @@ pub struct EvolutionConfig {
     pub crossover: CrossoverConfig,
     /// The authors' code's deviations from the paper, each off by default.
     pub quirks: Quirks,
+    /// Scalar or Pareto selection (left out of a dump when scalar, the paper's).
+    #[serde(skip_serializing_if = "SelectionConfig::is_default")]
+    pub selection: SelectionConfig,
 }
 
 /// Population size and generation limit.

@@ -11,10 +11,8 @@ use crate::neat::evidence::Evidence;
 use crate::neat::init::minimal_genome;
 use crate::neat::innovation::InnovationTracker;
 use crate::neat::mutation::mutate;
-use crate::neat::reproduction::{
-    allocate_offspring, eligible_species, keeps_champion, parent_count,
-};
 use crate::neat::seeds::{self, Purpose};
+use crate::neat::selection;
 use crate::neat::species::{choose_representatives, speciate, Species};
 
 /// The objectives of one evaluation and their mean (the fitness NEAT selects on).
@@ -516,67 +514,19 @@ impl Population {
         }
     }
 
-    /// Breeds the next generation from the speciated current one.
+    /// Breeds the next generation from the speciated current one, as the configured selection
+    /// plans it ([`selection::select`]).
     pub fn reproduce(&mut self, config: &EvolutionConfig) {
         let generation = self.generation;
-        let mut ranked: Vec<Vec<usize>> = self.species.iter().map(|s| s.members.clone()).collect();
-        for members in &mut ranked {
-            members.sort_by(|&a, &b| self.total(b).total_cmp(&self.total(a)).then(a.cmp(&b)));
-        }
-        // Fitness sharing: a species' share is the sum of its members' fitness divided by its size.
-        let shares: Vec<f64> = ranked
-            .iter()
-            .map(|m| m.iter().map(|&i| self.total(i)).sum::<f64>() / m.len().max(1) as f64)
-            .collect();
-        let current_best: Vec<f64> = ranked
-            .iter()
-            .map(|m| m.first().map_or(0.0, |&i| self.total(i)))
-            .collect();
-        let eligible = eligible_species(
-            &self.species,
-            &current_best,
-            generation,
-            generation - self.last_improved,
-            config,
-        );
-        let counts = allocate_offspring(&shares, &eligible, config.population.size);
+        let selection = selection::select(self, config);
         self.innovations.begin_generation();
         let mut next = Vec::with_capacity(config.population.size);
-        for ((species, members), &count) in self.species.iter().zip(&ranked).zip(&counts) {
-            let mut count = count;
-            let elite = &self.members[members[0]];
-            let has_record = elite.fitness.as_ref().is_some_and(|f| f.evidence.is_some());
-            let mut kept: Vec<&Genome> = Vec::new();
-            if count > 0 && keeps_champion(members.len(), has_record, config) {
-                next.push(elite.carried_over(species.id));
-                kept.push(&elite.genome);
-                count -= 1;
+        for (species, plan) in self.species.iter().zip(&selection.species) {
+            for &elite in &plan.elites {
+                next.push(self.members[elite].carried_over(species.id));
             }
-            // Members right in every trial so far keep gathering evidence too: with the species
-            // champion alone, flawless genomes behind it are lost before their records can grow
-            // (docs/embodied-evolution.md, clean elites).
-            let clean = members[1..].iter().map(|&i| &self.members[i]).filter(|m| {
-                m.fitness
-                    .as_ref()
-                    .and_then(|f| f.evidence)
-                    .is_some_and(|e| e.flawless())
-            });
-            let mut clean_kept = 0;
-            for m in clean {
-                if count == 0 || clean_kept == config.reproduction.clean_elites {
-                    break;
-                }
-                if kept.contains(&&m.genome) {
-                    continue;
-                }
-                next.push(m.carried_over(species.id));
-                kept.push(&m.genome);
-                clean_kept += 1;
-                count -= 1;
-            }
-            let totals: Vec<f64> = members.iter().map(|&i| self.total(i)).collect();
-            let parents = &members[..parent_count(&totals, config)];
-            for _ in 0..count {
+            let parents = &plan.parents;
+            for _ in 0..plan.offspring {
                 let mut rng = seeds::rng(self.seed, generation, next.len(), Purpose::Offspring);
                 let mut child = if parents.len() == 1 {
                     self.members[parents[0]].genome.clone()
@@ -588,12 +538,11 @@ impl Population {
                         ib += 1;
                     }
                     let (a, b) = (parents[ia], parents[ib]);
-                    let (ga, gb) = (&self.members[a], &self.members[b]);
                     crossover_with(
-                        &ga.genome,
-                        self.total(a),
-                        &gb.genome,
-                        self.total(b),
+                        &self.members[a].genome,
+                        selection.fitness[a],
+                        &self.members[b].genome,
+                        selection.fitness[b],
                         &config.crossover,
                         &mut rng,
                     )

@@ -2,9 +2,10 @@
 
 use std::time::Instant;
 
-use crate::config::EvolutionConfig;
+use crate::config::{EvolutionConfig, SelectionMode};
 use crate::neat::population::{Evaluator, Population};
 use crate::run::folder::{RunError, RunFolder};
+use crate::run::front::{self, FRONT_FILE};
 use crate::run::records::{self, GenerationRecord};
 
 /// Runs `population` to the end, writing every generation to `folder` if given and reporting it
@@ -32,6 +33,9 @@ pub fn evolve(
             if let Some(folder) = folder {
                 // Records first, checkpoint last: a kill in between replays this generation.
                 folder.record(&record, &species)?;
+                if config.selection.mode == SelectionMode::Pareto {
+                    folder.append_line(FRONT_FILE, &front::record(population))?;
+                }
                 if let Some(champion) = &population.champion {
                     folder.write_champion(champion, population)?;
                 }

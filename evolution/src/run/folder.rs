@@ -9,9 +9,10 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::atomic;
-use crate::config::EvolutionConfig;
+use crate::config::{EvolutionConfig, SelectionMode};
 use crate::neat::population::{Champion, Population};
 use crate::neat::seeds::{self, Purpose};
+use crate::run::front::FRONT_FILE;
 use crate::run::records::{GenerationRecord, SpeciesRecord};
 
 /// File names inside a run folder.
@@ -130,6 +131,9 @@ impl RunFolder {
         if info.fitness == "embodied" {
             write_atomic(&folder.path(EMBODIED_FILE), b"")?;
         }
+        if config.selection.mode == SelectionMode::Pareto {
+            write_atomic(&folder.path(FRONT_FILE), b"")?;
+        }
         Ok(folder)
     }
 
@@ -150,8 +154,10 @@ impl RunFolder {
             })?;
         let info: RunInfo = folder.read_json(RUN_FILE, "run description")?;
         let population: Population = folder.read_json(CHECKPOINT_FILE, "checkpoint")?;
-        for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE] {
-            if file != EMBODIED_FILE || folder.path(file).exists() {
+        for file in [GENERATIONS_FILE, SPECIES_FILE, EMBODIED_FILE, FRONT_FILE] {
+            // Only runs of some kinds keep the last two.
+            let optional = file == EMBODIED_FILE || file == FRONT_FILE;
+            if !optional || folder.path(file).exists() {
                 folder.truncate_after(file, population.generation)?;
             }
         }
