@@ -28,10 +28,13 @@ const ALL_PAIRS_UP_TO: usize = 4;
 const MOST_GENERATIONS: usize = 6;
 /// Margin around each chart, px.
 const MARGIN_PX: u32 = 12;
-/// Radius of a point, px.
-const POINT_PX: u32 = 4;
+/// Radius of a point of the first generation shown, px: earlier generations are drawn larger
+/// and beneath, so that where a later front sits on an earlier one a ring of it still shows.
+const FIRST_POINT_PX: f64 = 9.0;
+/// Radius of a point of the last generation shown, px.
+const LAST_POINT_PX: f64 = 3.0;
 /// Opacity of a point: coinciding members darken where they pile up.
-const POINT_OPACITY: f64 = 0.7;
+const POINT_OPACITY: f64 = 0.75;
 /// Scores lie in [0, 1]; the axes reach a little beyond so that points on the ends show whole.
 const PAD: f64 = 0.04;
 /// Ticks of a score axis.
@@ -103,13 +106,23 @@ fn pairs(count: usize) -> Vec<(usize, usize)> {
     }
 }
 
-/// The colour of the `k`th of `n` generations shown.
-fn colour(k: usize, n: usize) -> RGBColor {
-    let t = if n > 1 {
+/// Where the `k`th of `n` generations shown lies from the first (0) to the last (1).
+fn lateness(k: usize, n: usize) -> f64 {
+    if n > 1 {
         k as f64 / (n - 1) as f64
     } else {
         1.0
-    };
+    }
+}
+
+/// The radius of the points of the `k`th of `n` generations shown, px.
+fn radius(k: usize, n: usize) -> u32 {
+    (FIRST_POINT_PX + (LAST_POINT_PX - FIRST_POINT_PX) * lateness(k, n)).round() as u32
+}
+
+/// The colour of the `k`th of `n` generations shown.
+fn colour(k: usize, n: usize) -> RGBColor {
+    let t = lateness(k, n);
     let (a, b, s) = if t < 0.5 {
         (EARLY, MIDDLE, t * 2.0)
     } else {
@@ -160,7 +173,8 @@ impl Figure for FrontFigure {
             .collect();
         entries.push((
             Mark::Text,
-            "(each point: a member no other of its generation dominates)".to_string(),
+            "(each point: a member no other of its generation dominates; earlier generations larger)"
+                .to_string(),
         ));
         let area = area.titled(&self.title, (FONT, TITLE_PX)).map_err(fail)?;
         let (area, legend) = split_legend(&area, &entries)?;
@@ -216,15 +230,16 @@ impl FrontFigure {
             .y_label_formatter(&|v| format!("{v:.2}"))
             .draw()
             .map_err(fail)?;
-        // Later generations on top: the front's progress reads as red over blue.
+        // Later generations on top and smaller: the front's progress reads as red over blue.
         for (k, f) in self.fronts.iter().enumerate() {
             let style = colour(k, n).mix(POINT_OPACITY).filled();
+            let size = radius(k, n);
             let points = f.objectives.iter().filter_map(|o| {
                 let (a, b) = (*o.get(x)?, *o.get(y)?);
                 (a.is_finite() && b.is_finite()).then_some((a, b))
             });
             chart
-                .draw_series(points.map(|p| Circle::new(p, POINT_PX, style)))
+                .draw_series(points.map(|p| Circle::new(p, size, style)))
                 .map_err(fail)?;
         }
         Ok(())
