@@ -22,6 +22,10 @@ use crate::neat::population::Population;
 use crate::neat::reproduction::{allocate_offspring, survivors};
 use crate::neat::selection::{elites, total, Selection, SpeciesPlan};
 
+/// `parent_floor` narrows the parents only when at least this many score above it (as in
+/// scalar runs: crossover needs two).
+const PARENTS_ABOVE_FLOOR: usize = 2;
+
 /// The objective vectors of every member, in member order (empty when not evaluated).
 pub fn objectives(population: &Population) -> Vec<Vec<f64>> {
     population
@@ -122,7 +126,7 @@ fn parents(population: &Population, members: &[usize], config: &EvolutionConfig)
             .copied()
             .filter(|&i| total(population, i) > floor)
             .collect();
-        if above.len() >= 2 {
+        if above.len() >= PARENTS_ABOVE_FLOOR {
             return above[..keep.min(above.len())].to_vec();
         }
     }

@@ -28,6 +28,10 @@ const ALL_PAIRS_UP_TO: usize = 4;
 const MOST_GENERATIONS: usize = 6;
 /// Margin around each chart, px.
 const MARGIN_PX: u32 = 12;
+/// Room for the x axis' tick labels and name, px.
+const X_LABELS_PX: u32 = 44;
+/// Room for the y axis' tick labels and name, px.
+const Y_LABELS_PX: u32 = 52;
 /// Radius of a point of the first generation shown, px: earlier generations are drawn larger
 /// and beneath, so that where a later front sits on an earlier one a ring of it still shows.
 const FIRST_POINT_PX: f64 = 9.0;
@@ -214,8 +218,8 @@ impl FrontFigure {
         };
         let mut chart = ChartBuilder::on(panel)
             .margin(MARGIN_PX)
-            .x_label_area_size(44)
-            .y_label_area_size(52)
+            .x_label_area_size(X_LABELS_PX)
+            .y_label_area_size(Y_LABELS_PX)
             .build_cartesian_2d(range(x), range(y))
             .map_err(fail)?;
         chart
