@@ -103,7 +103,7 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
     let config = config(100, 10);
     let info = RunInfo {
         seed: 5,
-        fitness: "toy".into(),
+        fitness: evolution::run::FitnessKind::Abstract,
         protocol: "toy".into(),
         settle_early: false,
         settings: Default::default(),

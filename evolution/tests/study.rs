@@ -162,7 +162,7 @@ fn write_run(dir: &Path, seed: u64, run: &HandMade) {
     let config = config(run.limit);
     let info = RunInfo {
         seed,
-        fitness: "abstract".to_string(),
+        fitness: evolution::run::FitnessKind::Abstract,
         protocol: "paper".to_string(),
         settle_early: false,
         settings: controller::DnfSettings::default(),

@@ -1,7 +1,7 @@
 //! Episode recordings: every closed-loop episode can be written to one MCAP file (the robot's
 //! URDF frames and joints, the scene, every field's activation, the stimuli, the decisions and
 //! the events, with the genome, scenario and settings attached) to open in Foxglove, and read
-//! back to print, check (re-run and compare) or plot.
+//! back to print, check (re-run and compare) or plot (the plot is drawn by the figures crate).
 //!
 //! - [`recorder`]: the [`Recorder`] that records an episode while it runs, and its [`writer`]
 //!   thread that encodes and writes the file;
@@ -9,14 +9,15 @@
 //! - [`reader`]: a recording read back ([`Recording::open`]), a file cut by a crash up to its
 //!   last complete message ([`salvage`], which also rebuilds it as a finished file);
 //! - [`check`]: a recording's episode run again and compared; [`timeline`]: its decisions;
-//!   [`plot`]: the output field over time;
 //! - [`live`]: the same topics served to a Foxglove viewer while the episode runs;
+//! - [`champions`]: a run's new champions recorded or streamed after each generation;
 //! - [`output`]: output files checked before the work starts (exists, no folder);
 //! - [`messages`], [`topics`]: the file format; [`kinematics`], [`scene_view`], [`describe`]:
 //!   what goes into it.
 
 #![warn(missing_docs)]
 
+pub mod champions;
 pub mod check;
 pub mod describe;
 pub mod episode;
@@ -26,7 +27,6 @@ pub mod kinematics;
 pub mod live;
 pub mod messages;
 pub mod output;
-pub mod plot;
 pub mod reader;
 pub mod recorder;
 pub mod salvage;

@@ -174,7 +174,7 @@ const SPLITMIX64_GAMMA: u64 = 0x9e37_79b9_7f4a_7c15;
 const SPLITMIX64_MULTIPLIERS: [u64; 2] = [0xbf58_476d_1ce4_e5b9, 0x94d0_49bb_1331_11eb];
 
 /// SplitMix64's finaliser (a bijection): well-spread layout seeds from an evaluation seed.
-pub(crate) fn mix(seed: u64) -> u64 {
+pub fn mix(seed: u64) -> u64 {
     let mut z = seed.wrapping_add(SPLITMIX64_GAMMA);
     z = (z ^ (z >> 30)).wrapping_mul(SPLITMIX64_MULTIPLIERS[0]);
     z = (z ^ (z >> 27)).wrapping_mul(SPLITMIX64_MULTIPLIERS[1]);

@@ -7,8 +7,7 @@
 //! - [`robot_script`], [`scripted`]: controller-less episodes and their reports;
 //! - [`events`]: what happened, when;
 //! - [`perception`], [`closed_loop`]: the camera and the DNF-driven episodes;
-//! - [`fitness`], [`evolution_fitness`]: embodied fitness from a set of judged episodes, and
-//!   the evaluator that evolves against it behind the abstract pre-filter;
+//! - [`fitness`]: embodied fitness from a set of judged episodes;
 //! - [`runner`]: who runs a set of episodes (this process, or workers elsewhere);
 //! - [`benchmark`]: the reference episode the speed figures are measured on.
 
@@ -18,7 +17,6 @@ pub mod benchmark;
 pub mod closed_loop;
 pub mod error;
 pub mod events;
-pub mod evolution_fitness;
 pub mod fitness;
 pub mod frames;
 pub mod furniture;

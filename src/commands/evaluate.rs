@@ -39,7 +39,7 @@ pub struct Args {
 /// What scored a run's champion, as champion.json keeps it.
 #[derive(Debug, Deserialize)]
 struct ScoredBy {
-    fitness: String,
+    fitness: evolution::run::FitnessKind,
     protocol: String,
     noise_seed: u64,
     settle_early: bool,
@@ -79,7 +79,7 @@ pub fn run(args: Args) -> Result<()> {
                 args.genome,
                 s.protocol,
                 s.noise_seed,
-                if s.fitness == "embodied" {
+                if s.fitness.is_embodied() {
                     "; the run's total also counted episodes, which evaluate does not run"
                 } else {
                     ""

@@ -2,22 +2,17 @@
 //! inside the experiment folder, resumable; then summary.json, summary.md and the figures.
 
 mod compare;
-mod plan;
 mod progress;
-mod runner;
-mod setup;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
-use evolution::run::folder::CHECKPOINT_FILE;
-use evolution::study::{compact_run, load_experiment, Summary, SUMMARY_JSON, SUMMARY_MD};
+use anyhow::{bail, Result};
+use evolution::study::SUMMARY_MD;
+use runs::config::Overrides;
+use runs::experiment::{self as experiments, ExperimentOptions, Pool, Step};
 
-use super::evolve::{timestamp, FitnessKind};
-use super::options::{ClusterOptions, SimulationOptions};
-use super::plot;
-use plan::Step;
+use super::options::{ClusterOptions, FitnessOption, SimulationOptions};
 use progress::Progress;
 
 /// Options of `neatfield experiment`. Options left out of a later invocation on the same folder
@@ -54,7 +49,7 @@ pub struct Args {
     pub settle_early: bool,
     /// What genomes are scored by (default: the folder's, else abstract).
     #[arg(long, value_enum)]
-    pub fitness: Option<FitnessKind>,
+    pub fitness: Option<FitnessOption>,
     /// Embodied fitness: the abstract score every objective must reach before episodes (0.75).
     #[arg(long)]
     pub prefilter: Option<f64>,
@@ -107,15 +102,35 @@ pub fn run(args: Args) -> Result<()> {
         return summarize(dir);
     }
     let dir = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!(
-            "experiments/{}-seed{}",
-            timestamp(),
-            args.seed.unwrap_or(1)
-        ))
+        runs::names::default_experiment_dir(
+            args.seed.unwrap_or(runs::experiment::setup::DEFAULT_SEED),
+        )
     });
-    let (experiment, config) = setup::resolve(&args, &dir)?;
-    let plans = plan::plan(&dir, &experiment, &config)?;
+    let options = ExperimentOptions {
+        runs: args.runs,
+        seed: args.seed,
+        config: args.config.clone(),
+        overrides: Overrides {
+            population: args.population,
+            generations: args.generations,
+            confirm: args.confirm,
+        },
+        protocol: args.protocol.clone(),
+        settle_early: args.settle_early,
+        fitness: args.fitness.map(Into::into),
+        prefilter: args.prefilter,
+        embodied_share: args.embodied_share,
+        settings: args
+            .simulation
+            .given()
+            .then(|| args.simulation.settings())
+            .transpose()?,
+    };
+    let (experiment, config) = experiments::resolve(&options, &dir)?;
+    let plans = experiments::plan(&dir, &experiment, &config)?;
     experiment.save(&dir, &config)?;
+    // Each run gets a coordinator of its own, with its own id.
+    let cluster = args.cluster.coordinator_options(String::new(), true)?;
     let done: Vec<bool> = plans
         .iter()
         .filter_map(|p| match p.step {
@@ -164,23 +179,18 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if args.compact {
-        for p in plans.iter().filter(|p| matches!(p.step, Step::Done { .. })) {
-            if p.dir.join(CHECKPOINT_FILE).exists() {
-                compact_run(&p.dir, &config)
-                    .with_context(|| format!("cannot compact {}", p.dir.display()))?;
-            }
-        }
+        experiments::compact_finished(&plans, &config)?;
     }
-    let result = runner::run_all(
+    let result = experiments::run_all(
         &plans,
         &experiment,
         &config,
-        &runner::Pool {
+        &Pool {
             jobs: args.jobs as usize,
             threads: args.threads.unwrap_or(0),
             compact: args.compact,
+            cluster,
         },
-        &args.cluster,
         &progress,
     );
     progress.clear();
@@ -191,13 +201,8 @@ pub fn run(args: Args) -> Result<()> {
 /// Writes summary.json, summary.md and the figures of the experiment in `dir`, and prints the
 /// main figures.
 pub fn summarize(dir: &Path) -> Result<()> {
-    let runs =
-        load_experiment(dir).with_context(|| format!("cannot summarize {}", dir.display()))?;
-    let summary = Summary::of(&runs);
-    let json = serde_json::to_string_pretty(&summary).context("cannot write the summary")?;
-    setup::write(&dir.join(SUMMARY_JSON), &format!("{json}\n"))?;
-    setup::write(&dir.join(SUMMARY_MD), &summary.to_markdown())?;
-    let figures = plot::draw_experiment(dir, &runs, None)?;
+    let (runs, summary) = runs::experiment::summary::summarize(dir)?;
+    let figures = figures::draw_experiment(dir, &runs, None)?;
     let s = &summary.successes.ours;
     let mut line = format!("{} of {} runs succeeded", s.count, s.of);
     if let Some(g) = &summary.generations_to_success.ours {

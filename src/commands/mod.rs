@@ -1,12 +1,10 @@
 //! One module per subcommand.
 
 pub mod bench;
-pub mod champion_recording;
 pub mod episode;
 pub mod evaluate;
 pub mod evolve;
 pub mod experiment;
-pub mod field_plot;
 pub mod import;
 pub mod inspect;
 pub mod legend;

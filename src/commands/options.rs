@@ -15,6 +15,24 @@ pub enum Convolution {
     Fft,
 }
 
+/// What genomes are scored by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FitnessOption {
+    /// The seven-objective evaluation.
+    Abstract,
+    /// Closed-loop episodes, behind the abstract evaluation as a pre-filter.
+    Embodied,
+}
+
+impl From<FitnessOption> for runs::FitnessKind {
+    fn from(f: FitnessOption) -> Self {
+        match f {
+            FitnessOption::Abstract => runs::FitnessKind::Abstract,
+            FitnessOption::Embodied => runs::FitnessKind::Embodied,
+        }
+    }
+}
+
 /// Numerical settings of the field simulation.
 #[derive(Debug, Args)]
 pub struct SimulationOptions {
@@ -31,6 +49,11 @@ pub struct SimulationOptions {
 }
 
 impl SimulationOptions {
+    /// Whether any of the options was given.
+    pub fn given(&self) -> bool {
+        self.settings.is_some() || self.no_noise || self.convolution.is_some()
+    }
+
     /// The effective settings.
     pub fn settings(&self) -> Result<DnfSettings> {
         let mut settings = match &self.settings {
@@ -243,18 +266,30 @@ impl ClusterOptions {
         }))
     }
 
+    /// The options of a coordinator for run `run` (an id that tells it apart from other
+    /// runs), with --nats.
+    pub fn coordinator_options(
+        &self,
+        run: String,
+        quiet: bool,
+    ) -> Result<Option<cluster::CoordinatorOptions>> {
+        Ok(self
+            .nats_options()?
+            .map(|nats| cluster::CoordinatorOptions {
+                nats,
+                run,
+                local_threads: self.local_threads,
+                quiet,
+            }))
+    }
+
     /// A coordinator for run `run` (an id that tells it apart from other runs), with --nats.
     pub fn coordinator(&self, run: String, quiet: bool) -> Result<Option<cluster::Coordinator>> {
-        let Some(nats) = self.nats_options()? else {
+        let Some(options) = self.coordinator_options(run, quiet)? else {
             return Ok(None);
         };
-        let shown = nats.shown_url();
-        let coordinator = cluster::Coordinator::connect(cluster::CoordinatorOptions {
-            nats,
-            run,
-            local_threads: self.local_threads,
-            quiet,
-        })?;
+        let shown = options.nats.shown_url();
+        let coordinator = cluster::Coordinator::connect(options)?;
         if !quiet {
             eprintln!(
                 "coordinating run {} (attempt {}) through {shown}, {} local thread(s)",

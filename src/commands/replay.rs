@@ -40,7 +40,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     // The plot's path is checked first: a typo in it should not wait for a re-run.
     if let Some(plot) = &args.plot {
-        logs::plot::Format::of(plot)?;
+        figures::replay::Format::of(plot)?;
         output::check(plot, Overwrite::Allowed)?;
     }
     let recording = Recording::open(&args.file)?;
@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
         print_report(&report);
     }
     if let Some(plot) = &args.plot {
-        logs::plot::heat_map(&recording, plot)?;
+        figures::replay::heat_map(&recording, plot)?;
         eprintln!("plotted {}", plot.display());
     }
     if let Some(server) = &live {

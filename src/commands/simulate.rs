@@ -8,7 +8,6 @@ use anyhow::{bail, Context, Result};
 use controller::{Architecture, Stimulus};
 use serde_json::json;
 
-use super::field_plot;
 use super::options::SimulationOptions;
 use crate::genome_source::load_genome;
 
@@ -128,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
             args.seed,
             if settings.noise { "" } else { ", no noise" }
         );
-        field_plot::draw(&arch, &title, path)
+        figures::fields::draw(&arch, &title, path)
             .with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {

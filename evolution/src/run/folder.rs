@@ -12,6 +12,7 @@ use crate::atomic;
 use crate::config::EvolutionConfig;
 use crate::neat::population::{Champion, Population};
 use crate::neat::seeds::{self, Purpose};
+use crate::run::fitness_kind::FitnessKind;
 use crate::run::records::{GenerationRecord, SpeciesRecord};
 
 /// File names inside a run folder.
@@ -66,9 +67,8 @@ pub enum RunError {
 pub struct RunInfo {
     /// Seed of the run.
     pub seed: u64,
-    /// How genomes are scored ("abstract": the seven-objective protocol; "embodied": episodes
-    /// behind an abstract pre-filter).
-    pub fitness: String,
+    /// How genomes are scored.
+    pub fitness: FitnessKind,
     /// Protocol name or file.
     pub protocol: String,
     /// Whether the protocol's settles may stop early.
@@ -127,7 +127,7 @@ impl RunFolder {
             write_atomic(&folder.path(file), b"")?;
         }
         // Only runs scored by episodes keep their episode counts.
-        if info.fitness == "embodied" {
+        if info.fitness.is_embodied() {
             write_atomic(&folder.path(EMBODIED_FILE), b"")?;
         }
         Ok(folder)

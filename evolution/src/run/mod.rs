@@ -1,6 +1,9 @@
-//! A run on disk: the generation loop that checkpoints into its folder, the folder itself, and the
-//! records written for every generation.
+//! A run on disk: the generation loop that checkpoints into its folder, the folder itself, the
+//! records written for every generation, and what the run scores its genomes by.
 
 pub mod evolve;
+pub mod fitness_kind;
 pub mod folder;
 pub mod records;
+
+pub use fitness_kind::FitnessKind;

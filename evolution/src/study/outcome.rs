@@ -242,7 +242,7 @@ fn objective_names(dir: &Path, info: &RunInfo, count: usize) -> Vec<String> {
                 .collect()
         })
         .unwrap_or_default();
-    if info.fitness == "embodied" && !names.is_empty() {
+    if info.fitness.is_embodied() && !names.is_empty() {
         names.extend(["embodied".to_string(), "episodes_right".to_string()]);
     }
     if names.len() != count {

@@ -5,6 +5,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use evolution::run::records::GenerationRecord;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use runs::experiment::Planned;
+use runs::RunEnd;
 
 /// Progress over the runs of an experiment and the generations of each.
 pub struct Progress {
@@ -64,8 +66,19 @@ impl Progress {
         }
     }
 
+    /// Removes the bars.
+    pub fn clear(&self) {
+        if let Some(overall) = &self.overall {
+            overall.finish_and_clear();
+        }
+    }
+}
+
+impl runs::experiment::Progress for Progress {
+    type Run = RunProgress;
+
     /// A run starts at `generation` of at most `generations`.
-    pub fn start(&self, name: &str, generations: usize, generation: usize) -> RunProgress {
+    fn start(&self, name: &str, generations: usize, generation: usize) -> RunProgress {
         let bar = self.multi.as_ref().map(|m| {
             let bar = m.add(ProgressBar::new(generations as u64));
             bar.set_style(style("{prefix} {bar:20} gen {pos}/{len} {msg}"));
@@ -80,7 +93,7 @@ impl Progress {
     }
 
     /// A run finished a generation; `line` reports it.
-    pub fn generation(&self, run: &RunProgress, record: &GenerationRecord, line: &str) {
+    fn generation(&self, run: &RunProgress, record: &GenerationRecord, line: &str) {
         match &run.bar {
             Some(bar) => {
                 bar.set_position(record.generation as u64 + 1);
@@ -93,8 +106,26 @@ impl Progress {
         }
     }
 
-    /// A run reached its end; `text` reports it.
-    pub fn finish(&self, run: RunProgress, success: bool, text: &str) {
+    /// A run reached its end.
+    fn finish(&self, run: RunProgress, plan: &Planned, end: &RunEnd) {
+        let success = end.population.succeeded(&end.config);
+        let champion = match &end.population.champion {
+            Some(c) => format!(
+                "champion with {} hidden fields and {} enabled couplings, total {:.4}",
+                c.genome.hidden_count(),
+                c.genome.enabled_count(),
+                c.fitness.total
+            ),
+            None => "no champion".to_string(),
+        };
+        let text = format!(
+            "{} (seed {}): {} after {} generations ({:.1} s), {champion}",
+            plan.name,
+            plan.seed,
+            if success { "success" } else { "no success" },
+            end.population.generation + 1,
+            end.elapsed_s
+        );
         if let Some(bar) = &run.bar {
             bar.finish_and_clear();
             if let Some(m) = &self.multi {
@@ -114,17 +145,10 @@ impl Progress {
     }
 
     /// A run stopped with an error.
-    pub fn abandon(&self, run: RunProgress) {
+    fn abandon(&self, run: RunProgress) {
         if let (Some(bar), Some(m)) = (&run.bar, &self.multi) {
             bar.finish_and_clear();
             m.remove(bar);
-        }
-    }
-
-    /// Removes the bars.
-    pub fn clear(&self) {
-        if let Some(overall) = &self.overall {
-            overall.finish_and_clear();
         }
     }
 }

@@ -1,22 +1,34 @@
-//! `evolve --record-champion`: one recorded closed-loop episode of every new best genome, so a
+//! A run's new champions shown: one recorded closed-loop episode of every new best genome, so a
 //! run's progress can be watched in Foxglove. Recording never changes the run: the episode is
-//! run after the generation's checkpoint, and a recording that fails is a warning.
-//! `evolve --live`: the same episode streamed to a live view at real time, on a thread of its
-//! own while the run goes on (a newer champion's episode replaces one still streaming).
+//! run after the generation's checkpoint, and a recording that fails is a warning. The same
+//! episode can be streamed to a live view at real time instead, on a thread of its own while
+//! the run goes on (a newer champion's episode replaces one still streaming).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
-use anyhow::{Context, Result};
 use controller::DnfSettings;
 use evolution::neat::population::{Champion, Population};
 use scenarios::Scenario;
 use sim::fitness::EmbodiedSettings;
 
+use crate::{record_scenario, EpisodeInputs, Live, LiveServer};
+
 /// Folder of the champions' recordings inside a run folder.
 pub const CHAMPIONS_DIR: &str = "champions";
+
+/// The folder of the champions' recordings could not be made.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot create {}", path.display())]
+pub struct ChampionsDirError {
+    /// The folder.
+    pub path: PathBuf,
+    /// What the system said.
+    #[source]
+    pub source: std::io::Error,
+}
 
 /// The episode a run's new champions are shown on: a scenario with the run's field and episode
 /// settings and its seed as the episode's seed.
@@ -28,23 +40,6 @@ struct ChampionEpisode {
 }
 
 impl ChampionEpisode {
-    /// `scenario` is a file or a built-in name.
-    fn new(
-        scenario: &str,
-        dnf: DnfSettings,
-        settings: EmbodiedSettings,
-        seed: u64,
-    ) -> Result<Self> {
-        let scenario =
-            Scenario::resolve(scenario).with_context(|| format!("--record-scenario {scenario}"))?;
-        Ok(Self {
-            scenario,
-            dnf,
-            settings,
-            seed,
-        })
-    }
-
     /// The champion this generation found (a new best genome), if it found one.
     fn new_champion(population: &Population) -> Option<&Champion> {
         population
@@ -54,8 +49,8 @@ impl ChampionEpisode {
     }
 
     /// The episode of `champion`.
-    fn inputs(&self, champion: &Champion) -> logs::EpisodeInputs {
-        logs::EpisodeInputs {
+    fn inputs(&self, champion: &Champion) -> EpisodeInputs {
+        EpisodeInputs {
             genome: champion.genome.clone(),
             scenario: self.scenario.clone(),
             dnf: self.dnf,
@@ -72,19 +67,26 @@ pub struct ChampionRecorder {
 }
 
 impl ChampionRecorder {
-    /// Records `scenario` (a file or built-in name) into `run_dir/champions/`, with the run's
-    /// field settings and its seed as the episode's seed.
+    /// Records `scenario` into `run_dir/champions/`, with the run's field settings and its
+    /// seed as the episode's seed.
     pub fn new(
-        scenario: &str,
+        scenario: Scenario,
         run_dir: &Path,
         dnf: DnfSettings,
         settings: EmbodiedSettings,
         seed: u64,
-    ) -> Result<Self> {
-        let episode = ChampionEpisode::new(scenario, dnf, settings, seed)?;
+    ) -> Result<Self, ChampionsDirError> {
+        let episode = ChampionEpisode {
+            scenario,
+            dnf,
+            settings,
+            seed,
+        };
         let dir = run_dir.join(CHAMPIONS_DIR);
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|source| ChampionsDirError {
+            path: dir.clone(),
+            source,
+        })?;
         Ok(Self { episode, dir })
     }
 
@@ -102,7 +104,7 @@ impl ChampionRecorder {
         if path.exists() {
             return None;
         }
-        let recorded = logs::record_scenario(&self.episode.inputs(champion), &path);
+        let recorded = record_scenario(&self.episode.inputs(champion), &path);
         if let Err(e) = &recorded.result {
             eprintln!(
                 "warning: the episode of generation {}'s champion ended in an error: {e}",
@@ -124,25 +126,30 @@ impl ChampionRecorder {
 
 /// Streams an episode of each new champion of a run to a live view.
 pub struct ChampionStreamer {
-    server: Arc<logs::LiveServer>,
+    server: Arc<LiveServer>,
     episode: ChampionEpisode,
     streaming: Option<(JoinHandle<()>, Arc<AtomicBool>)>,
 }
 
 impl ChampionStreamer {
-    /// Streams `scenario` (a file or built-in name) with the run's field settings and seed.
+    /// Streams `scenario` with the run's field settings and seed.
     pub fn new(
-        scenario: &str,
-        server: Arc<logs::LiveServer>,
+        scenario: Scenario,
+        server: Arc<LiveServer>,
         dnf: DnfSettings,
         settings: EmbodiedSettings,
         seed: u64,
-    ) -> Result<Self> {
-        Ok(Self {
+    ) -> Self {
+        Self {
             server,
-            episode: ChampionEpisode::new(scenario, dnf, settings, seed)?,
+            episode: ChampionEpisode {
+                scenario,
+                dnf,
+                settings,
+                seed,
+            },
             streaming: None,
-        })
+        }
     }
 
     /// Starts streaming the champion's episode if this generation found it; returns whether.
@@ -153,7 +160,7 @@ impl ChampionStreamer {
         self.stop();
         let inputs = self.episode.inputs(champion);
         let cancel = Arc::new(AtomicBool::new(false));
-        let live = logs::Live {
+        let live = Live {
             server: self.server.clone(),
             speed: Some(1.0),
             cancel: Some(cancel.clone()),
@@ -162,7 +169,7 @@ impl ChampionStreamer {
         let thread = std::thread::Builder::new()
             .name("live-champion".to_string())
             .spawn(move || {
-                let run = logs::episode::run_live(&inputs, live, None);
+                let run = crate::episode::run_live(&inputs, live, None);
                 if let Err(e) = run.result {
                     eprintln!(
                         "warning: the streamed episode of generation {generation}'s champion ended in an error: {e}"

@@ -4,8 +4,8 @@
 
 use evolution::neat::population::Evaluator;
 use evolution::Genome;
+use runs::evaluator::EmbodiedEvaluator;
 use scenarios::Protocol;
-use sim::evolution_fitness::EmbodiedEvaluator;
 use sim::fitness::{EmbodiedSettings, RandomDraw};
 
 fn builtin(name: &str) -> Genome {
@@ -297,7 +297,7 @@ fn the_embodied_preset_breeds_from_the_genomes_that_ran_episodes() {
     let preset = evolution::EvolutionConfig::preset(evolution::config::Preset::Embodied);
     assert_eq!(
         preset.reproduction.parent_floor,
-        Some(sim::evolution_fitness::EPISODE_FITNESS_FLOOR)
+        Some(runs::evaluator::EPISODE_FITNESS_FLOOR)
     );
 }
 

@@ -1,10 +1,10 @@
 //! The distribution of generations to success over the runs of an experiment.
 
-use anyhow::Result;
+use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{
+use crate::figure::{
     self, draw_legend, fail, split_legend, Entry, Figure, Mark, Ticked, AXIS_NAME_PX, FONT, GRID,
     TICK_PX, TITLE_PX,
 };

@@ -1,10 +1,8 @@
 //! A figure drawn once per backend: the same drawing as PNG and as SVG, and what every figure
 //! shares (type sizes, whole-number ticks, a legend strip, a note in an empty chart).
 
-use std::fmt::Display;
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, Context, Result};
 use std::ops::Range;
 
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
@@ -13,6 +11,9 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+pub use crate::error::fail;
+use crate::error::{FigureError, Result};
 
 /// Font of every text.
 pub const FONT: &str = "sans-serif";
@@ -51,35 +52,38 @@ pub trait Figure {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()>;
 }
 
-/// A plotters error as an anyhow error (plotters' error types borrow their backend's).
-pub fn fail<E: Display>(error: E) -> anyhow::Error {
-    anyhow!("{error}")
+/// Draws `figure` into `area` and writes it out, the errors naming `path`.
+fn draw_into<DB: DrawingBackend>(
+    figure: &impl Figure,
+    area: &DrawingArea<DB, Shift>,
+    path: &Path,
+) -> Result<(), FigureError> {
+    let drawn = |source| FigureError::Draw {
+        path: path.to_path_buf(),
+        source,
+    };
+    area.fill(&WHITE).map_err(|e| drawn(fail(e)))?;
+    figure.draw(area).map_err(drawn)?;
+    area.present().map_err(|e| FigureError::Write {
+        path: path.to_path_buf(),
+        source: fail(e),
+    })
 }
 
 /// Draws `figure` to `dir/stem.png` and `dir/stem.svg`; returns both paths.
-pub fn save(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>> {
+pub fn save(figure: &impl Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, FigureError> {
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
-    {
-        let area = BitMapBackend::new(&png, figure.size()).into_drawing_area();
-        area.fill(&WHITE).map_err(fail)?;
-        figure
-            .draw(&area)
-            .with_context(|| format!("cannot draw {}", png.display()))?;
-        area.present()
-            .map_err(fail)
-            .with_context(|| format!("cannot write {}", png.display()))?;
-    }
-    {
-        let area = SVGBackend::new(&svg, figure.size()).into_drawing_area();
-        area.fill(&WHITE).map_err(fail)?;
-        figure
-            .draw(&area)
-            .with_context(|| format!("cannot draw {}", svg.display()))?;
-        area.present()
-            .map_err(fail)
-            .with_context(|| format!("cannot write {}", svg.display()))?;
-    }
+    draw_into(
+        figure,
+        &BitMapBackend::new(&png, figure.size()).into_drawing_area(),
+        &png,
+    )?;
+    draw_into(
+        figure,
+        &SVGBackend::new(&svg, figure.size()).into_drawing_area(),
+        &svg,
+    )?;
     Ok(vec![png, svg])
 }
 

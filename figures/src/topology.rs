@@ -3,12 +3,12 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::Result;
+use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{
+use crate::figure::{
     self, draw_legend, fail, split_legend, Entry, Figure, Mark, AXIS_NAME_PX, FONT, TICK_PX,
     TITLE_PX,
 };

@@ -7,9 +7,11 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::error::ReadError;
-use crate::reader::Recording;
-use crate::time::seconds;
+use logs::error::ReadError;
+use logs::reader::Recording;
+use logs::time::seconds;
+
+use crate::error::{fail, DrawError};
 
 /// The figure's size, pixels.
 const SIZE: (u32, u32) = (1280, 600);
@@ -51,12 +53,13 @@ pub enum PlotError {
         field: String,
     },
     /// Drawing or writing the image failed.
-    #[error("cannot write the plot {}: {message}", path.display())]
+    #[error("cannot write the plot {}: {source}", path.display())]
     Draw {
         /// The output file.
         path: PathBuf,
         /// What the drawing backend said.
-        message: String,
+        #[source]
+        source: DrawError,
     },
 }
 
@@ -112,7 +115,7 @@ pub fn heat_map(recording: &Recording, path: &Path) -> Result<(), PlotError> {
         .inputs()
         .map(|i| i.settings.control.fields.output)
         .unwrap_or(sim::closed_loop::FieldRoles::default().output);
-    heat_map_of(recording, &crate::topics::field_name(output), path)
+    heat_map_of(recording, &logs::topics::field_name(output), path)
 }
 
 /// Draws the heat map of field `field` (`nf4`) into `path` (PNG or SVG by its extension).
@@ -133,20 +136,20 @@ pub fn heat_map_of(recording: &Recording, field: &str, path: &Path) -> Result<()
         role,
         states: &states,
     };
-    let draw = |e: String| PlotError::Draw {
+    let draw = |source: DrawError| PlotError::Draw {
         path: path.to_path_buf(),
-        message: e,
+        source,
     };
     match format {
         Format::Png => {
             let root = BitMapBackend::new(path, SIZE).into_drawing_area();
             figure.draw(&root).map_err(draw)?;
-            root.present().map_err(|e| draw(e.to_string()))
+            root.present().map_err(|e| draw(fail(e)))
         }
         Format::Svg => {
             let root = SVGBackend::new(path, SIZE).into_drawing_area();
             figure.draw(&root).map_err(draw)?;
-            root.present().map_err(|e| draw(e.to_string()))
+            root.present().map_err(|e| draw(fail(e)))
         }
     }
 }
@@ -177,12 +180,12 @@ struct Figure<'a> {
     recording: &'a Recording,
     field: &'a str,
     role: Option<&'static str>,
-    states: &'a [(u64, crate::messages::FieldState)],
+    states: &'a [(u64, logs::messages::FieldState)],
 }
 
 impl Figure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        let e = |e: DrawingAreaErrorKind<DB::ErrorType>| fail(e);
         root.fill(&WHITE).map_err(e)?;
         let (main, scale) = root.split_horizontally(SIZE.0 - SCALE_WIDTH);
         let states = self.states;

@@ -3,13 +3,13 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::Result;
+use crate::error::Result;
 use evolution::run::records::SpeciesRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{
+use crate::figure::{
     self, draw_legend, fail, split_legend, Entry, Figure, Mark, Ticked, AXIS_NAME_PX, FONT, GRID,
     TICK_PX, TITLE_PX,
 };

@@ -4,17 +4,31 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use anyhow::{bail, Context, Result};
 use evolution::config::EvolutionConfig;
-use evolution::neat::population::Population;
-use evolution::run::folder::RunFolder;
+use evolution::run::folder::CHECKPOINT_FILE;
+use evolution::run::records::GenerationRecord;
 use evolution::study::compact_run;
 
-use super::super::evolve::{cluster_run_id, run_in_folder, RunSetup};
-use super::super::options::ClusterOptions;
 use super::plan::{Planned, Step};
-use super::progress::Progress;
 use super::setup::Experiment;
+use crate::error::{said_once, RunsError};
+use crate::names::cluster_run_id;
+use crate::run::{run_in_folder, RunEnd};
+use crate::setup::RunSetup;
+
+/// Who hears how the runs of an experiment go (a progress display).
+pub trait Progress: Sync {
+    /// What it keeps of one running run.
+    type Run: Send + Sync;
+    /// A run starts at `generation` of at most `generations`.
+    fn start(&self, name: &str, generations: usize, generation: usize) -> Self::Run;
+    /// A run finished a generation; `line` reports it.
+    fn generation(&self, run: &Self::Run, record: &GenerationRecord, line: &str);
+    /// A run reached its end.
+    fn finish(&self, run: Self::Run, plan: &Planned, end: &RunEnd);
+    /// A run stopped with an error.
+    fn abandon(&self, run: Self::Run);
+}
 
 /// Threads of each of `jobs` concurrent runs out of `total` (0: all cores): shares as equal as
 /// possible, at least one each.
@@ -35,31 +49,35 @@ pub fn thread_shares(total: usize, jobs: usize) -> Vec<usize> {
 }
 
 /// Runs one planned run to its end on `threads` threads.
-fn run_one(
+fn run_one<P: Progress>(
     plan: &Planned,
     experiment: &Experiment,
     config: &EvolutionConfig,
     threads: usize,
-    cluster: &ClusterOptions,
-    compact: bool,
-    progress: &Progress,
-) -> Result<()> {
+    pool: &Pool,
+    progress: &P,
+) -> Result<(), RunsError> {
     let setup = match plan.step {
-        Step::New => {
-            let folder = RunFolder::create(&plan.dir, config, &experiment.run_info(plan.seed))?;
-            RunSetup {
-                folder,
-                config: config.clone(),
-                info: experiment.run_info(plan.seed),
-                population: Population::new(config, plan.seed),
-                resumed: false,
-            }
-        }
+        Step::New => RunSetup::create(
+            &plan.dir,
+            config.clone(),
+            experiment.run_info(plan.seed),
+            None,
+        )?,
         Step::Resume(_) => RunSetup::resume(&plan.dir)?,
         Step::Done { .. } => return Ok(()),
     };
     // Each run has its own coordinator (run id and attempt), on the same workers.
-    let coordinator = cluster.coordinator(cluster_run_id(&setup.folder, setup.info.seed), true)?;
+    let coordinator = match &pool.cluster {
+        Some(options) => Some(cluster::Coordinator::connect(
+            cluster::CoordinatorOptions {
+                run: cluster_run_id(&setup.folder, setup.info.seed),
+                quiet: true,
+                ..options.clone()
+            },
+        )?),
+        None => None,
+    };
     let bar = progress.start(
         &plan.name,
         setup.config.population.generations,
@@ -85,31 +103,25 @@ fn run_one(
             return Err(e);
         }
     };
-    let success = end.population.succeeded(&end.config);
-    let champion = match &end.population.champion {
-        Some(c) => format!(
-            "champion with {} hidden fields and {} enabled couplings, total {:.4}",
-            c.genome.hidden_count(),
-            c.genome.enabled_count(),
-            c.fitness.total
-        ),
-        None => "no champion".to_string(),
-    };
-    progress.finish(
-        bar,
-        success,
-        &format!(
-            "{} (seed {}): {} after {} generations ({:.1} s), {champion}",
-            plan.name,
-            plan.seed,
-            if success { "success" } else { "no success" },
-            end.population.generation + 1,
-            end.elapsed_s
-        ),
-    );
-    if compact {
-        compact_run(&plan.dir, &end.config)
-            .with_context(|| format!("cannot compact {}", plan.dir.display()))?;
+    progress.finish(bar, plan, &end);
+    if pool.compact {
+        compact_run(&plan.dir, &end.config).map_err(|source| RunsError::Compact {
+            dir: plan.dir.clone(),
+            source,
+        })?;
+    }
+    Ok(())
+}
+
+/// Keeps every finished run of `plans` that still has its checkpoint compact.
+pub fn compact_finished(plans: &[Planned], config: &EvolutionConfig) -> Result<(), RunsError> {
+    for p in plans.iter().filter(|p| matches!(p.step, Step::Done { .. })) {
+        if p.dir.join(CHECKPOINT_FILE).exists() {
+            compact_run(&p.dir, config).map_err(|source| RunsError::Compact {
+                dir: p.dir.clone(),
+                source,
+            })?;
+        }
     }
     Ok(())
 }
@@ -122,20 +134,21 @@ pub struct Pool {
     pub threads: usize,
     /// Whether each finished run is compacted.
     pub compact: bool,
+    /// Evaluation on a cluster's workers: the coordinators' options (each run gets its own id).
+    pub cluster: Option<cluster::CoordinatorOptions>,
 }
 
 /// Runs every planned run that is not done, `pool.jobs` at a time out of `pool.threads`
 /// threads. After an error no further run starts; the running ones finish, then every error is
 /// reported.
-pub fn run_all(
+pub fn run_all<P: Progress>(
     plans: &[Planned],
     experiment: &Experiment,
     config: &EvolutionConfig,
     pool: &Pool,
-    cluster: &ClusterOptions,
-    progress: &Progress,
-) -> Result<()> {
-    let (jobs, threads, compact) = (pool.jobs, pool.threads, pool.compact);
+    progress: &P,
+) -> Result<(), RunsError> {
+    let (jobs, threads) = (pool.jobs, pool.threads);
     let pending: Vec<&Planned> = plans
         .iter()
         .filter(|p| !matches!(p.step, Step::Done { .. }))
@@ -152,12 +165,10 @@ pub fn run_all(
                     let Some(plan) = pending.get(next.fetch_add(1, Ordering::Relaxed)) else {
                         break;
                     };
-                    if let Err(e) =
-                        run_one(plan, experiment, config, share, cluster, compact, progress)
-                    {
+                    if let Err(e) = run_one(plan, experiment, config, share, pool, progress) {
                         stop.store(true, Ordering::Relaxed);
                         if let Ok(mut errors) = errors.lock() {
-                            errors.push(format!("{}: {}", plan.name, crate::said_once(&e)));
+                            errors.push(format!("{}: {}", plan.name, said_once(&e)));
                         }
                     }
                 }
@@ -166,7 +177,7 @@ pub fn run_all(
     });
     let errors = errors.into_inner().unwrap_or_default();
     if !errors.is_empty() {
-        bail!("{}", errors.join("\n"));
+        return Err(RunsError::Runs(errors));
     }
     Ok(())
 }

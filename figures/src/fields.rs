@@ -2,12 +2,12 @@
 
 use std::path::Path;
 
-use anyhow::Result;
+use crate::error::Result;
 use controller::{Architecture, Bump};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plot::figure::{
+use crate::figure::{
     self, draw_legend, fail, split_legend, whole_ticks, Entry, Figure, Mark, Ticked, AXIS_NAME_PX,
     CAPTION_PX, DASH_PX, FONT, GRID, TICK_PX, TITLE_PX,
 };

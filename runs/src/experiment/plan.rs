@@ -2,12 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Result};
 use evolution::config::EvolutionConfig;
 use evolution::run::folder::{RunFolder, RunInfo, CHECKPOINT_FILE, CONFIG_FILE};
 use evolution::study::{run_name, run_seed, RunOutcome, RunState, FINAL_FILE};
 
 use super::setup::{config_difference, same_but_generations, write, Experiment};
+use crate::error::RunsError;
 
 /// What one run needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +38,9 @@ pub struct Planned {
     pub step: Step,
 }
 
+/// What makes a run folder not one of the experiment's, in words.
+struct Problem(String);
+
 /// Whether two run descriptions describe the same run (the version that wrote them aside).
 fn same_run(a: &RunInfo, b: &RunInfo) -> bool {
     let mut b = b.clone();
@@ -46,34 +49,35 @@ fn same_run(a: &RunInfo, b: &RunInfo) -> bool {
 }
 
 /// The step of a compacted run (final.json, no checkpoint): done, unless the generation limit was
-/// raised past a failed run's end, which needs the checkpoint compaction removed.
+/// raised past a failed run's end, which needs the checkpoint compaction removed. Why it does
+/// not fit the experiment, if it does not.
 fn compacted_step(
     dir: &Path,
     name: &str,
     experiment: &Experiment,
     seed: u64,
     config: &EvolutionConfig,
-) -> Result<Step, String> {
-    let outcome = RunOutcome::load(dir).map_err(|e| format!("{name}: {e}"))?;
+) -> Result<Step, Problem> {
+    let outcome = RunOutcome::load(dir).map_err(|e| Problem(format!("{name}: {e}")))?;
     let expected = experiment.run_info(seed);
     if !same_run(&expected, &outcome.info) {
-        return Err(format!(
+        return Err(Problem(format!(
             "{name}: this compacted run (seed {}, protocol {}) is not run {seed} of this experiment (protocol {}, and its settings)",
             outcome.info.seed, outcome.info.protocol, expected.protocol
-        ));
+        )));
     }
     if !same_but_generations(&outcome.config, config) {
-        return Err(format!(
+        return Err(Problem(format!(
             "{name}: the compacted run's configuration differs from the experiment's in more than population.generations: {}",
             config_difference(&outcome.config, config)
-        ));
+        )));
     }
     let success = outcome.state == RunState::Succeeded;
     if !success && config.population.generations > outcome.generations {
-        return Err(format!(
+        return Err(Problem(format!(
             "{name}: failed after {} generations and was compacted (its checkpoint removed), so it cannot run to {}",
             outcome.generations, config.population.generations
-        ));
+        )));
     }
     Ok(Step::Done {
         success,
@@ -85,7 +89,11 @@ fn compacted_step(
 /// first (seed, fitness, protocol, settings, configuration); all problems are reported at once
 /// and nothing changes unless there are none. Then each existing run's generation limit
 /// follows the experiment's.
-pub fn plan(dir: &Path, experiment: &Experiment, config: &EvolutionConfig) -> Result<Vec<Planned>> {
+pub fn plan(
+    dir: &Path,
+    experiment: &Experiment,
+    config: &EvolutionConfig,
+) -> Result<Vec<Planned>, RunsError> {
     let mut plans = Vec::new();
     let mut problems = Vec::new();
     let mut rewrite = Vec::new();
@@ -97,7 +105,7 @@ pub fn plan(dir: &Path, experiment: &Experiment, config: &EvolutionConfig) -> Re
         if !run_dir.join(CHECKPOINT_FILE).exists() && run_dir.join(FINAL_FILE).exists() {
             match compacted_step(&run_dir, &name, experiment, seed, config) {
                 Ok(done) => step = done,
-                Err(e) => problems.push(e),
+                Err(Problem(e)) => problems.push(e),
             }
         } else if run_dir.join(CHECKPOINT_FILE).exists() {
             match RunFolder::open(&run_dir) {
@@ -143,7 +151,10 @@ pub fn plan(dir: &Path, experiment: &Experiment, config: &EvolutionConfig) -> Re
         });
     }
     if !problems.is_empty() {
-        bail!("{}:\n  - {}", dir.display(), problems.join("\n  - "));
+        return Err(RunsError::Plan {
+            dir: dir.to_path_buf(),
+            problems,
+        });
     }
     for path in rewrite {
         write(&path, &config.to_toml())?;

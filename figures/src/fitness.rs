@@ -1,7 +1,7 @@
 //! Best and mean fitness over the generations of one run, beside the champion's objectives as
 //! one named bar each.
 
-use anyhow::Result;
+use crate::error::Result;
 use evolution::config::StopRule;
 use evolution::run::records::GenerationRecord;
 use plotters::coord::ranged1d::SegmentValue;
@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{
+use crate::figure::{
     self, draw_legend, fail, split_legend, Entry, Figure, Mark, Ticked, AXIS_NAME_PX, CAPTION_PX,
     FONT, GRID, TICK_PX, TITLE_PX,
 };

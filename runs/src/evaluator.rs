@@ -15,9 +15,10 @@ use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
 
-use crate::fitness::{mix, EmbodiedSettings, RandomDraw, ScenarioResult};
-use crate::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
 use rayon::prelude::*;
+use sim::fitness::{mix, EmbodiedSettings, RandomDraw, ScenarioResult};
+use sim::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
+use sim::SceneError;
 
 /// The seconds counted in `ns`, which starts again from 0.
 fn seconds(ns: &AtomicU64) -> f64 {
@@ -74,11 +75,11 @@ pub const DEFAULT_PREFILTER: f64 = 0.75;
 pub const DEFAULT_EMBODIED_SHARE: f64 = 0.1;
 
 /// Checks a share of genomes that run episodes: in (0, 1].
-pub fn check_share(share: f64) -> Result<(), crate::SceneError> {
+pub fn check_share(share: f64) -> Result<(), SceneError> {
     if share > 0.0 && share <= 1.0 {
         return Ok(());
     }
-    Err(crate::SceneError::Settings {
+    Err(SceneError::Settings {
         origin: "embodied evaluation".to_string(),
         message: format!("the share of genomes that run episodes must be in (0, 1], not {share}"),
     })
@@ -137,21 +138,21 @@ impl<'a> EmbodiedEvaluator<'a> {
         dnf: DnfSettings,
         settings: EmbodiedSettings,
         prefilter: f64,
-    ) -> Result<Self, crate::SceneError> {
+    ) -> Result<Self, SceneError> {
         let set = &settings.episodes;
         for (key, value) in [
             ("episodes.max_failure_rate", set.max_failure_rate),
             ("episodes.confidence", set.confidence),
         ] {
             if !(value > 0.0 && value < 1.0) {
-                return Err(crate::SceneError::Settings {
+                return Err(SceneError::Settings {
                     origin: "embodied evaluation".to_string(),
                     message: format!("{key} must be in (0, 1), not {value}"),
                 });
             }
         }
         if !(0.0..=1.0).contains(&prefilter) {
-            return Err(crate::SceneError::Settings {
+            return Err(SceneError::Settings {
                 origin: "embodied evaluation".to_string(),
                 message: format!("the pre-filter threshold must be in [0, 1], not {prefilter}"),
             });
@@ -210,7 +211,7 @@ impl<'a> EmbodiedEvaluator<'a> {
     /// total, ties drawn by their evaluation seeds. Once the
     /// population has solved the abstract task nearly every genome passes the pre-filter, and
     /// the episodes of a generation would grow with the population.
-    pub fn with_max_share(mut self, share: f64) -> Result<Self, crate::SceneError> {
+    pub fn with_max_share(mut self, share: f64) -> Result<Self, SceneError> {
         check_share(share)?;
         self.max_share = Some(share);
         Ok(self)
