@@ -2,16 +2,13 @@
 //! every response judged by the oracle, summed up like the paper's Table 1. Exit status 1 if
 //! any response is wrong.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
-use rayon::prelude::*;
-use scenarios::oracle::{render_table1, table1};
-use scenarios::{LayoutRules, Scenario};
+use anyhow::{bail, Result};
+use runs::regression::Regression;
+use scenarios::oracle::render_table1;
 use serde_json::json;
 use sim::fitness::ScenarioResult;
-use sim::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
-use sim::SceneError;
 
 use super::episode::episode_json;
 use super::options::{ClusterOptions, DynamicsOptions, EpisodeOptions, SimulationOptions};
@@ -54,155 +51,56 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--layouts must be at least 1");
     }
     let genome = load_genome(&args.genome)?;
-    let spec = genome.architecture();
     let dnf = args.simulation.settings()?;
     let mut settings = args.episodes.settings()?;
     args.dynamics.apply(&mut settings.scene);
-    let scenarios: Vec<Scenario> = (0..args.layouts as u64)
-        .map(|i| Scenario::random(args.seed + i, &LayoutRules::default(), &settings.scene.hand))
-        .collect::<Result<_, _>>()?;
-    for dir in [&args.record_all, &args.record_failures]
-        .into_iter()
-        .flatten()
-    {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
-    let inputs = |i: usize, s: &Scenario| logs::EpisodeInputs {
-        genome: genome.clone(),
-        scenario: s.clone(),
+    let regression = Regression {
+        genome,
+        layouts: args.layouts,
+        seed: args.seed,
         dnf,
-        settings: settings.clone(),
-        seed: args.seed + i as u64,
+        settings,
+        record_all: args.record_all.clone(),
+        record_failures: args.record_failures.clone(),
     };
+    let scenarios = regression.scenarios()?;
+    regression.create_folders()?;
     if args.record_all.is_some() && args.cluster.nats.is_some() {
         bail!("--record-all records every episode here: it cannot be used with --nats");
     }
-    let runs: Vec<(Result<ScenarioResult, SceneError>, Option<String>)> = match &args.record_all {
-        Some(dir) => scenarios
-            .par_iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let run = logs::record_scenario(&inputs(i, s), &recording_path(dir, s));
-                (run.result, run.recording.err().map(|e| e.to_string()))
-            })
-            .collect(),
-        None => {
-            // The run id tells this regression apart from others sharing the cluster, also from
-            // the same regression started twice (a regression is never resumed).
-            let started = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_nanos());
-            let id = serde_json::to_vec(&(
-                "regress",
-                std::process::id(),
-                started,
-                genome.to_json_value(),
-                args.seed,
-                args.layouts,
-                &dnf,
-                &settings,
-            ))?;
-            let coordinator = args
-                .cluster
-                .coordinator(cluster::coordinator::run_id(&id), args.json)?;
-            let runner: &dyn EpisodeRunner = match &coordinator {
-                Some(c) => c,
-                None => &LocalRunner,
-            };
-            let jobs: Vec<EpisodeJob> = scenarios
-                .iter()
-                .enumerate()
-                .map(|(i, s)| EpisodeJob {
-                    spec: &spec,
-                    dnf: &dnf,
-                    scenario: s,
-                    settings: &settings,
-                    seed: args.seed + i as u64,
-                })
-                .collect();
-            let results = runner
-                .run_episodes(&jobs)
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
-            if let Some(c) = coordinator {
-                c.finish()?;
-            }
-            results.into_iter().map(|r| (r, None)).collect()
-        }
+    let coordinator = match args.record_all {
+        Some(_) => None,
+        None => args
+            .cluster
+            .coordinator(regression.cluster_run_id()?, args.json)?,
     };
-    let mut recording_errors: Vec<String> = Vec::new();
-    let mut results = Vec::with_capacity(runs.len());
-    for (result, error) in runs {
-        results.push(result?);
-        recording_errors.extend(error);
-    }
-    let mut recorded = if args.record_all.is_some() {
-        results.len()
-    } else {
-        0
-    };
-    if let Some(dir) = &args.record_failures {
-        let again: Vec<Option<String>> = scenarios
-            .par_iter()
-            .zip(&results)
-            .enumerate()
-            .filter(|(_, (_, r))| r.judgement.wrong > 0 || r.outcome.report.failure.is_some())
-            .filter(|(_, (s, _))| {
-                args.record_all.as_deref() != Some(dir.as_path())
-                    || !recording_path(dir, s).exists()
-            })
-            .map(|(i, (s, _))| {
-                logs::record_scenario(&inputs(i, s), &recording_path(dir, s))
-                    .recording
-                    .err()
-                    .map(|e| e.to_string())
-            })
-            .collect();
-        recorded += again.len();
-        recording_errors.extend(again.into_iter().flatten());
-    }
+    let outcome = regression.run(scenarios, coordinator)?;
+    let (scenarios, results) = (&outcome.scenarios, &outcome.results);
+    let recording_errors = &outcome.recording_errors;
     if args.record_all.is_some() || args.record_failures.is_some() {
-        eprintln!("recorded {} episode(s)", recorded - recording_errors.len());
-        for e in &recording_errors {
+        eprintln!(
+            "recorded {} episode(s)",
+            outcome.recorded - recording_errors.len()
+        );
+        for e in recording_errors {
             eprintln!("recording failed: {e}");
         }
     }
-    let rows = table1(
-        scenarios
-            .iter()
-            .zip(&results)
-            .map(|(s, r)| (s.layout.clone(), r.judgement.clone())),
-    );
-    let wrong: usize = results.iter().map(|r| r.judgement.wrong).sum();
-    let failures: Vec<String> = scenarios
-        .iter()
-        .zip(&results)
-        .filter_map(|(s, r)| {
-            r.outcome
-                .report
-                .failure
-                .as_ref()
-                .map(|f| format!("{}: {f}", s.name))
-        })
-        .collect();
-    // Frames left at the end of an episode (time limit, a frame dropped, a failure): no verdict
-    // need be wrong, but the task is not done.
-    let unfinished: Vec<&str> = scenarios
-        .iter()
-        .zip(&results)
-        .filter(|(s, r)| r.outcome.packed < s.layout.objects.len())
-        .map(|(s, _)| s.name.as_str())
-        .collect();
+    let rows = outcome.table();
+    let wrong = outcome.wrong();
+    let failures = outcome.failures();
+    let unfinished = outcome.unfinished();
     if args.json {
         let out = json!({
             "unfinished": unfinished,
-            "episodes": scenarios.iter().zip(&results).map(|(s, r)| episode_json(s, r)).collect::<Vec<_>>(),
+            "episodes": scenarios.iter().zip(results).map(|(s, r)| episode_json(s, r)).collect::<Vec<_>>(),
             "table": rows,
             "wrong": wrong,
             "failures": failures,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        for (s, r) in scenarios.iter().zip(&results) {
+        for (s, r) in scenarios.iter().zip(results) {
             let mark = if r.judgement.wrong == 0 {
                 "ok"
             } else {
@@ -227,7 +125,7 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         println!("{}", render_table1(&rows));
-        print_skill_failures(&results);
+        print_skill_failures(results);
         if !unfinished.is_empty() {
             println!(
                 "episodes that ended with frames left: {} ({})",
@@ -275,20 +173,4 @@ fn print_skill_failures(results: &[ScenarioResult]) {
             list.join(", ")
         );
     }
-}
-
-/// Where an episode's recording goes: DIR/<scenario name>.mcap.
-fn recording_path(dir: &Path, scenario: &Scenario) -> PathBuf {
-    let name: String = scenario
-        .name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    dir.join(format!("{name}.mcap"))
 }
