@@ -4,10 +4,8 @@ use anyhow::{Context, Result};
 use scenarios::Protocol;
 use serde_json::json;
 
-use controller::DnfSettings;
-use evolution::run::folder::SCORED_BY_KEY;
+use evolution::run::folder::{ScoredBy, SCORED_BY_KEY};
 use evolution::study::PROTOCOL_FILE;
-use serde::Deserialize;
 
 use super::options::SimulationOptions;
 use crate::genome_source::load_genome;
@@ -36,35 +34,15 @@ pub struct Args {
     pub simulation: SimulationOptions,
 }
 
-/// What scored a run's champion, as champion.json keeps it.
-#[derive(Debug, Deserialize)]
-struct ScoredBy {
-    fitness: evolution::run::FitnessKind,
-    protocol: String,
-    noise_seed: u64,
-    settle_early: bool,
-    settings: DnfSettings,
-}
-
-impl ScoredBy {
-    /// The `scored_by` of `genome`'s file, if it has one.
-    fn of(genome: &evolution::Genome, source: &str) -> Result<Option<ScoredBy>> {
-        genome
-            .extra
-            .get(SCORED_BY_KEY)
-            .map(|v| {
-                serde_json::from_value(v.clone()).with_context(|| {
-                    format!("{source}: `{SCORED_BY_KEY}` does not say what scored the genome")
-                })
-            })
-            .transpose()
-    }
-}
-
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
-    let scored = ScoredBy::of(&genome, &args.genome)?;
+    let scored = ScoredBy::of(&genome).transpose().with_context(|| {
+        format!(
+            "{}: `{SCORED_BY_KEY}` does not say what scored the genome",
+            args.genome
+        )
+    })?;
     let simulation_given = args.simulation.settings.is_some()
         || args.simulation.no_noise
         || args.simulation.convolution.is_some();

@@ -62,6 +62,33 @@ pub enum RunError {
     Evaluation(String),
 }
 
+/// What scored a champion, as champion.json keeps it under [`SCORED_BY_KEY`]: the run's
+/// fitness, protocol and field settings and the noise seed of the evaluation its fitness is.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScoredBy {
+    /// How the run scored its genomes.
+    pub fitness: FitnessKind,
+    /// Protocol name or file.
+    pub protocol: String,
+    /// The noise seed of the champion's evaluation.
+    pub noise_seed: u64,
+    /// Whether the protocol's settles could stop early.
+    pub settle_early: bool,
+    /// Numerical settings of the field simulation.
+    pub settings: controller::DnfSettings,
+}
+
+impl ScoredBy {
+    /// The `scored_by` of a genome file's extra keys, if it has one; an error says why it
+    /// does not say what scored the genome.
+    pub fn of(genome: &crate::Genome) -> Option<Result<ScoredBy, serde_json::Error>> {
+        genome
+            .extra
+            .get(SCORED_BY_KEY)
+            .map(|v| serde_json::from_value(v.clone()))
+    }
+}
+
 /// What a run is, beyond its configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
@@ -281,13 +308,14 @@ impl RunFolder {
                 return same.then(|| by.clone());
             }
         };
-        Some(serde_json::json!({
-            "fitness": info.fitness,
-            "protocol": info.protocol,
-            "noise_seed": noise_seed,
-            "settle_early": info.settle_early,
-            "settings": info.settings,
-        }))
+        serde_json::to_value(ScoredBy {
+            fitness: info.fitness,
+            protocol: info.protocol,
+            noise_seed,
+            settle_early: info.settle_early,
+            settings: info.settings,
+        })
+        .ok()
     }
 
     /// Rewrites config.toml (a run's generation limit raised on resume).
