@@ -186,7 +186,7 @@ fn a_resumed_pareto_run_ends_as_the_uninterrupted_one() {
     let config = pareto(60, 8);
     let info = RunInfo {
         seed: 5,
-        fitness: "toy".into(),
+        fitness: evolution::run::FitnessKind::Abstract,
         protocol: "toy".into(),
         settle_early: false,
         settings: Default::default(),
