@@ -10,6 +10,7 @@ pub mod oracle;
 pub mod protocol;
 pub mod scenario;
 pub mod scoring;
+pub mod text_table;
 
 pub use error::ScenarioError;
 pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};

@@ -127,29 +127,6 @@ pub fn render_fluency_table(rows: &[FluencyRow]) -> String {
             ]
         })
         .collect();
-    let widths: Vec<usize> = (0..HEADERS.len())
-        .map(|c| {
-            lines
-                .iter()
-                .map(|l| l[c].chars().count())
-                .chain([HEADERS[c].len()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let format_line = |cells: Vec<&str>| {
-        let padded: Vec<String> = cells
-            .iter()
-            .zip(&widths)
-            .map(|(cell, &w)| format!("{cell:>w$}"))
-            .collect();
-        padded.join("  ").trim_end().to_string()
-    };
-    let mut out = format_line(HEADERS.to_vec());
-    out.push('\n');
-    for line in &lines {
-        out.push_str(&format_line(line.iter().map(String::as_str).collect()));
-        out.push('\n');
-    }
-    out
+    let rows: Vec<Vec<String>> = lines.into_iter().map(Vec::from).collect();
+    crate::text_table::right_aligned(&HEADERS, &rows)
 }

@@ -159,30 +159,6 @@ pub fn render_table1(rows: &[Table1Row]) -> String {
         &total,
         wrong,
     ));
-    let widths: Vec<usize> = (0..HEADERS.len())
-        .map(|c| {
-            lines
-                .iter()
-                .map(|l| l[c].len())
-                .chain([HEADERS[c].len()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let format_line = |cells: &[&str]| {
-        let padded: Vec<String> = cells
-            .iter()
-            .zip(&widths)
-            .map(|(cell, &w)| format!("{cell:>w$}"))
-            .collect();
-        padded.join("  ").trim_end().to_string()
-    };
-    let mut out = format_line(&HEADERS);
-    out.push('\n');
-    for line in &lines {
-        let cells: Vec<&str> = line.iter().map(String::as_str).collect();
-        out.push_str(&format_line(&cells));
-        out.push('\n');
-    }
-    out
+    let rows: Vec<Vec<String>> = lines.into_iter().map(Vec::from).collect();
+    crate::text_table::right_aligned(&HEADERS, &rows)
 }
