@@ -4,14 +4,14 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
 use evolution::run::front::{self, FrontRecord};
 use evolution::study::RunOutcome;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{
-    self, draw_legend, fail, split_legend, Entry, Figure, Mark, Ticked, AXIS_NAME_PX, FONT, GRID,
+use crate::error::{fail, FigureError, Result};
+use crate::figure::{
+    self, draw_legend, split_legend, Entry, Figure, Mark, Ticked, AXIS_NAME_PX, FONT, GRID,
     TICK_PX, TITLE_PX,
 };
 
@@ -49,13 +49,12 @@ const MIDDLE: (f64, f64, f64) = (140.0, 50.0, 170.0);
 const LATE: (f64, f64, f64) = (210.0, 40.0, 30.0);
 
 /// Draws front.png/svg of `run` into `out`, if the run recorded fronts.
-pub fn draw(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>> {
-    let fronts =
-        front::read(&run.dir).with_context(|| format!("cannot read {}", run.dir.display()))?;
+pub fn draw(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    let fronts = front::read(&run.dir)?;
     if fronts.is_empty() {
         return Ok(Vec::new());
     }
-    let meanings = super::objective_meanings(run);
+    let meanings = crate::run::objective_meanings(run);
     let count = fronts
         .iter()
         .flat_map(|f| &f.objectives)
