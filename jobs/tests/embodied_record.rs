@@ -42,7 +42,8 @@ fn a_line_has_the_keys_in_the_order_runs_wrote_them() {
 
 #[test]
 fn totals_sum_every_line_and_skip_what_is_no_record() {
-    let dir = std::env::temp_dir().join(format!("neatfield-embodied-record-{}", std::process::id()));
+    let dir =
+        std::env::temp_dir().join(format!("neatfield-embodied-record-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let path = dir.join("embodied.jsonl");
     let lines = [
