@@ -53,7 +53,8 @@ impl Fluency {
         if !task_time.is_finite() || task_time <= 0.0 {
             return None;
         }
-        let mut idle = [0.0_f64; 2];
+        let mut human_idle = 0.0;
+        let mut robot_idle = 0.0;
         let mut concurrent = 0.0;
         let mut delay = 0.0;
         // The agents whose activity ended into the current all-idle gap, and its length so far.
@@ -69,8 +70,12 @@ impl Fluency {
                 human: s.human_active,
                 robot: s.robot_busy,
             };
-            idle[0] += span * f64::from(u8::from(!now.human));
-            idle[1] += span * f64::from(u8::from(!now.robot));
+            if !now.human {
+                human_idle += span;
+            }
+            if !now.robot {
+                robot_idle += span;
+            }
             if now.human && now.robot {
                 concurrent += span;
             }
@@ -95,8 +100,8 @@ impl Fluency {
         }
         Some(Fluency {
             task_time_s: task_time,
-            human_idle: idle[0] / task_time,
-            robot_idle: idle[1] / task_time,
+            human_idle: human_idle / task_time,
+            robot_idle: robot_idle / task_time,
             concurrent_activity: concurrent / task_time,
             functional_delay: delay / task_time,
         })
