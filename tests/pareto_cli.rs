@@ -140,6 +140,91 @@ fn a_pareto_run_repeats_on_one_and_two_threads_and_plots_its_front() {
     let _ = std::fs::remove_dir_all(&two);
 }
 
+/// Removes every `pareto` key from `value`; how many it removed.
+fn strip_pareto(value: &mut serde_json::Value) -> usize {
+    match value {
+        serde_json::Value::Object(map) => {
+            let here = usize::from(map.remove("pareto").is_some());
+            here + map.values_mut().map(strip_pareto).sum::<usize>()
+        }
+        serde_json::Value::Array(items) => items.iter_mut().map(strip_pareto).sum(),
+        _ => 0,
+    }
+}
+
+#[test]
+fn an_embodied_pareto_run_ranks_the_episode_score_parts() {
+    let one = scratch("embodied-one");
+    let two = scratch("embodied-two");
+    std::fs::create_dir_all(&one).expect("scratch folder");
+    // One Table 1 episode per genome, and every genome runs it (no pre-filter, no share).
+    let episodes = one.join("episodes.toml");
+    std::fs::write(
+        &episodes,
+        "[episodes]\nscenarios = [\"table1-s1l0\"]\nrandom = 0\n",
+    )
+    .expect("episodes file");
+    let args = |dir: &Path| {
+        let mut a = options(&dir.join("run"), true, "8", "2");
+        a.extend(
+            [
+                "--fitness",
+                "embodied",
+                "--prefilter",
+                "0",
+                "--embodied-share",
+                "1",
+                "--embodied",
+                episodes.to_str().expect("path"),
+            ]
+            .map(String::from),
+        );
+        a
+    };
+    ok(&run(&args(&one), "1"));
+    ok(&run(&args(&two), "2"));
+    assert_same_run(&one.join("run"), &two.join("run"));
+    let fronts = std::fs::read_to_string(one.join("run/front.jsonl")).expect("front.jsonl");
+    for line in fronts.lines() {
+        let f: serde_json::Value = serde_json::from_str(line).expect("a JSON line");
+        // Every genome ran its episode: one tier, over the five parts of the episode score.
+        assert_eq!(f["tier"], 1, "{line}");
+        assert!(!f["front_sizes"].as_array().expect("sizes").is_empty());
+        for point in f["objectives"].as_array().expect("points") {
+            assert_eq!(point.as_array().expect("a vector").len(), 5, "{line}");
+        }
+    }
+    let out = ok(&neatfield(&[
+        "plot",
+        one.join("run").to_str().expect("path"),
+    ]));
+    assert!(out.contains("front.png"), "{out}");
+    let svg = std::fs::read_to_string(one.join("run/front.svg")).expect("front.svg");
+    for text in ["episode correctness", "episode promptness"] {
+        assert!(svg.contains(text), "no `{text}` in front.svg");
+    }
+    // A folder whose members carry no Pareto point was ranked by an earlier build: refused.
+    let checkpoint = two.join("run/checkpoint.json");
+    let text = std::fs::read_to_string(&checkpoint).expect("checkpoint.json");
+    let mut value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let stripped = strip_pareto(&mut value);
+    assert!(stripped > 0, "no Pareto point in checkpoint.json");
+    std::fs::write(&checkpoint, value.to_string()).expect("checkpoint.json");
+    let resumed = neatfield(&[
+        "evolve",
+        "--resume",
+        two.join("run").to_str().expect("path"),
+        "--generations",
+        "3",
+        "--quiet",
+    ]);
+    assert!(!resumed.status.success());
+    let stderr = String::from_utf8_lossy(&resumed.stderr);
+    assert!(stderr.contains("no pareto in checkpoint.json"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&one);
+    let _ = std::fs::remove_dir_all(&two);
+}
+
 #[test]
 fn a_pareto_run_killed_mid_way_resumes_to_the_same_run() {
     let whole = scratch("kill-whole");

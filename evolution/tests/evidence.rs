@@ -26,6 +26,7 @@ impl Pooling {
             objectives: vec![couplings, estimate],
             total: 0.5 * (couplings + estimate),
             evidence: Some(evidence),
+            pareto: None,
         }
     }
 }
@@ -135,6 +136,7 @@ impl Unconfirmable {
             objectives: vec![flawless],
             total: evidence.success_estimate(),
             evidence: Some(evidence),
+            pareto: None,
         }
     }
 }

@@ -150,6 +150,40 @@ fn the_crowded_comparison_orders_by_front_then_distance_then_index() {
     assert_eq!(order, vec![0, 3, 2, 1, 4]);
 }
 
+#[test]
+fn a_higher_tier_ranks_first_even_when_dominated() {
+    // 0 and 1 are in tier 1 though 2 and 3 dominate them; within tier 1, 0 dominates 1.
+    let p = points(&[
+        &[0.2, 0.2],
+        &[0.1, 0.1],
+        &[0.9, 0.3],
+        &[0.3, 0.9],
+        &[0.5, 0.5],
+    ]);
+    let ranking = ParetoRanking::tiered(&p, &[1, 1, 0, 0, 0]);
+    assert_eq!(ranking.fronts, vec![vec![0], vec![1], vec![2, 3, 4]]);
+    assert_eq!(ranking.rank, vec![0, 1, 2, 2, 2]);
+    // Crowding is measured within tier 0's front alone: 4 sits between 2 and 3.
+    assert_distances(&ranking.crowding[2..], &[INF, INF, 2.0]);
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by(|&a, &b| ranking.order(a, b));
+    assert_eq!(order, vec![0, 1, 2, 3, 4]);
+}
+
+#[test]
+fn one_tier_ranks_as_no_tiers() {
+    let p = points(&[
+        &[0.0, 10.0],
+        &[1.0, 9.0],
+        &[4.0, 6.0],
+        &[10.0, 0.0],
+        &[0.5, 0.5],
+    ]);
+    assert_eq!(ParetoRanking::tiered(&p, &[3; 5]), ParetoRanking::new(&p));
+    // Tiers of different lengths: a missing tier counts as 0.
+    assert_eq!(ParetoRanking::tiered(&p, &[]), ParetoRanking::new(&p));
+}
+
 proptest! {
     /// Every point is in exactly one front, no point is dominated by one of its own front or a
     /// later one, and every point after the first front is dominated by one of the front before.

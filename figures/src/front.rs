@@ -51,9 +51,13 @@ const LATE: (f64, f64, f64) = (210.0, 40.0, 30.0);
 /// Draws front.png/svg of `run` into `out`, if the run recorded fronts.
 pub fn draw(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let fronts = front::read(&run.dir)?;
-    if fronts.is_empty() {
+    // An embodied run's fronts move from the abstract objectives (tier 0) to the episode
+    // score's parts (tier 1) once a genome runs episodes: only the highest tier reached is
+    // drawn, as its objectives differ from the others'.
+    let Some(tier) = fronts.iter().map(|f| f.tier).max() else {
         return Ok(Vec::new());
-    }
+    };
+    let fronts: Vec<FrontRecord> = fronts.into_iter().filter(|f| f.tier == tier).collect();
     let meanings = crate::run::objective_meanings(run);
     let count = fronts
         .iter()
@@ -61,10 +65,17 @@ pub fn draw(run: &RunOutcome, out: &Path) -> Result<Vec<PathBuf>, FigureError> {
         .map(Vec::len)
         .max()
         .unwrap_or(0);
+    let names: Vec<String> = if tier == 0 {
+        run.objective_names.clone()
+    } else {
+        sim::fitness::PART_NAMES
+            .iter()
+            .map(|n| format!("episode {n}"))
+            .collect()
+    };
     let axes = (0..count)
         .map(|i| {
-            let name = run
-                .objective_names
+            let name = names
                 .get(i)
                 .cloned()
                 .unwrap_or_else(|| format!("f{}", i + 1));
@@ -268,6 +279,7 @@ mod tests {
             front_sizes: vec![1],
             members: vec![0],
             objectives: vec![vec![0.5, 0.5]],
+            tier: 0,
         };
         let shown: Vec<usize> = shown((0..10).map(record).collect())
             .iter()

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use controller::DnfSettings;
 use evolution::neat::evidence::Evidence;
-use evolution::neat::population::{Evaluator, Fitness};
+use evolution::neat::population::{Evaluator, Fitness, ParetoPoint};
 use evolution::Genome;
 use scenarios::{Protocol, Scenario};
 use serde::Serialize;
@@ -100,6 +100,9 @@ pub struct EmbodiedEvaluator<'a> {
     prefilter: f64,
     /// At most this share of a generation's genomes runs episodes (None: all that pass).
     max_share: Option<f64>,
+    /// Whether each fitness carries the point Pareto selection ranks (see
+    /// [`EmbodiedEvaluator::for_pareto`]).
+    pareto: bool,
     genomes: AtomicUsize,
     embodied: AtomicUsize,
     beyond_share: AtomicUsize,
@@ -173,6 +176,7 @@ impl<'a> EmbodiedEvaluator<'a> {
             fixed_random,
             prefilter,
             max_share: None,
+            pareto: false,
             genomes: AtomicUsize::new(0),
             embodied: AtomicUsize::new(0),
             beyond_share: AtomicUsize::new(0),
@@ -185,6 +189,15 @@ impl<'a> EmbodiedEvaluator<'a> {
             remote_abstract: None,
             failure: Mutex::new(None),
         })
+    }
+
+    /// Gives every fitness the point Pareto selection ranks: a genome that ran episodes is in
+    /// tier 1 with the mean of its episode score's parts ([`sim::fitness::PART_NAMES`]) over
+    /// the episodes of this evaluation; the others are in tier 0 with their abstract
+    /// objectives. Without it (scalar selection) fitnesses are as before Pareto selection.
+    pub fn for_pareto(mut self) -> Self {
+        self.pareto = true;
+        self
     }
 
     /// Runs the episodes on `runner` and, if given, the abstract stage on `abstract_stage`
@@ -411,6 +424,12 @@ impl<'a> EmbodiedEvaluator<'a> {
     fn without_episodes(&self, first: Option<Fitness>) -> Fitness {
         let names = self.protocol.objective_names().len();
         let mut fitness = first.unwrap_or(Fitness::new(vec![0.0; names], 0.0));
+        if self.pareto {
+            fitness.pareto = Some(ParetoPoint {
+                tier: ABSTRACT_TIER,
+                objectives: fitness.objectives.clone(),
+            });
+        }
         fitness.objectives.extend([0.0, 0.0]);
         fitness
     }
@@ -445,6 +464,10 @@ impl<'a> EmbodiedEvaluator<'a> {
         } else {
             IMPERFECT_RECORD_CEILING * evidence.successes as f64 / evidence.trials.max(1) as f64
         };
+        let pareto = self.pareto.then(|| ParetoPoint {
+            tier: EPISODE_TIER,
+            objectives: mean_parts(&results),
+        });
         let mut objectives = first.objectives;
         objectives.extend([score, right]);
         // Selection weighs whole episodes done right as much as the graded score: one wrong
@@ -456,8 +479,28 @@ impl<'a> EmbodiedEvaluator<'a> {
             objectives,
             total: EPISODE_FITNESS_FLOOR + 0.5 * (score + evidence.success_estimate()),
             evidence: self.settings.episodes.pool_evidence.then_some(evidence),
+            pareto,
         }
     }
+}
+
+/// The Pareto tier of genomes ranked by their abstract pre-filter objectives.
+const ABSTRACT_TIER: u32 = 0;
+/// The Pareto tier of genomes that ran episodes, above every genome that did not.
+const EPISODE_TIER: u32 = 1;
+
+/// The mean of the episodes' score parts, part by part (empty without episodes).
+fn mean_parts(results: &[ScenarioResult]) -> Vec<f64> {
+    let mut sum: Vec<f64> = Vec::new();
+    for result in results {
+        let parts = result.fitness.parts();
+        sum.resize(sum.len().max(parts.len()), 0.0);
+        for (s, p) in sum.iter_mut().zip(parts) {
+            *s += p;
+        }
+    }
+    let n = results.len().max(1) as f64;
+    sum.into_iter().map(|s| s / n).collect()
 }
 
 impl Evaluator for EmbodiedEvaluator<'_> {

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use evolution::config::EvolutionConfig;
+use evolution::config::{EvolutionConfig, SelectionMode};
 use evolution::neat::population::{Evaluator, Fitness, Population};
 use evolution::run::evolve::evolve;
 use evolution::run::folder::{RunFolder, EMBODIED_FILE};
@@ -81,6 +81,23 @@ pub fn run_in_folder(
         FitnessKind::Abstract => None,
         FitnessKind::Embodied => Some(embodied_settings(&folder, resumed)?),
     };
+    // Before 2026-12-24 an embodied Pareto run ranked the abstract objectives and two embodied
+    // ones; its evaluated members carry no Pareto point, and it would continue another run.
+    let pareto = config.selection.mode == SelectionMode::Pareto;
+    if resumed && pareto && episode_settings.is_some() {
+        let unranked = population
+            .members
+            .iter()
+            .any(|m| m.fitness.as_ref().is_some_and(|f| f.pareto.is_none()));
+        if unranked {
+            return Err(JobsError::Earlier {
+                folder: folder.path("."),
+                file: "checkpoint.json",
+                key: "pareto",
+                why: "its Pareto selection ranked the abstract objectives and two embodied ones, not the episode score's parts",
+            });
+        }
+    }
     let prefilter = info.prefilter.unwrap_or(DEFAULT_PREFILTER);
     // Workers stop a staged pre-filter where this process would.
     let floor = episode_settings
@@ -98,6 +115,11 @@ pub fn run_in_folder(
             let evaluator = match info.embodied_share {
                 Some(share) => evaluator.with_max_share(share)?,
                 None => evaluator,
+            };
+            let evaluator = if pareto {
+                evaluator.for_pareto()
+            } else {
+                evaluator
             };
             Some(match (cluster, &cluster_evaluator) {
                 (Some(c), Some(remote)) => evaluator.with_runner(c, Some(remote as &dyn Evaluator)),

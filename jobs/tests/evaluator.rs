@@ -91,6 +91,31 @@ fn the_deployed_genome_runs_both_stages_and_scores_the_same_twice() {
 }
 
 #[test]
+fn for_pareto_episode_parts_rank_above_abstract_objectives() {
+    let plain = evaluator(small_set(RandomDraw::PerEvaluation));
+    let pareto = evaluator(small_set(RandomDraw::PerEvaluation)).for_pareto();
+    let deployed = builtin("paper-fig5");
+    let minimal = builtin("minimal");
+    // Scalar selection's fitness carries no point, so its runs are as before.
+    assert_eq!(plain.evaluate(&deployed, 11).pareto, None);
+    let ran = pareto.evaluate(&deployed, 11);
+    let point = ran.pareto.clone().expect("a Pareto point");
+    assert_eq!(point.tier, 1);
+    assert_eq!(point.objectives.len(), 5, "{point:?}");
+    assert!(point.objectives.iter().all(|v| (0.0..=1.0).contains(v)));
+    // Correctness 1: the deployed genome is right in every episode.
+    assert_eq!(point.objectives[0], 1.0, "{point:?}");
+    // The point changes nothing else of the fitness.
+    let mut without = ran.clone();
+    without.pareto = None;
+    assert_eq!(without, plain.evaluate(&deployed, 11));
+    let below = pareto.evaluate(&minimal, 3);
+    let point = below.pareto.clone().expect("a Pareto point");
+    assert_eq!(point.tier, 0);
+    assert_eq!(point.objectives, below.objectives[..7].to_vec());
+}
+
+#[test]
 fn with_a_share_only_the_best_of_a_generation_run_episodes() {
     let settings = small_set(RandomDraw::PerEvaluation);
     let deployed = builtin("paper-fig5");

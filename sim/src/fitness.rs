@@ -326,6 +326,33 @@ pub struct FitnessComponents {
     pub fluency: Option<f64>,
 }
 
+/// The names of an episode score's parts, in the order of [`FitnessComponents::parts`]
+/// (`fluency` last, present only when a fluency weight is set).
+pub const PART_NAMES: [&str; 6] = [
+    "correctness",
+    "packed",
+    "safety",
+    "time",
+    "promptness",
+    "fluency",
+];
+
+impl FitnessComponents {
+    /// The parts the total weighs, in the order of [`PART_NAMES`]: the objectives of an
+    /// embodied run under Pareto selection.
+    pub fn parts(&self) -> Vec<f64> {
+        let mut parts = vec![
+            self.correctness,
+            self.packed,
+            self.safety,
+            self.time,
+            self.promptness,
+        ];
+        parts.extend(self.fluency);
+        parts
+    }
+}
+
 /// The score of one episode.
 pub fn score_episode(
     outcome: &EpisodeOutcome,

@@ -130,17 +130,35 @@ pub struct ParetoRanking {
 impl ParetoRanking {
     /// The ranking of `points`.
     pub fn new(points: &[Vec<f64>]) -> ParetoRanking {
-        let fronts = fronts(points);
+        ParetoRanking::tiered(points, &vec![0; points.len()])
+    }
+
+    /// The ranking of `points` in tiers: the fronts of the highest tier first, then those of
+    /// the next, and so on; points of different tiers are never compared, and crowding is
+    /// measured within a front as in [`ParetoRanking::new`]. A missing tier counts as 0.
+    pub fn tiered(points: &[Vec<f64>], tiers: &[u32]) -> ParetoRanking {
+        let tier = |i: usize| tiers.get(i).copied().unwrap_or(0);
+        let mut levels: Vec<u32> = (0..points.len()).map(tier).collect();
+        levels.sort_unstable_by(|a, b| b.cmp(a));
+        levels.dedup();
+        let mut all_fronts = Vec::new();
         let mut rank = vec![0; points.len()];
         let mut distance = vec![0.0; points.len()];
-        for (r, front) in fronts.iter().enumerate() {
-            for (&i, d) in front.iter().zip(crowding(points, front)) {
-                rank[i] = r;
-                distance[i] = d;
+        for level in levels {
+            let members: Vec<usize> = (0..points.len()).filter(|&i| tier(i) == level).collect();
+            let subset: Vec<Vec<f64>> = members.iter().map(|&i| points[i].clone()).collect();
+            for front in fronts(&subset) {
+                let crowd = crowding(&subset, &front);
+                let front: Vec<usize> = front.iter().map(|&k| members[k]).collect();
+                for (&i, d) in front.iter().zip(crowd) {
+                    rank[i] = all_fronts.len();
+                    distance[i] = d;
+                }
+                all_fronts.push(front);
             }
         }
         ParetoRanking {
-            fronts,
+            fronts: all_fronts,
             rank,
             crowding: distance,
         }

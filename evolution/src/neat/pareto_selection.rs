@@ -1,6 +1,7 @@
 //! Pareto selection inside NEAT's species (docs/pareto.md). The whole generation is sorted
-//! into non-dominated fronts over `Fitness::objectives`, with crowding distances within each
-//! front ([`ParetoRanking`]); then, species by species:
+//! into non-dominated fronts over `Fitness::objectives` (or the evaluator's [`ParetoPoint`](crate::neat::population::ParetoPoint)s,
+//! tier by tier), with crowding distances within each front ([`ParetoRanking`]); then, species
+//! by species:
 //!
 //! - members rank by (front, crowding distance, index), NSGA-II's crowded comparison;
 //! - a species' share of offspring is its members' mean front score (1 on the first front,
@@ -18,7 +19,7 @@
 
 use crate::config::EvolutionConfig;
 use crate::neat::pareto::ParetoRanking;
-use crate::neat::population::Population;
+use crate::neat::population::{Fitness, Population};
 use crate::neat::reproduction::{allocate_offspring, survivors};
 use crate::neat::selection::{elites, total, Selection, SpeciesPlan};
 
@@ -26,23 +27,41 @@ use crate::neat::selection::{elites, total, Selection, SpeciesPlan};
 /// scalar runs: crossover needs two).
 const PARENTS_ABOVE_FLOOR: usize = 2;
 
-/// The objective vectors of every member, in member order (empty when not evaluated).
+/// The objective vectors Pareto selection ranks, in member order: a member's
+/// [`ParetoPoint`](crate::neat::population::ParetoPoint)'s objectives when its evaluator gave one, else its `objectives` (empty
+/// when not evaluated).
 pub fn objectives(population: &Population) -> Vec<Vec<f64>> {
+    population
+        .members
+        .iter()
+        .map(|m| match &m.fitness {
+            Some(Fitness {
+                pareto: Some(point),
+                ..
+            }) => point.objectives.clone(),
+            Some(f) => f.objectives.clone(),
+            None => Vec::new(),
+        })
+        .collect()
+}
+
+/// Each member's Pareto tier (0 without a [`ParetoPoint`](crate::neat::population::ParetoPoint)).
+pub fn tiers(population: &Population) -> Vec<u32> {
     population
         .members
         .iter()
         .map(|m| {
             m.fitness
                 .as_ref()
-                .map(|f| f.objectives.clone())
-                .unwrap_or_default()
+                .and_then(|f| f.pareto.as_ref())
+                .map_or(0, |p| p.tier)
         })
         .collect()
 }
 
 /// The Pareto ranking of `population`'s members.
 pub fn ranking(population: &Population) -> ParetoRanking {
-    ParetoRanking::new(&objectives(population))
+    ParetoRanking::tiered(&objectives(population), &tiers(population))
 }
 
 /// The plan of `population`'s reproduction under Pareto selection.

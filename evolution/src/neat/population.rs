@@ -26,6 +26,21 @@ pub struct Fitness {
     /// one-off evaluations).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<Evidence>,
+    /// What Pareto selection ranks when it is not `objectives` (None: `objectives`, tier 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto: Option<ParetoPoint>,
+}
+
+/// A genome's point for Pareto selection: every genome of a higher tier ranks before every
+/// genome of a lower one, and genomes of one tier are sorted into fronts over `objectives`.
+/// An embodied run ranks the genomes that ran episodes (tier 1) over their episode score's
+/// parts, and the others (tier 0) over the pre-filter's abstract objectives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParetoPoint {
+    /// The tier: higher ranks first.
+    pub tier: u32,
+    /// The objectives, every one maximised.
+    pub objectives: Vec<f64>,
 }
 
 impl Fitness {
@@ -35,6 +50,7 @@ impl Fitness {
             objectives,
             total,
             evidence: None,
+            pareto: None,
         }
     }
 

@@ -24,6 +24,15 @@ pub struct FrontRecord {
     pub members: Vec<usize>,
     /// Their objective vectors, in the same order.
     pub objectives: Vec<Vec<f64>>,
+    /// The first front's Pareto tier (see [`ParetoPoint`](crate::neat::population::ParetoPoint)): 0, the default and left out, for
+    /// the abstract objectives; 1 for an embodied run's episode score parts.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub tier: u32,
+}
+
+/// Tier 0 is left out, so abstract Pareto runs write front.jsonl as before tiers existed.
+fn is_zero(tier: &u32) -> bool {
+    *tier == 0
 }
 
 /// The record of a speciated (evaluated) generation.
@@ -31,7 +40,9 @@ pub fn record(population: &Population) -> FrontRecord {
     let points = pareto_selection::objectives(population);
     let ranking = pareto_selection::ranking(population);
     let members = ranking.fronts.first().cloned().unwrap_or_default();
+    let tiers = pareto_selection::tiers(population);
     FrontRecord {
+        tier: members.first().map_or(0, |&i| tiers[i]),
         generation: population.generation,
         front_sizes: ranking.fronts.iter().map(Vec::len).collect(),
         objectives: members.iter().map(|&i| points[i].clone()).collect(),
