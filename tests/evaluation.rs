@@ -169,7 +169,11 @@ fn random_evolved_genomes_evaluate_to_scores_in_the_unit_interval() {
     let mut innovations = evolution::InnovationTracker::new(1);
     for i in 0..24 {
         let mut r = rng(99, 0, i, Purpose::Initial);
-        let mut genome = evolution::neat::init::minimal_genome(&config, &mut r);
+        let mut genome = evolution::neat::init::minimal_genome(
+            &config,
+            &evolution::genome::Interface::default(),
+            &mut r,
+        );
         for _ in 0..12 {
             evolution::neat::mutation::mutate(&mut genome, &config, &mut innovations, &mut r);
         }

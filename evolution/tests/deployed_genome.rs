@@ -4,7 +4,6 @@ mod common;
 
 use common::*;
 use controller::{ArchitectureSpec, KernelSpec};
-use evolution::genome::ids;
 use evolution::{CouplingGene, FieldGene, Genome, GenomeError, Role};
 use serde_json::json;
 
@@ -35,7 +34,7 @@ fn deployed_genome_matches_the_tables() {
             a_glob: 0.0
         }
     );
-    let nf1 = g.field(ids::SMALL_OBJECTS).expect("field 1");
+    let nf1 = g.field(1).expect("field 1");
     assert_eq!(nf1.role, Role::Input);
     assert_eq!(nf1.tau, 17.221122369509317);
     assert_eq!(
@@ -48,7 +47,7 @@ fn deployed_genome_matches_the_tables() {
             a_glob: -0.025454558432102203,
         }
     );
-    assert_eq!(g.field(ids::OUTPUT).map(|f| f.role), Some(Role::Output));
+    assert_eq!(g.field(4).map(|f| f.role), Some(Role::Output));
     assert_eq!(g.coupling_between(5, 4).map(|c| c.innovation), Some(93));
     assert_eq!(
         g.coupling(40).map(|c| c.kernel.amplitude()),

@@ -116,7 +116,9 @@ fn run(seed: u64, variant: u8, size: usize, generations: usize) {
     let c = config(variant);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut tracker = InnovationTracker::new(1);
-    let mut population: Vec<Genome> = (0..size).map(|_| minimal_genome(&c, &mut rng)).collect();
+    let mut population: Vec<Genome> = (0..size)
+        .map(|_| minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng))
+        .collect();
     let mut markings = Markings::default();
     for g in &population {
         assert_usable(g);
@@ -178,7 +180,7 @@ proptest! {
 /// A genome grown by `steps` forced structural and parametric mutations.
 fn grown(seed: u64, steps: usize, c: &EvolutionConfig, tracker: &mut InnovationTracker) -> Genome {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut g = minimal_genome(c, &mut rng);
+    let mut g = minimal_genome(c, &evolution::genome::Interface::default(), &mut rng);
     for _ in 0..steps {
         match rng.random_range(0..5) {
             0 => {
@@ -360,7 +362,7 @@ fn a_new_coupling_makes_genomes_apart() {
     let c = EvolutionConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let mut tracker = InnovationTracker::new(1);
-    let a = minimal_genome(&c, &mut rng);
+    let a = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
     let mut b = a.clone();
     assert!(add_coupling(&mut b, &c, &mut tracker, &mut rng));
     // One excess gene; N = 5 genes in the larger genome.
@@ -375,7 +377,7 @@ fn a_new_coupling_makes_genomes_apart() {
 fn self_kernel_differences_count_in_k() {
     let c = EvolutionConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(4);
-    let a = minimal_genome(&c, &mut rng);
+    let a = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
     let mut b = a.clone();
     b.fields[0].kernel = match b.fields[0].kernel {
         KernelSpec::Gaussian { a, sigma, a_glob } => KernelSpec::Gaussian {
@@ -410,7 +412,7 @@ fn the_same_split_in_one_generation_makes_the_same_field() {
     let c = EvolutionConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut tracker = InnovationTracker::new(1);
-    let mut a = minimal_genome(&c, &mut rng);
+    let mut a = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
     while a.couplings.is_empty() {
         add_coupling(&mut a, &c, &mut tracker, &mut rng);
     }
@@ -448,7 +450,7 @@ fn mutation_that_cannot_apply_does_nothing() {
     let c = EvolutionConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     let mut tracker = InnovationTracker::new(1);
-    let mut g = minimal_genome(&c, &mut rng);
+    let mut g = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
     let before = g.clone();
     assert!(!toggle_coupling(&mut g, &mut rng));
     assert!(!add_field(&mut g, &c, &mut tracker, &mut rng));
@@ -471,7 +473,7 @@ fn inhibitory_couplings_stay_inhibitory_unless_the_quirk() {
     let c = EvolutionConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(8);
     let mut tracker = InnovationTracker::new(1);
-    let mut g = minimal_genome(&c, &mut rng);
+    let mut g = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
     add_coupling(&mut g, &c, &mut tracker, &mut rng);
     let mut only_steps = c.clone();
     only_steps.coupling_mutation.kernel = 1.0;
@@ -499,7 +501,7 @@ fn runs_are_reproducible() {
     let go = || {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut t = InnovationTracker::new(1);
-        let mut g = minimal_genome(&c, &mut rng);
+        let mut g = minimal_genome(&c, &evolution::genome::Interface::default(), &mut rng);
         for _ in 0..200 {
             mutate(&mut g, &c, &mut t, &mut rng);
         }

@@ -14,7 +14,11 @@ fn species(id: u32, created: usize, last_improved: usize) -> Species {
     let config = EvolutionConfig::default();
     Species {
         id,
-        representative: minimal_genome(&config, &mut rng(0, 0, id as usize, Purpose::Initial)),
+        representative: minimal_genome(
+            &config,
+            &evolution::genome::Interface::default(),
+            &mut rng(0, 0, id as usize, Purpose::Initial),
+        ),
         members: vec![0],
         created,
         parent: None,
@@ -146,7 +150,11 @@ fn a_parent_floor_narrows_the_parents_to_the_members_above_it_when_two_are() {
 #[test]
 fn identical_genomes_share_a_species_and_distant_ones_do_not() {
     let config = EvolutionConfig::default();
-    let a = minimal_genome(&config, &mut rng(1, 0, 0, Purpose::Initial));
+    let a = minimal_genome(
+        &config,
+        &evolution::genome::Interface::default(),
+        &mut rng(1, 0, 0, Purpose::Initial),
+    );
     let mut far: Genome = a.clone();
     for f in &mut far.fields {
         f.kernel = controller::KernelSpec::Gaussian {

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use crate::error::Result;
 use controller::{Architecture, Bump};
+use evolution::genome::Interface;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -54,14 +55,15 @@ struct FieldFigure {
     panels: Vec<Panel>,
 }
 
-/// Draws one panel per field of `arch` into `path`: SVG if it ends in `.svg`, else PNG.
-pub fn draw(arch: &Architecture, title: &str, path: &Path) -> Result<()> {
+/// Draws one panel per field of `arch`, named by `interface`, into `path`: SVG if it ends in
+/// `.svg`, else PNG.
+pub fn draw(arch: &Architecture, interface: &Interface, title: &str, path: &Path) -> Result<()> {
     let settings = arch.settings();
     let panels = (0..arch.field_count())
         .map(|i| {
             let id = arch.field_ids()[i];
             Panel {
-                caption: format!("nf{id}: {}", evolution::genome::ids::describe(id)),
+                caption: format!("nf{id}: {}", interface.describe(id)),
                 u: arch
                     .activation(i)
                     .iter()

@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+use evolution::genome::Interface;
 use evolution::study::{read_species, RunOutcome, RunState, PROTOCOL_FILE};
 use scenarios::protocol::{Check, CheckKind, Protocol};
 
@@ -100,6 +101,12 @@ pub(crate) fn objective_meanings(run: &RunOutcome) -> HashMap<String, String> {
     } else {
         Protocol::builtin(&run.info.protocol).ok()
     };
+    // The run's fields are named by its champion's interface (the default before a champion).
+    let interface = run
+        .champion
+        .as_ref()
+        .map(|c| c.genome.interface.clone())
+        .unwrap_or_default();
     let mut meanings: HashMap<String, String> = protocol
         .iter()
         .flat_map(|p| &p.phases)
@@ -108,7 +115,7 @@ pub(crate) fn objective_meanings(run: &RunOutcome) -> HashMap<String, String> {
                 .checks
                 .iter()
                 .filter(|c| is_terse(&c.name))
-                .map(move |c| (c.name.clone(), check_meaning(&phase.name, c)))
+                .map(|c| (c.name.clone(), check_meaning(&interface, &phase.name, c)))
         })
         .collect();
     if run.info.fitness.is_embodied() {
@@ -127,8 +134,8 @@ fn is_terse(name: &str) -> bool {
 
 /// A check in words: the field, what it must show, and the response of its phase, as in
 /// "robot action: bump at 30 (cooperative)".
-fn check_meaning(phase: &str, check: &Check) -> String {
-    let role = evolution::genome::ids::describe(check.field);
+fn check_meaning(interface: &Interface, phase: &str, check: &Check) -> String {
+    let role = interface.describe(check.field);
     let field = role
         .strip_prefix("input: ")
         .or_else(|| role.strip_prefix("output: "))

@@ -34,7 +34,7 @@ pub fn dot(genome: &Genome) -> String {
             f.id,
             f.id,
             f.role.as_str(),
-            evolution::genome::ids::describe(f.id),
+            genome.interface.describe(f.id),
             f.kernel.kind()
         ));
     }
@@ -78,7 +78,7 @@ pub fn run(args: Args) -> Result<()> {
     let roles: Vec<String> = genome
         .fields
         .iter()
-        .map(|f| evolution::genome::ids::describe(f.id).to_string())
+        .map(|f| genome.interface.describe(f.id))
         .collect();
     let name_w = names.iter().map(String::len).max().unwrap_or(0);
     let role_w = roles.iter().map(String::len).max().unwrap_or(0);

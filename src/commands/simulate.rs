@@ -127,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
             args.seed,
             if settings.noise { "" } else { ", no noise" }
         );
-        figures::fields::draw(&arch, &title, path)
+        figures::fields::draw(&arch, &genome.interface, &title, path)
             .with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {
@@ -154,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     for i in 0..arch.field_count() {
         let id = arch.field_ids()[i];
-        let role = evolution::genome::ids::describe(id);
+        let role = genome.interface.describe(id);
         let bumps = arch.bumps(i);
         let summary = if bumps.is_empty() {
             format!("no bump (max u {:.3})", arch.max_activation(i))

@@ -6,7 +6,6 @@ use serde_json::{json, Map, Value};
 use super::elements::{Element, Kind};
 use super::links::Links;
 use super::names::KernelRole;
-use crate::genome::ids;
 use crate::genome::values::Problems;
 use crate::genome::{CouplingGene, FieldGene, Genome};
 
@@ -31,8 +30,16 @@ pub(crate) fn genome(
         else {
             continue;
         };
-        let Some(role) = ids::role_for_id(id) else {
-            problems.add(&e.label, "field id 0 is not allowed: inputs are 1-3, the output is 4, hidden fields start at 5");
+        // The authors' files are of the packing task: the default interface.
+        let Some(role) = genome.interface.role_for_id(id) else {
+            problems.add(
+                &e.label,
+                format!(
+                    "field id 0 is not allowed: {}, hidden fields start at {}",
+                    genome.interface.ranges(),
+                    genome.interface.first_hidden()
+                ),
+            );
             continue;
         };
         genome.fields.push(FieldGene {

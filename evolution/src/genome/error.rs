@@ -36,6 +36,43 @@ impl GenomeError {
     }
 }
 
+/// Why a list of ports is not an interface.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum InterfaceError {
+    /// Ports must be numbered 1, 2, ... in order.
+    #[error("port `{name}` has id {id}, but ports are numbered 1, 2, ... in order: it must be {expected}")]
+    Id {
+        /// The port's name.
+        name: String,
+        /// Its id.
+        id: u32,
+        /// The id its place gives it.
+        expected: u32,
+    },
+    /// A port is an input or an output.
+    #[error("port `{0}` is hidden, but ports are inputs or outputs")]
+    Hidden(String),
+    /// Every port has a name.
+    #[error("port {0} has no name")]
+    Unnamed(u32),
+    /// Names are distinct.
+    #[error("two ports are named `{0}`")]
+    Duplicate(String),
+    /// A task drives at least one input and reads at least one output.
+    #[error(
+        "an interface needs an input and an output, not {inputs} input(s) and {outputs} output(s)"
+    )]
+    Empty {
+        /// How many inputs it has.
+        inputs: usize,
+        /// How many outputs.
+        outputs: usize,
+    },
+    /// Inputs come first.
+    #[error("the inputs must come before the outputs")]
+    Order,
+}
+
 /// Why a dnf-composer file could not be imported.
 #[derive(Debug, Error)]
 pub enum ComposerError {

@@ -12,7 +12,7 @@ use crate::atomic;
 use crate::genome::error::GenomeError;
 use crate::genome::read::genome_from_value;
 use crate::genome::text;
-use crate::genome::validate::RESERVED_KEYS;
+use crate::genome::validate::{INTERFACE_KEY, RESERVED_KEYS};
 use crate::genome::Genome;
 
 /// The origin reported for genomes parsed from a string without a name.
@@ -94,7 +94,12 @@ impl Serialize for Genome {
             .iter()
             .filter(|(k, _)| !RESERVED_KEYS.contains(&k.as_str()))
             .collect();
-        let mut map = serializer.serialize_map(Some(2 + extra.len()))?;
+        let interface = !self.interface.is_default();
+        let mut map = serializer.serialize_map(Some(2 + usize::from(interface) + extra.len()))?;
+        // The default interface is left out, so files of the packing task read as before.
+        if interface {
+            map.serialize_entry(INTERFACE_KEY, &self.interface)?;
+        }
         map.serialize_entry("fields", &self.fields)?;
         map.serialize_entry("couplings", &self.couplings)?;
         for (key, value) in extra {

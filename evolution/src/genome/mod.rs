@@ -8,7 +8,7 @@
 mod decode;
 pub(crate) mod error;
 pub(crate) mod file;
-pub mod ids;
+pub mod interface;
 mod read;
 pub(crate) mod text;
 pub(crate) mod validate;
@@ -16,6 +16,7 @@ pub(crate) mod values;
 
 use std::fmt;
 
+pub use interface::{Interface, Port};
 pub use validate::{MAX_COUPLINGS, MAX_FIELDS};
 
 use controller::KernelSpec;
@@ -26,11 +27,11 @@ use serde_json::{Map, Value};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Role {
-    /// Receives a task stimulus (ids 1-3).
+    /// Receives a task stimulus (the interface's first ids).
     Input,
-    /// Drives the robot's action (id 4).
+    /// Is read by the task (the interface's ids after the inputs).
     Output,
-    /// Added by evolution (ids from 5).
+    /// Added by evolution (ids above the interface's).
     Hidden,
 }
 
@@ -65,7 +66,7 @@ impl fmt::Display for Role {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FieldGene {
-    /// Field id; fixed meaning for 1-4 (see [`crate::genome::ids`]).
+    /// Field id; the ids of the genome's [`Interface`] have a fixed meaning.
     pub id: u32,
     /// Input, output or hidden; must agree with the id.
     pub role: Role,
@@ -104,6 +105,8 @@ pub struct Genome {
     pub fields: Vec<FieldGene>,
     /// Coupling genes, enabled or not.
     pub couplings: Vec<CouplingGene>,
+    /// The fields the task connects to (left out of a file when it is the default).
+    pub interface: Interface,
     /// Other top-level keys of the file (such as `fitness` or `meta`), written back unchanged.
     pub extra: Map<String, Value>,
 }
@@ -134,7 +137,8 @@ impl Genome {
         self.fields_with_role(Role::Hidden).count()
     }
 
-    /// The id a new hidden field should take: one above every id in use, and at least 5.
+    /// The id a new hidden field should take: one above every id in use, and above the
+    /// interface's.
     pub fn next_hidden_id(&self) -> u32 {
         let top = self
             .fields
@@ -142,7 +146,7 @@ impl Genome {
             .map(|f| f.id.saturating_add(1))
             .max()
             .unwrap_or(0);
-        top.max(ids::FIRST_HIDDEN)
+        top.max(self.interface.first_hidden())
     }
 
     /// The coupling gene with `innovation`.

@@ -5,10 +5,10 @@ use serde_json::{Map, Value};
 
 use crate::genome::validate::{
     check_topology, coupling_label, field_label, sign_of, too_many, CouplingView, FieldView,
-    MAX_COUPLINGS, MAX_FIELDS, RESERVED_KEYS,
+    INTERFACE_KEY, MAX_COUPLINGS, MAX_FIELDS, RESERVED_KEYS,
 };
 use crate::genome::values::{describe, integer_value, report_non_finite, Object, Problems};
-use crate::genome::{CouplingGene, FieldGene, Genome, Role};
+use crate::genome::{CouplingGene, FieldGene, Genome, Interface, Role};
 
 const FIELD_KEYS: [&str; 6] = ["id", "role", "tau", "h", "beta", "kernel"];
 const COUPLING_KEYS: [&str; 5] = ["innovation", "source", "target", "enabled", "kernel"];
@@ -56,6 +56,16 @@ pub(crate) fn genome_from_value(value: &Value) -> Result<Genome, Vec<String>> {
             .enumerate()
             .map(|(i, v)| read_coupling(i, v, &mut problems))
             .unzip();
+    let interface = match top.get(INTERFACE_KEY) {
+        None => Interface::default(),
+        Some(value) => match serde_json::from_value::<Interface>(value.clone()) {
+            Ok(interface) => interface,
+            Err(e) => {
+                problems.add("", format!("`{INTERFACE_KEY}` is not an interface: {e}"));
+                Interface::default()
+            }
+        },
+    };
     let mut extra = Map::new();
     for (key, value) in top
         .iter()
@@ -64,7 +74,7 @@ pub(crate) fn genome_from_value(value: &Value) -> Result<Genome, Vec<String>> {
         report_non_finite("", key, value, &mut problems);
         extra.insert(key.clone(), value.clone());
     }
-    check_topology(&field_views, &coupling_views, &mut problems);
+    check_topology(&interface, &field_views, &coupling_views, &mut problems);
     if !problems.is_empty() {
         return Err(problems.into_vec());
     }
@@ -76,6 +86,7 @@ pub(crate) fn genome_from_value(value: &Value) -> Result<Genome, Vec<String>> {
         (Some(fields), Some(couplings)) => Ok(Genome {
             fields,
             couplings,
+            interface,
             extra,
         }),
         _ => Err(vec![

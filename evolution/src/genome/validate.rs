@@ -5,12 +5,15 @@ use std::collections::HashMap;
 
 use controller::KernelSpec;
 
-use crate::genome::ids;
+use crate::genome::interface::Interface;
 use crate::genome::values::{check_number, Problems, Sign};
 use crate::genome::{Genome, Role};
 
+/// The top-level key of a genome's interface, left out when it is the default.
+pub(crate) const INTERFACE_KEY: &str = "interface";
+
 /// Top-level keys the genome itself owns; `extra` must not repeat them.
-pub(crate) const RESERVED_KEYS: [&str; 2] = ["fields", "couplings"];
+pub(crate) const RESERVED_KEYS: [&str; 3] = ["fields", "couplings", INTERFACE_KEY];
 
 /// The most fields a genome may have: evolved champions have 5 to 8, so 1,000 is far beyond
 /// any run, while a file of millions (a mistake or an attack) is refused before it is read on.
@@ -71,6 +74,7 @@ pub(crate) fn sign_of(key: &str) -> Sign {
 
 /// Ids against roles, duplicates, the required fields, and every coupling's endpoints.
 pub(crate) fn check_topology(
+    interface: &Interface,
     fields: &[FieldView],
     couplings: &[CouplingView],
     problems: &mut Problems,
@@ -79,9 +83,9 @@ pub(crate) fn check_topology(
     for (index, field) in fields.iter().enumerate() {
         let Some(id) = field.id else { continue };
         if let Some(role) = field.role {
-            check_role(&field.label, id, role, problems);
-        } else if ids::role_for_id(id).is_none() {
-            problems.add(&field.label, id_zero_message());
+            check_role(interface, &field.label, id, role, problems);
+        } else if interface.role_for_id(id).is_none() {
+            problems.add(&field.label, id_zero_message(interface));
         }
         match first_with_id.get(&id) {
             Some(&first) => problems.add(
@@ -94,15 +98,18 @@ pub(crate) fn check_topology(
         }
     }
     let ids_readable = fields.iter().all(|f| f.id.is_some());
-    for id in ids::REQUIRED {
+    for id in interface.required() {
         // An unreadable id may be the missing one; its own problem is reported already.
         if ids_readable && !first_with_id.contains_key(&id) {
-            problems.add("", format!("missing field {id} ({})", ids::describe(id)));
+            problems.add(
+                "",
+                format!("missing field {id} ({})", interface.describe(id)),
+            );
         }
     }
     // Endpoints are judged by the role their id prescribes: a field whose declared role is wrong
     // has its own problem, and should not make every coupling touching it look wrong too.
-    let role_of = |id: u32| first_with_id.get(&id).map(|_| ids::role_for_id(id));
+    let role_of = |id: u32| first_with_id.get(&id).map(|_| interface.role_for_id(id));
     let mut innovations: HashMap<u64, usize> = HashMap::new();
     let mut pairs: HashMap<(u32, u32), usize> = HashMap::new();
     for (index, coupling) in couplings.iter().enumerate() {
@@ -123,7 +130,11 @@ pub(crate) fn check_topology(
                 None => problems.add(label, format!("`{key}` {id} is not a field of this genome")),
                 Some(Some(Role::Output)) if key == "source" => problems.add(
                     label,
-                    format!("`source` {id} is the output field; the output cannot be a source"),
+                    if interface.outputs().count() == 1 {
+                        format!("`source` {id} is the output field; the output cannot be a source")
+                    } else {
+                        format!("`source` {id} is an output field; outputs cannot be sources")
+                    },
                 ),
                 Some(Some(Role::Input)) if key == "target" => problems.add(
                     label,
@@ -156,26 +167,32 @@ pub(crate) fn check_topology(
     }
 }
 
-fn id_zero_message() -> String {
-    "`id` 0 is not allowed: inputs are 1-3, the output is 4, hidden fields start at 5".to_string()
+fn id_zero_message(interface: &Interface) -> String {
+    format!(
+        "`id` 0 is not allowed: {}, hidden fields start at {}",
+        interface.ranges(),
+        interface.first_hidden()
+    )
 }
 
 /// The role must be the one the id range prescribes.
-fn check_role(label: &str, id: u32, role: Role, problems: &mut Problems) {
-    match ids::role_for_id(id) {
-        None => problems.add(label, id_zero_message()),
+fn check_role(interface: &Interface, label: &str, id: u32, role: Role, problems: &mut Problems) {
+    match interface.role_for_id(id) {
+        None => problems.add(label, id_zero_message(interface)),
         Some(expected) if expected == role => {}
         Some(Role::Hidden) => problems.add(
             label,
             format!(
-                "`role` is `{role}`, but id {id} is a hidden id (inputs are 1-3, the output is 4)"
+                "`role` is `{role}`, but id {id} is a hidden id ({})",
+                interface.ranges()
             ),
         ),
         Some(expected) => problems.add(
             label,
             format!(
-                "`role` must be `{expected}` for id {id} ({}), got `{role}`; hidden ids start at 5",
-                ids::describe(id)
+                "`role` must be `{expected}` for id {id} ({}), got `{role}`; hidden ids start at {}",
+                interface.describe(id),
+                interface.first_hidden()
             ),
         ),
     }
@@ -239,7 +256,7 @@ impl Genome {
                 }
             })
             .collect();
-        check_topology(&fields, &couplings, &mut problems);
+        check_topology(&self.interface, &fields, &couplings, &mut problems);
         for key in RESERVED_KEYS
             .iter()
             .filter(|k| self.extra.contains_key(**k))

@@ -14,7 +14,6 @@ use rand::Rng;
 use serde_json::Map;
 
 use crate::config::{CrossoverConfig, DisabledGenes};
-use crate::genome::ids;
 use crate::genome::{CouplingGene, FieldGene, Genome, Role};
 use crate::neat::draw::chance;
 
@@ -140,6 +139,7 @@ impl<'a> Child<'a> {
             genome: Genome {
                 fields: Vec::new(),
                 couplings: Vec::new(),
+                interface: fit.interface.clone(),
                 extra: Map::new(),
             },
             parents: [fit, other],
@@ -159,9 +159,14 @@ impl<'a> Child<'a> {
     /// Adds `gene` (inherited from `from`) with any endpoint field it lacks, unless its pair or
     /// innovation is taken, or an endpoint is in neither parent, or it breaks the role rules.
     fn add_coupling(&mut self, gene: CouplingGene, from: &Genome) {
+        let interface = &self.genome.interface;
         let roles_ok = gene.source != gene.target
-            && ids::role_for_id(gene.source).is_some_and(|r| r != Role::Output)
-            && ids::role_for_id(gene.target).is_some_and(|r| r != Role::Input);
+            && interface
+                .role_for_id(gene.source)
+                .is_some_and(|r| r != Role::Output)
+            && interface
+                .role_for_id(gene.target)
+                .is_some_and(|r| r != Role::Input);
         if !roles_ok
             || self.pairs.contains(&(gene.source, gene.target))
             || self.innovations.contains(&gene.innovation)

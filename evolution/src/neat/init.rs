@@ -1,28 +1,29 @@
-//! The initial genome of a run: the three inputs and the output, no couplings.
+//! The initial genome of a run: the interface's inputs and outputs, no couplings.
 
 use rand::Rng;
 use serde_json::Map;
 
 use crate::config::EvolutionConfig;
-use crate::genome::ids;
-use crate::genome::Genome;
+use crate::genome::{Genome, Interface};
 use crate::neat::draw;
 
-/// A minimal genome: inputs 1-3 and output 4, no couplings, no hidden fields; every parameter
-/// uniform within its bounds, self-kernels Gaussian or Mexican hat by the configured probability,
-/// beta from `config.new_genome.beta`.
-pub fn minimal_genome(config: &EvolutionConfig, rng: &mut impl Rng) -> Genome {
-    let fields = ids::REQUIRED
+/// A minimal genome: the fields of `interface`'s ports, no couplings, no hidden fields; every
+/// parameter uniform within its bounds, self-kernels Gaussian or Mexican hat by the configured
+/// probability, beta from `config.new_genome.beta`.
+pub fn minimal_genome(
+    config: &EvolutionConfig,
+    interface: &Interface,
+    rng: &mut impl Rng,
+) -> Genome {
+    let fields = interface
+        .ports()
         .iter()
-        .map(|&id| {
-            // REQUIRED holds ids 1-4 only, each of which has a role.
-            let role = ids::role_for_id(id).unwrap_or(crate::genome::Role::Input);
-            draw::field(id, role, config, rng)
-        })
+        .map(|port| draw::field(port.id, port.role, config, rng))
         .collect();
     Genome {
         fields,
         couplings: Vec::new(),
+        interface: interface.clone(),
         extra: Map::new(),
     }
 }
@@ -40,7 +41,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut mexican_hats = 0;
         for _ in 0..200 {
-            let g = minimal_genome(&config, &mut rng);
+            let g = minimal_genome(&config, &Interface::default(), &mut rng);
             g.validate().unwrap();
             assert!(g.couplings.is_empty());
             let roles: Vec<Role> = g.fields.iter().map(|f| f.role).collect();

@@ -12,8 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::genome::ids;
-use crate::genome::Genome;
+use crate::genome::{Genome, Interface};
 
 /// One run's innovation counter, hidden-id counter and this generation's assignments.
 ///
@@ -29,11 +28,18 @@ pub struct InnovationTracker {
 }
 
 impl InnovationTracker {
-    /// A tracker whose first innovation number is `next`; hidden ids start at 5.
+    /// A tracker whose first innovation number is `next`; hidden ids start above the default
+    /// interface's ports.
     pub fn new(next: u64) -> Self {
+        Self::for_interface(next, &Interface::default())
+    }
+
+    /// A tracker whose first innovation number is `next`; hidden ids start above `interface`'s
+    /// ports.
+    pub fn for_interface(next: u64, interface: &Interface) -> Self {
         Self {
             next_innovation: next,
-            next_hidden: ids::FIRST_HIDDEN,
+            next_hidden: interface.first_hidden(),
             couplings: BTreeMap::new(),
             splits: BTreeMap::new(),
         }
@@ -65,7 +71,7 @@ impl InnovationTracker {
     }
 
     /// The id of the hidden field created by splitting the coupling `split_innovation`: the one
-    /// already given to this split in this generation, else a new one (5 upward, per run).
+    /// already given to this split in this generation, else a new one (upward, per run).
     pub fn hidden_field(&mut self, split_innovation: u64) -> u32 {
         if let Some(&id) = self.splits.get(&split_innovation) {
             return id;
@@ -77,7 +83,7 @@ impl InnovationTracker {
 
     /// A new hidden field id tied to no split.
     pub fn fresh_hidden_field(&mut self) -> u32 {
-        let id = self.next_hidden.max(ids::FIRST_HIDDEN);
+        let id = self.next_hidden;
         self.next_hidden = id.saturating_add(1);
         id
     }
@@ -89,7 +95,7 @@ impl InnovationTracker {
 
     /// The id the next new hidden field will get.
     pub fn next_hidden(&self) -> u32 {
-        self.next_hidden.max(ids::FIRST_HIDDEN)
+        self.next_hidden
     }
 
     /// Moves both counters past everything `genome` uses, so genomes that did not come from this

@@ -170,6 +170,11 @@ pub fn free_pairs(genome: &Genome) -> Vec<(u32, u32)> {
 /// (it can only when a genome is mutated twice in a generation or came from elsewhere).
 fn new_hidden_id(genome: &Genome, innovations: &mut InnovationTracker, split: u64) -> Option<u32> {
     let mut id = innovations.hidden_field(split);
+    // A tracker read from a damaged checkpoint could hand out a port's id or 0.
+    if id < genome.interface.first_hidden() {
+        innovations.observe(genome);
+        id = innovations.fresh_hidden_field();
+    }
     // Fresh ids only grow, so at most one per field in the genome can clash.
     for _ in 0..=genome.fields.len() {
         if genome.field(id).is_none() {

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{EvolutionConfig, StopRule};
-use crate::genome::Genome;
+use crate::genome::{Genome, Interface};
 use crate::neat::crossover::crossover_with;
 use crate::neat::evidence::Evidence;
 use crate::neat::init::minimal_genome;
@@ -210,11 +210,21 @@ pub struct Population {
 }
 
 impl Population {
-    /// The initial population: minimal genomes (3 inputs, 1 output, no couplings) drawn within bounds.
+    /// The initial population of the default interface (three inputs, one output).
     pub fn new(config: &EvolutionConfig, seed: u64) -> Population {
+        Population::for_interface(config, &Interface::default(), seed)
+    }
+
+    /// The initial population: minimal genomes of `interface` (its ports, no couplings) drawn
+    /// within bounds.
+    pub fn for_interface(config: &EvolutionConfig, interface: &Interface, seed: u64) -> Population {
         let members = (0..config.population.size)
             .map(|i| Individual {
-                genome: minimal_genome(config, &mut seeds::rng(seed, 0, i, Purpose::Initial)),
+                genome: minimal_genome(
+                    config,
+                    interface,
+                    &mut seeds::rng(seed, 0, i, Purpose::Initial),
+                ),
                 fitness: None,
                 species: None,
                 parent_species: None,
@@ -227,7 +237,7 @@ impl Population {
             members,
             species: Vec::new(),
             next_species_id: 1,
-            innovations: InnovationTracker::new(1),
+            innovations: InnovationTracker::for_interface(1, interface),
             best_fitness: -1.0,
             last_improved: 0,
             evaluations: 0,
