@@ -11,8 +11,10 @@ pub mod kernel;
 pub mod noise;
 pub mod real;
 pub mod settings;
+pub mod settings_file;
 pub mod sigmoid;
 pub mod stimulus;
+pub mod stimulus_text;
 
 pub use architecture::{Architecture, ArchitectureSpec, CouplingSpec, FieldSpec};
 pub use bump::Bump;
@@ -20,4 +22,6 @@ pub use error::ControllerError;
 pub use kernel::{Kernel, KernelSpec};
 pub use real::Real;
 pub use settings::{ConvolutionMethod, DnfSettings};
+pub use settings_file::SettingsFileError;
 pub use stimulus::Stimulus;
+pub use stimulus_text::FieldStimulus;
