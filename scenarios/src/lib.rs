@@ -3,6 +3,7 @@
 
 pub mod error;
 pub mod evaluation;
+pub mod evaluation_text;
 pub mod fluency;
 pub mod genomes;
 pub mod layout;

@@ -22,6 +22,7 @@ mod record;
 mod settings;
 mod table;
 mod timeline;
+mod words;
 
 pub use expectation::{expected, Expectation, Expected};
 pub use judge::{judge, Counts, Judgement, Response, RobotResponse};
@@ -29,3 +30,4 @@ pub use record::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sam
 pub use settings::OracleSettings;
 pub(crate) use table::row_order;
 pub use table::{render_table1, table1, FrameCounts, Table1Row};
+pub use words::{response_kinds, robot_did};
