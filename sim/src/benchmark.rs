@@ -8,7 +8,7 @@ use scenarios::{Layout, LayoutRules};
 
 use crate::error::SceneError;
 use crate::scripted::{run_scripted, SceneReport, ScriptedOptions};
-use crate::settings::SceneSettings;
+use crate::settings::{ArmDynamics, SceneSettings};
 
 /// Simulated length of the reference episode, s.
 pub const BENCHMARK_SECONDS: f64 = 20.0;
@@ -57,6 +57,27 @@ pub struct EpisodeSpeed {
     pub real_time_factor: f64,
 }
 
+impl EpisodeSpeed {
+    /// The line `neatfield bench --scene` prints for the robot in `fidelity`.
+    pub fn line(&self, fidelity: ArmDynamics) -> String {
+        format!(
+            "  {fidelity:<9} {:.0} physics steps/s, {:.1} us/step, {:.1}x real time on one thread",
+            self.steps_per_second,
+            1e6 * self.seconds_per_step,
+            self.real_time_factor
+        )
+    }
+}
+
+/// The heading of `neatfield bench --scene`: the episode, the physics rate, and `runs`.
+pub fn heading(settings: &SceneSettings, runs: usize) -> String {
+    format!(
+        "reference episode ({BENCHMARK_SECONDS} s: arm, RG2, three frames, hand; {:.0} Hz x {} substeps), fastest of {runs}:",
+        1.0 / settings.physics.dt_s,
+        settings.physics.solver_iterations
+    )
+}
+
 /// Measures the reference episode `runs` times and keeps the fastest run (the least disturbed).
 pub fn measure_benchmark_episode(
     settings: &SceneSettings,
@@ -81,4 +102,28 @@ pub fn measure_benchmark_episode(
         }
     }
     Ok(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_speed_line_gives_microseconds_per_step() {
+        let speed = EpisodeSpeed {
+            steps_per_second: 4000.0,
+            seconds_per_step: 0.00025,
+            real_time_factor: 2.0,
+        };
+        assert_eq!(
+            speed.line(ArmDynamics::Kinematic),
+            "  kinematic 4000 physics steps/s, 250.0 us/step, 2.0x real time on one thread"
+        );
+        let heading = heading(&SceneSettings::default(), 5);
+        assert!(
+            heading.starts_with("reference episode (20 s: "),
+            "{heading}"
+        );
+        assert!(heading.ends_with("fastest of 5:"), "{heading}");
+    }
 }

@@ -15,6 +15,14 @@ pub enum SceneError {
         /// What is wrong.
         message: String,
     },
+    /// A settings file cannot be read.
+    #[error("cannot read scene settings {}", path.display())]
+    SettingsRead {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
     /// Scene settings are not TOML of the settings format.
     #[error("{origin}: {source}")]
     SettingsToml {

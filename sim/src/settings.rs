@@ -402,6 +402,16 @@ fn non_finite(path: &str, value: &toml::Value, problems: &mut Vec<String>) {
 }
 
 impl SceneSettings {
+    /// Reads a settings file (`neatfield scene --settings`); errors name the file.
+    pub fn load(path: &std::path::Path) -> Result<Self, crate::SceneError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|source| crate::SceneError::SettingsRead {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
     /// Reads settings from TOML text (missing keys keep their defaults).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, crate::SceneError> {
         let settings: Self =
