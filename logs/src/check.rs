@@ -41,6 +41,38 @@ impl CheckReport {
         };
         self.first_difference.is_none() && counts && self.outcome_identical
     }
+
+    /// The verdict as the documented JSON of `neatfield replay --check --json`; `file` is the
+    /// recording.
+    pub fn verdict_json(&self, file: &std::path::Path) -> serde_json::Value {
+        serde_json::json!({
+            "file": file.display().to_string(),
+            "identical": self.identical(),
+            "prefix": self.prefix,
+            "recorded_decisions": self.recorded_decisions,
+            "rerun_decisions": self.rerun_decisions,
+            "first_difference_s": self.first_difference.map(crate::time::seconds),
+            "outcome_identical": (!self.prefix).then_some(self.outcome_identical),
+            "outcome_difference": self.outcome_difference,
+        })
+    }
+
+    /// The verdict as the one line `neatfield replay --check` prints.
+    pub fn verdict_text(&self, file: &std::path::Path) -> String {
+        if self.identical() && self.prefix {
+            format!(
+                "identical up to the cut: the {} recorded decisions are the first {} of the re-run's {} (the cut file has no outcome to compare)",
+                self.recorded_decisions, self.recorded_decisions, self.rerun_decisions
+            )
+        } else if self.identical() {
+            format!(
+                "identical: {} decisions and the outcome match the recording",
+                self.recorded_decisions
+            )
+        } else {
+            format!("DIFFERENT: {}", self.verdict_json(file))
+        }
+    }
 }
 
 /// Collects each control cycle's decision, as the recorder logs it.
@@ -138,4 +170,36 @@ pub fn check_recording(recording: &Recording) -> Result<CheckReport, ReadError> 
         outcome_difference,
         prefix,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CheckReport;
+
+    fn report(prefix: bool, rerun_decisions: usize) -> CheckReport {
+        CheckReport {
+            recorded_decisions: 3,
+            rerun_decisions,
+            first_difference: None,
+            outcome_identical: true,
+            outcome_difference: None,
+            prefix,
+        }
+    }
+
+    #[test]
+    fn the_verdict_says_identical_up_to_a_cut_or_different() {
+        let file = std::path::Path::new("a.mcap");
+        assert_eq!(
+            report(false, 3).verdict_text(file),
+            "identical: 3 decisions and the outcome match the recording"
+        );
+        assert!(report(true, 5).verdict_text(file).starts_with(
+            "identical up to the cut: the 3 recorded decisions are the first 3 of the re-run's 5"
+        ));
+        let different = report(false, 4);
+        assert!(different.verdict_text(file).starts_with("DIFFERENT: {"));
+        assert_eq!(different.verdict_json(file)["outcome_identical"], true);
+        assert!(report(true, 5).verdict_json(file)["outcome_identical"].is_null());
+    }
 }

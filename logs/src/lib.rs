@@ -7,8 +7,10 @@
 //!   thread that encodes and writes the file;
 //! - [`episode`]: episodes run with a recording ([`record_scenario`]);
 //! - [`reader`]: a recording read back ([`Recording::open`]), a file cut by a crash up to its
-//!   last complete message ([`salvage`], which also rebuilds it as a finished file);
+//!   last complete message ([`salvage`], which also rebuilds it as a finished file; [`repair`]
+//!   writes it so);
 //! - [`check`]: a recording's episode run again and compared; [`timeline`]: its decisions;
+//! - [`report`]: what `neatfield replay` prints of a recording (JSON and text);
 //! - [`live`]: the same topics served to a Foxglove viewer while the episode runs;
 //! - [`champions`]: a run's new champions recorded or streamed after each generation;
 //! - [`output`]: output files checked before the work starts (exists, no folder);
@@ -29,6 +31,8 @@ pub mod messages;
 pub mod output;
 pub mod reader;
 pub mod recorder;
+pub mod repair;
+pub mod report;
 pub mod salvage;
 pub mod scene_view;
 pub mod sink;

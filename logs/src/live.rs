@@ -68,6 +68,28 @@ impl fmt::Display for LiveAddress {
     }
 }
 
+/// The slowest and fastest live replay speeds (simulated seconds per second): bounded so that
+/// the pacing's delays stay within what a Duration holds.
+pub const MIN_SPEED: f64 = 0.001;
+/// See [`MIN_SPEED`].
+pub const MAX_SPEED: f64 = 1000.0;
+
+/// A `--speed` outside its range.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("--speed must be 0 (as fast as it runs) or between {MIN_SPEED} and {MAX_SPEED}, not {0}")]
+pub struct SpeedError(pub f64);
+
+/// The pace asked for, in simulated seconds per second: real time when not given, none (as fast
+/// as it runs) for 0.
+pub fn pace(speed: Option<f64>) -> Result<Option<f64>, SpeedError> {
+    match speed {
+        None => Ok(Some(1.0)),
+        Some(0.0) => Ok(None),
+        Some(s) if (MIN_SPEED..=MAX_SPEED).contains(&s) => Ok(Some(s)),
+        Some(s) => Err(SpeedError(s)),
+    }
+}
+
 /// What can go wrong starting the live view.
 #[derive(Debug, thiserror::Error)]
 #[error("cannot serve the live view on {address}: {message}")]
@@ -316,4 +338,22 @@ pub fn play(
         sent += 1;
     }
     Ok(sent)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pace_is_real_time_by_default_unbounded_at_0_and_refused_out_of_range() {
+        assert_eq!(pace(None), Ok(Some(1.0)));
+        assert_eq!(pace(Some(0.0)), Ok(None));
+        assert_eq!(pace(Some(2.5)), Ok(Some(2.5)));
+        assert_eq!(pace(Some(-1.0)), Err(SpeedError(-1.0)));
+        assert!(pace(Some(1e6)).is_err());
+        assert_eq!(
+            SpeedError(5000.0).to_string(),
+            "--speed must be 0 (as fast as it runs) or between 0.001 and 1000, not 5000"
+        );
+    }
 }

@@ -91,6 +91,20 @@ pub struct RecordingStats {
     pub duration_s: f64,
 }
 
+impl std::fmt::Display for RecordingStats {
+    /// Where the recording is and what it holds, as `neatfield episode` says it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "recorded {} ({:.1} MB, {} messages, {:.2} s)",
+            self.path.display(),
+            self.bytes as f64 / 1e6,
+            self.messages,
+            self.duration_s
+        )
+    }
+}
+
 /// Records one episode into one MCAP file.
 pub struct Recorder {
     path: PathBuf,
