@@ -26,6 +26,20 @@ pub struct NatsOptions {
     pub timeout: Option<Duration>,
 }
 
+/// A `--nats-timeout` that is not a positive number of seconds.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("--nats-timeout must be a positive number of seconds, not {0}")]
+pub struct TimeoutError(pub f64);
+
+/// The wait for results as `--nats-timeout` gives it in seconds; none waits for ever.
+pub fn timeout(seconds: Option<f64>) -> Result<Option<Duration>, TimeoutError> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s > 0.0 && s.is_finite() => Ok(Some(Duration::from_secs_f64(s))),
+        Some(s) => Err(TimeoutError(s)),
+    }
+}
+
 impl fmt::Debug for NatsOptions {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("NatsOptions")
@@ -298,7 +312,18 @@ pub fn runtime(threads: usize) -> Result<tokio::runtime::Runtime, ClusterError> 
 
 #[cfg(test)]
 mod tests {
-    use super::{redact, split_login, Login};
+    use super::{redact, split_login, timeout, Login, TimeoutError};
+
+    #[test]
+    fn a_timeout_is_a_positive_finite_number_of_seconds() {
+        assert_eq!(timeout(None), Ok(None));
+        assert_eq!(
+            timeout(Some(1.5)),
+            Ok(Some(std::time::Duration::from_millis(1500)))
+        );
+        assert_eq!(timeout(Some(0.0)), Err(TimeoutError(0.0)));
+        assert!(timeout(Some(f64::INFINITY)).is_err());
+    }
 
     #[test]
     fn credentials_leave_the_url_for_the_client() {

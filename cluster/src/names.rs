@@ -100,3 +100,45 @@ pub fn check_token(what: &str, token: &str) -> Result<(), ClusterError> {
         )))
     }
 }
+
+/// A worker's name when none is given: `<host>-<process id>`.
+pub fn default_worker_name() -> String {
+    let host = std::fs::read_to_string("/etc/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_default();
+    worker_name(&host, std::process::id())
+}
+
+/// `<host>-<pid>`, with anything but letters, digits, `-` and `_` left out of the host (at most
+/// 40 of them kept), and `worker` for a host with none, so the name is a valid token.
+pub fn worker_name(host: &str, pid: u32) -> String {
+    let host: String = host
+        .trim()
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
+        .take(40)
+        .collect();
+    let host = if host.is_empty() {
+        "worker".to_string()
+    } else {
+        host
+    };
+    format!("{host}-{pid}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_worker_name_keeps_only_token_characters_of_the_host() {
+        assert_eq!(worker_name("lab-3.example.org\n", 42), "lab-3exampleorg-42");
+        assert_eq!(worker_name(" \n", 7), "worker-7");
+        assert!(check_token("--name", &worker_name("höst name", 1)).is_ok());
+        assert_eq!(
+            worker_name(&"a".repeat(50), 1),
+            format!("{}-1", "a".repeat(40))
+        );
+    }
+}
