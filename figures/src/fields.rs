@@ -54,6 +54,18 @@ struct FieldFigure {
     panels: Vec<Panel>,
 }
 
+/// The figure's title: the genome (a file by its file name, since a long path would crowd the
+/// title), the steps from rest, the seed and whether there was noise.
+pub fn title(genome: &str, steps: usize, seed: u64, noise: bool) -> String {
+    let name = Path::new(genome)
+        .file_name()
+        .map_or_else(|| genome.to_string(), |n| n.to_string_lossy().into_owned());
+    format!(
+        "Fields of {name} after {steps} steps from rest (seed {seed}{})",
+        if noise { "" } else { ", no noise" }
+    )
+}
+
 /// Draws one panel per field of `arch` into `path`: SVG if it ends in `.svg`, else PNG.
 pub fn draw(arch: &Architecture, title: &str, path: &Path) -> Result<()> {
     let settings = arch.settings();
@@ -200,4 +212,21 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             .map_err(fail)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::title;
+
+    #[test]
+    fn a_genome_file_is_named_by_its_file_name() {
+        assert_eq!(
+            title("runs/a/champion.json", 500, 3, false),
+            "Fields of champion.json after 500 steps from rest (seed 3, no noise)"
+        );
+        assert_eq!(
+            title("paper-fig5", 10, 0, true),
+            "Fields of paper-fig5 after 10 steps from rest (seed 0)"
+        );
+    }
 }
