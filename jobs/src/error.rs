@@ -53,6 +53,9 @@ pub enum JobsError {
     /// The share of genomes that run episodes is out of range.
     #[error("--embodied-share")]
     Share(#[source] sim::SceneError),
+    /// A run ended without a champion.
+    #[error("the run produced no champion")]
+    NoChampion,
     /// The pre-filter score is out of range.
     #[error("--prefilter must be in [0, 1], not {0}")]
     Prefilter(f64),

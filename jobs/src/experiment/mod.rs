@@ -1,8 +1,10 @@
 //! Many independent runs of one configuration, each a full run folder inside the experiment
 //! folder, resumable: what they share (`setup`), which are still to do (`plan`), running them
-//! several at once (`runner`), and summing them up (`summary`, `compare`).
+//! several at once (`runner`), summing them up (`summary`, `compare`), and the lines the command
+//! prints of them (`lines`).
 
 pub mod compare;
+pub mod lines;
 pub mod plan;
 pub mod runner;
 pub mod setup;
