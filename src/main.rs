@@ -1,7 +1,6 @@
 //! `neatfield`: evolve, evaluate and inspect Dynamic Neural Field controllers.
 
 mod commands;
-mod genome_source;
 
 use clap::{Parser, Subcommand};
 

@@ -3,15 +3,14 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
-use scenarios::oracle::{Judgement, Response};
-use scenarios::{Layout, LayoutRules, Scenario};
-use serde_json::{json, Value};
-use sim::fitness::{run_scenario, ScenarioResult};
+use anyhow::{bail, Result};
+use scenarios::Scenario;
+use sim::episode_report::{episode_json, episode_text};
+use sim::fitness::run_scenario;
 
 use super::options::{hold_live, DynamicsOptions, EpisodeOptions, LiveOptions, SimulationOptions};
-use super::scene::hand_script;
-use crate::genome_source::load_genome;
+use super::scene::{hand_script, layout};
+use jobs::genome_source::load_genome;
 
 /// Options of `neatfield episode`.
 #[derive(Debug, clap::Args)]
@@ -70,13 +69,8 @@ pub fn run(args: Args) -> Result<()> {
         .unwrap_or(1);
     let scenario = match (&args.scenario, &args.layout) {
         (Some(name), _) => Scenario::resolve(name)?,
-        (None, Some(layout)) => {
-            let rules = LayoutRules::default();
-            let layout = if layout == "random" {
-                Layout::random(seed, &rules)?
-            } else {
-                Layout::parse(layout, &rules).with_context(|| format!("--layout {layout}"))?
-            };
+        (None, Some(text)) => {
+            let layout = layout(text, seed)?;
             let script = hand_script(&args.script, seed, &layout, &settings.scene)?;
             Scenario {
                 name: format!("{layout}"),
@@ -128,7 +122,7 @@ pub fn run(args: Args) -> Result<()> {
             Err(e) => {
                 // The file holds the episode up to the error; say so before failing.
                 if let Some(Ok(stats)) = &recording {
-                    report_recording(stats);
+                    eprintln!("{stats}");
                 }
                 return Err(e.into());
             }
@@ -146,10 +140,11 @@ pub fn run(args: Args) -> Result<()> {
             serde_json::to_string_pretty(&episode_json(&scenario, &result))?
         );
     } else {
-        print_episode(&scenario, &result);
+        print!("{}", episode_text(&scenario, &result));
     }
     match recording {
-        Some(Ok(stats)) => report_recording(&stats),
+        // On stderr, so `--json` output stays clean.
+        Some(Ok(stats)) => eprintln!("{stats}"),
         Some(Err(e)) => return Err(e.into()),
         None => {}
     }
@@ -157,112 +152,4 @@ pub fn run(args: Args) -> Result<()> {
         hold_live(server);
     }
     Ok(())
-}
-
-/// Says where the recording is (on stderr, so `--json` output stays clean).
-fn report_recording(stats: &logs::RecordingStats) {
-    eprintln!(
-        "recorded {} ({:.1} MB, {} messages, {:.2} s)",
-        stats.path.display(),
-        stats.bytes as f64 / 1e6,
-        stats.messages,
-        stats.duration_s
-    );
-}
-
-/// A position in cm of object `k`, or null.
-fn position(scenario: &Scenario, k: Option<usize>) -> Value {
-    k.and_then(|k| scenario.layout.objects.get(k))
-        .map_or(Value::Null, |o| json!(o.p))
-}
-
-/// One response in the documented JSON shape (positions in cm, not indices).
-pub fn response_json(scenario: &Scenario, r: &Response) -> Value {
-    json!({
-        "t": r.t,
-        "human_target": position(scenario, r.human_target),
-        "expected": r.expected,
-        "robot": r.robot,
-        "object": position(scenario, r.object),
-        "correct": r.correct,
-        "reason": r.reason,
-    })
-}
-
-/// The documented JSON of an episode.
-pub fn episode_json(scenario: &Scenario, result: &ScenarioResult) -> Value {
-    let j: &Judgement = &result.judgement;
-    json!({
-        "scenario": scenario.name,
-        "layout": scenario.layout.to_string(),
-        "responses": j.responses.iter().map(|r| response_json(scenario, r)).collect::<Vec<_>>(),
-        "counts": j.counts,
-        "wrong": j.wrong,
-        "fitness": result.fitness,
-        "fluency": result.fluency,
-        "packed": result.outcome.packed,
-        "failure": result.outcome.report.failure,
-        "skill_failures": result.outcome.report.skill_failures().iter()
-            .map(|(t, skill, reason)| json!({"t": t, "skill": skill, "reason": reason}))
-            .collect::<Vec<_>>(),
-        "robot_hand_contacts": result.outcome.report.robot_hand_contacts,
-        "min_robot_hand_distance_m": result.outcome.report.min_robot_hand_distance_m,
-        "sim_time_s": result.outcome.report.sim_time_s,
-        "wall_time_s": result.outcome.report.wall_time_s,
-    })
-}
-
-fn print_episode(scenario: &Scenario, result: &ScenarioResult) {
-    println!("scenario {}: layout {}", scenario.name, scenario.layout);
-    let p = |k: Option<usize>| match position(scenario, k) {
-        Value::Null => "-".to_string(),
-        v => format!("{v} cm"),
-    };
-    // Columns and their meaning: `episode --help` (super::legend::EPISODE).
-    for r in &result.judgement.responses {
-        println!(
-            "{:>7.2} s  human -> {:<7} task asks {:<14} robot {:<36} {}{}",
-            r.t,
-            p(r.human_target),
-            format!("{:?}", r.expected).to_lowercase(),
-            super::legend::robot_did(r, &p(r.object)),
-            if r.correct { "ok" } else { "WRONG" },
-            r.reason
-                .as_ref()
-                .map(|s| format!(": {s}"))
-                .unwrap_or_default()
-        );
-    }
-    let c = &result.judgement.counts;
-    println!(
-        "robot cooperative {}, robot complementary {}, human small {}, robot inhibitory {}; wrong {}",
-        c.robot_cooperative, c.robot_complementary, c.human_small, c.robot_inhibitory, result.judgement.wrong
-    );
-    let f = &result.fitness;
-    println!(
-        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}, promptness {:.3}); {} of {} frames packed",
-        f.total,
-        f.correctness,
-        f.packed,
-        f.safety,
-        f.time,
-        f.promptness,
-        result.outcome.packed,
-        scenario.layout.objects.len()
-    );
-    match &result.fluency {
-        Some(fluency) => println!("fluency: {fluency}"),
-        None => println!("fluency: not measured (the record spans no time)"),
-    }
-    let report = &result.outcome.report;
-    println!(
-        "{:.2} s simulated in {:.3} s{}",
-        report.sim_time_s,
-        report.wall_time_s,
-        report
-            .failure
-            .as_ref()
-            .map(|f| format!("; FAILED: {f}"))
-            .unwrap_or_default()
-    );
 }

@@ -2,13 +2,12 @@
 
 use anyhow::{Context, Result};
 use scenarios::Protocol;
-use serde_json::json;
 
 use evolution::run::folder::{ScoredBy, SCORED_BY_KEY};
 use evolution::study::PROTOCOL_FILE;
 
 use super::options::SimulationOptions;
-use crate::genome_source::load_genome;
+use jobs::genome_source::load_genome;
 
 /// Options of `neatfield evaluate`.
 #[derive(Debug, clap::Args)]
@@ -43,9 +42,7 @@ pub fn run(args: Args) -> Result<()> {
             args.genome
         )
     })?;
-    let simulation_given = args.simulation.settings.is_some()
-        || args.simulation.no_noise
-        || args.simulation.convolution.is_some();
+    let simulation_given = args.simulation.given();
     let from_champion = scored.as_ref().filter(|_| {
         args.seed.is_none() && args.protocol.is_none() && !simulation_given && !args.settle_early
     });
@@ -87,41 +84,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     let evaluation = scenarios::evaluate(&genome.architecture(), &protocol, &settings, seed)?;
     if args.json {
-        let out = json!({
-            "protocol": evaluation.protocol,
-            "objectives": evaluation.scores(),
-            "objective_names": evaluation.objectives.iter().map(|o| o.name.clone()).collect::<Vec<_>>(),
-            "total": evaluation.total,
-            "success": evaluation.success,
-            "seed": seed,
-            "steps": evaluation.steps,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        println!("{}", serde_json::to_string_pretty(&evaluation.json(seed))?);
+    } else {
+        print!("{}", evaluation.text(&protocol.success, seed));
     }
-    println!(
-        "protocol `{}`, seed {}, {} Euler steps",
-        evaluation.protocol, seed, evaluation.steps
-    );
-    let threshold = protocol.success.threshold;
-    for objective in &evaluation.objectives {
-        let mark = if objective.score >= threshold {
-            "ok"
-        } else {
-            "below"
-        };
-        println!("  {:<48} {:.4}  {mark}", objective.name, objective.score);
-    }
-    let rule = match protocol.success.rule {
-        scenarios::protocol::SuccessRule::EveryObjective => {
-            format!("every objective >= {threshold:.2}")
-        }
-        scenarios::protocol::SuccessRule::Total => format!("total >= {threshold:.2}"),
-    };
-    println!(
-        "total {:.4}; success: {} ({rule})",
-        evaluation.total,
-        if evaluation.success { "yes" } else { "no" }
-    );
     Ok(())
 }

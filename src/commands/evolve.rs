@@ -4,14 +4,12 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use evolution::run::folder::{CHAMPION_FILE, EMBODIED_FILE};
 use indicatif::{ProgressBar, ProgressStyle};
 use jobs::config::Overrides;
-use jobs::embodied_record::embodied_totals;
 use jobs::embodied_settings::shown_settings;
 use jobs::evaluator::{DEFAULT_EMBODIED_SHARE, DEFAULT_PREFILTER};
 use jobs::names::cluster_run_id;
-use jobs::{run_in_folder, NewRun, RunEnd, RunSetup};
+use jobs::{run_in_folder, NewRun, RunSetup};
 
 use super::options::{ClusterOptions, EpisodeOptions, FitnessOption, SimulationOptions};
 use logs::champions::{ChampionRecorder, ChampionStreamer};
@@ -172,13 +170,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let interactive = std::io::stderr().is_terminal() && !args.quiet;
     let quiet = args.quiet;
-    let heading = format!(
-        "run {} (seed {}, population {}, up to {} generations",
-        setup.folder.dir().display(),
-        setup.info.seed,
-        setup.config.population.size,
-        setup.config.population.generations,
-    );
+    let heading = jobs::run_end::heading(&setup);
     let (generations, first) = (
         setup.config.population.generations,
         setup.population.generation,
@@ -249,57 +241,6 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
-    print_end(&end)
-}
-
-/// Prints how the run ended: its champion, its wall time and, embodied, its episodes.
-fn print_end(end: &RunEnd) -> Result<()> {
-    let RunEnd {
-        folder,
-        config,
-        population,
-        elapsed_s,
-        embodied,
-    } = end;
-    let elapsed_s = *elapsed_s;
-    let success = population.succeeded(config);
-    let champion = population
-        .champion
-        .as_ref()
-        .context("the run produced no champion")?;
-    // A resumed run reports its whole wall time, not only this call's.
-    let total_s: f64 = evolution::study::read_generations(folder.dir())
-        .map(|records| records.iter().map(|r| r.wall_time_s).sum())
-        .unwrap_or(elapsed_s);
-    let elapsed = if total_s > elapsed_s + 0.05 {
-        format!("{elapsed_s:.1} s now, {total_s:.1} s in all")
-    } else {
-        format!("{elapsed_s:.1} s")
-    };
-    println!(
-        "{} after {} generations ({} evaluations, {elapsed}): champion of generation {} with {} hidden fields and {} enabled couplings, total {:.4}, objectives [{}]",
-        if success { "success" } else { "no success" },
-        population.generation + 1,
-        population.evaluations,
-        champion.generation,
-        champion.genome.hidden_count(),
-        champion.genome.enabled_count(),
-        champion.fitness.total,
-        champion.fitness.objectives.iter().map(|o| format!("{o:.3}")).collect::<Vec<_>>().join(", ")
-    );
-    if *embodied {
-        let totals = embodied_totals(&folder.path(EMBODIED_FILE));
-        println!(
-            "episodes: {} run for {} genomes ({} of them confirmations); {} of {} genomes ({:.1}%) ran none ({} of them passed the pre-filter but were beyond the generation's share)",
-            totals.episodes,
-            totals.embodied,
-            totals.confirmation_episodes,
-            totals.saved,
-            totals.genomes,
-            100.0 * totals.saved as f64 / totals.genomes.max(1) as f64,
-            totals.beyond_share
-        );
-    }
-    println!("champion: {}", folder.path(CHAMPION_FILE).display());
+    print!("{}", end.text()?);
     Ok(())
 }

@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Result};
 use evolution::study::SUMMARY_MD;
 use jobs::config::Overrides;
-use jobs::experiment::{self as experiments, ExperimentOptions, Pool, Step};
+use jobs::experiment::lines::{self, PlanCounts};
+use jobs::experiment::{self as experiments, ExperimentOptions, Pool};
 
 use super::options::{ClusterOptions, FitnessOption, SimulationOptions};
 use progress::Progress;
@@ -131,52 +132,24 @@ pub fn run(args: Args) -> Result<()> {
     experiment.save(&dir, &config)?;
     // Each run gets a coordinator of its own, with its own id.
     let cluster = args.cluster.coordinator_options(String::new(), true)?;
-    let done: Vec<bool> = plans
-        .iter()
-        .filter_map(|p| match p.step {
-            Step::Done { success, .. } => Some(success),
-            _ => None,
-        })
-        .collect();
-    let resumed = plans
-        .iter()
-        .filter(|p| matches!(p.step, Step::Resume(_)))
-        .count();
+    let counts = PlanCounts::of(&plans);
     let interactive = std::io::stderr().is_terminal();
     let progress = Progress::new(
         plans.len(),
-        done.len(),
-        done.iter().filter(|&&s| s).count(),
+        counts.done,
+        counts.successes,
         interactive,
         args.quiet,
     );
-    progress.note(&format!(
-        "experiment {} (seed {}, {} runs, population {}, up to {} generations, protocol `{}`, fitness {}): {} finished, {} to resume, {} new; {} at a time",
-        dir.display(),
-        experiment.seed,
-        experiment.runs,
-        config.population.size,
-        config.population.generations,
-        experiment.protocol,
-        experiment.fitness,
-        done.len(),
-        resumed,
-        plans.len() - done.len() - resumed,
-        args.jobs
+    progress.note(&lines::heading(
+        &dir,
+        &experiment,
+        &config,
+        &counts,
+        args.jobs,
     ));
-    for p in &plans {
-        if let Step::Done {
-            success,
-            generations,
-        } = p.step
-        {
-            progress.note(&format!(
-                "{} (seed {}): finished earlier ({} after {generations} generations), skipped",
-                p.name,
-                p.seed,
-                if success { "success" } else { "no success" }
-            ));
-        }
+    for line in plans.iter().filter_map(lines::skipped_line) {
+        progress.note(&line);
     }
     if args.compact {
         experiments::compact_finished(&plans, &config)?;
@@ -203,27 +176,7 @@ pub fn run(args: Args) -> Result<()> {
 pub fn summarize(dir: &Path) -> Result<()> {
     let (runs, summary) = jobs::experiment::summary::summarize(dir)?;
     let figures = figures::draw_experiment(dir, &runs, None)?;
-    let s = &summary.successes.ours;
-    let mut line = format!("{} of {} runs succeeded", s.count, s.of);
-    if let Some(g) = &summary.generations_to_success.ours {
-        line.push_str(&format!(
-            "; generations to success: mean {:.2}, median {} (paper: 97 of 100, mean 62.58, median 53)",
-            g.mean, g.median
-        ));
-    }
-    if let Some(r) = &summary.spearman.ours {
-        line.push_str(&format!(
-            "; Spearman r_s {:.2} (p {:.2e}; paper 0.73)",
-            r.r, r.p
-        ));
-    }
-    if !summary.unfinished_runs.is_empty() {
-        line.push_str(&format!(
-            "; unfinished: {}",
-            summary.unfinished_runs.join(", ")
-        ));
-    }
-    println!("{line}");
+    println!("{}", lines::summary_line(&summary));
     println!("summary: {}", dir.join(SUMMARY_MD).display());
     println!(
         "figures: {}",

@@ -1,7 +1,6 @@
 //! How to read the lines `episode` and `regress` print: shown by their `--help` and in
-//! docs/outputs.md, so a reader never has to guess what a column means.
-
-use scenarios::oracle::{Judgement, Response, RobotResponse};
+//! docs/outputs.md, so a reader never has to guess what a column means. The lines themselves
+//! are written by `sim::episode_report` and `jobs::regression_report`.
 
 /// What `episode`'s response lines say, column by column.
 pub const EPISODE: &str = "\
@@ -35,24 +34,3 @@ How to read the output:
   The table after the lines sums the layouts by their frame counts like the paper's Table 1:
   robot coop. (grasps of large frames), robot comp. (small frames the robot packed), human small
   (small frames the human packed), robot inhib. (withdrawals), wrong.";
-
-/// The verb of what the robot did in one response.
-pub fn robot_did(r: &Response, frame: &str) -> String {
-    match r.robot {
-        RobotResponse::Cooperative => format!("grasped the large frame at {frame}"),
-        RobotResponse::Complementary => format!("grasped the small frame at {frame}"),
-        RobotResponse::Withdrawal => format!("withdrew from {frame}"),
-        RobotResponse::None => "did nothing".to_string(),
-    }
-}
-
-/// "(g grasps, w withdrawals, m missing)" of an episode's responses.
-pub fn response_kinds(j: &Judgement) -> String {
-    let count = |f: fn(&RobotResponse) -> bool| j.responses.iter().filter(|r| f(&r.robot)).count();
-    format!(
-        "{} grasps, {} withdrawals, {} missing",
-        count(|r| matches!(r, RobotResponse::Cooperative | RobotResponse::Complementary)),
-        count(|r| matches!(r, RobotResponse::Withdrawal)),
-        count(|r| matches!(r, RobotResponse::None))
-    )
-}

@@ -58,12 +58,7 @@ impl SimulationOptions {
     pub fn settings(&self) -> Result<DnfSettings> {
         let mut settings = match &self.settings {
             None => DnfSettings::default(),
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("cannot read settings file {}", path.display()))?;
-                toml::from_str(&text)
-                    .with_context(|| format!("settings file {}", path.display()))?
-            }
+            Some(path) => DnfSettings::load(path)?,
         };
         if self.no_noise {
             settings.noise = false;
@@ -93,12 +88,7 @@ impl EpisodeOptions {
     pub fn settings(&self) -> Result<sim::fitness::EmbodiedSettings> {
         match &self.embodied {
             None => Ok(sim::fitness::EmbodiedSettings::default()),
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("cannot read embodied settings {}", path.display()))?;
-                toml::from_str(&text)
-                    .with_context(|| format!("embodied settings {}", path.display()))
-            }
+            Some(path) => Ok(jobs::embodied_settings::read_embodied_settings(path)?),
         }
     }
 }
@@ -140,10 +130,6 @@ impl DynamicsOptions {
     }
 }
 
-/// The slowest and fastest live replay speeds (simulated seconds per second).
-const MIN_SPEED: f64 = 0.001;
-const MAX_SPEED: f64 = 1000.0;
-
 /// The live view: the episode's topics served to a Foxglove viewer while it runs.
 #[derive(Debug, Args)]
 pub struct LiveOptions {
@@ -166,15 +152,7 @@ pub struct LiveOptions {
 impl LiveOptions {
     /// The pace asked for: none for as fast as it runs.
     pub fn speed(&self) -> Result<Option<f64>> {
-        match self.speed {
-            None => Ok(Some(1.0)),
-            Some(0.0) => Ok(None),
-            // Bounded so that the pacing's delays stay within what a Duration holds.
-            Some(s) if (MIN_SPEED..=MAX_SPEED).contains(&s) => Ok(Some(s)),
-            Some(s) => anyhow::bail!(
-                "--speed must be 0 (as fast as it runs) or between {MIN_SPEED} and {MAX_SPEED}, not {s}"
-            ),
-        }
+        Ok(logs::live::pace(self.speed)?)
     }
 
     /// Starts the server if --live was given, saying where it listens (on stderr).
@@ -250,13 +228,7 @@ impl ClusterOptions {
         let Some(url) = &self.nats else {
             return Ok(None);
         };
-        let timeout = match self.nats_timeout {
-            None => None,
-            Some(s) if s > 0.0 && s.is_finite() => Some(std::time::Duration::from_secs_f64(s)),
-            Some(s) => {
-                anyhow::bail!("--nats-timeout must be a positive number of seconds, not {s}")
-            }
-        };
+        let timeout = cluster::connect::timeout(self.nats_timeout)?;
         Ok(Some(cluster::NatsOptions {
             url: url.clone(),
             creds: self.nats_creds.clone(),

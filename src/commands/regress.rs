@@ -4,16 +4,10 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Result};
-use jobs::regression::Regression;
-use scenarios::fluency::render_fluency_table;
-use scenarios::oracle::render_table1;
-use serde_json::json;
-use sim::fitness::ScenarioResult;
-
-use super::episode::episode_json;
 use super::options::{ClusterOptions, DynamicsOptions, EpisodeOptions, SimulationOptions};
-use crate::genome_source::load_genome;
+use anyhow::{bail, Result};
+use jobs::genome_source::load_genome;
+use jobs::regression::Regression;
 
 /// Options of `neatfield regress`.
 #[derive(Debug, clap::Args)]
@@ -76,7 +70,6 @@ pub fn run(args: Args) -> Result<()> {
             .coordinator(regression.cluster_run_id()?, args.json)?,
     };
     let outcome = regression.run(scenarios, coordinator)?;
-    let (scenarios, results) = (&outcome.scenarios, &outcome.results);
     let recording_errors = &outcome.recording_errors;
     if args.record_all.is_some() || args.record_failures.is_some() {
         eprintln!(
@@ -87,61 +80,12 @@ pub fn run(args: Args) -> Result<()> {
             eprintln!("recording failed: {e}");
         }
     }
-    let rows = outcome.table();
-    let fluency = outcome.fluency();
-    let wrong = outcome.wrong();
-    let failures = outcome.failures();
-    let unfinished = outcome.unfinished();
     if args.json {
-        let out = json!({
-            "unfinished": unfinished,
-            "episodes": scenarios.iter().zip(results).map(|(s, r)| episode_json(s, r)).collect::<Vec<_>>(),
-            "table": rows,
-            "fluency": fluency,
-            "wrong": wrong,
-            "failures": failures,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", serde_json::to_string_pretty(&outcome.json())?);
     } else {
-        for (s, r) in scenarios.iter().zip(results) {
-            let mark = if r.judgement.wrong == 0 {
-                "ok"
-            } else {
-                "WRONG"
-            };
-            println!(
-                "{:<11} {:<22} responses {:>2} ({}), wrong {}, packed {}/{}  {mark}",
-                s.name,
-                s.layout.to_string(),
-                r.judgement.responses.len(),
-                super::legend::response_kinds(&r.judgement),
-                r.judgement.wrong,
-                r.outcome.packed,
-                s.layout.objects.len()
-            );
-            for resp in r.judgement.responses.iter().filter(|x| !x.correct) {
-                println!(
-                    "    {:.2} s: {}",
-                    resp.t,
-                    resp.reason.clone().unwrap_or_default()
-                );
-            }
-        }
-        println!("{}", render_table1(&rows));
-        println!("fluency (mean ± sd per configuration; docs/fluency.md):");
-        println!("{}", render_fluency_table(&fluency));
-        print_skill_failures(results);
-        if !unfinished.is_empty() {
-            println!(
-                "episodes that ended with frames left: {} ({})",
-                unfinished.len(),
-                unfinished.join(", ")
-            );
-        }
-        for f in &failures {
-            println!("episode failed: {f}");
-        }
+        print!("{}", outcome.text());
     }
+    let (wrong, failures) = (outcome.wrong(), outcome.failures());
     if !recording_errors.is_empty() {
         bail!(
             "{} recording(s) could not be written",
@@ -156,26 +100,4 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// How often the robot's skills failed (a frame dropped, a grip lost): physics trouble that the
-/// controller then has to recover from, reported apart from the oracle's verdicts.
-fn print_skill_failures(results: &[ScenarioResult]) {
-    let mut by_skill: std::collections::BTreeMap<&str, usize> = Default::default();
-    let mut episodes = 0;
-    for r in results {
-        let failures = r.outcome.report.skill_failures();
-        episodes += usize::from(!failures.is_empty());
-        for (_, skill, _) in failures {
-            *by_skill.entry(skill).or_default() += 1;
-        }
-    }
-    if episodes > 0 {
-        let list: Vec<String> = by_skill.iter().map(|(s, n)| format!("{s} {n}")).collect();
-        println!(
-            "robot skill failures in {episodes} of {} episodes: {}",
-            results.len(),
-            list.join(", ")
-        );
-    }
 }

@@ -4,9 +4,8 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use human_model::{Script, ScriptObject};
-use scenarios::{FrameKind, Layout, LayoutRules};
-use sim::{run_scripted, SceneEventKind, SceneReport, SceneSettings, ScriptedOptions};
+use scenarios::{Layout, LayoutRules};
+use sim::{run_scripted, SceneSettings, ScriptedOptions};
 
 /// Options of `neatfield scene`.
 #[derive(Debug, clap::Args)]
@@ -43,19 +42,10 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let settings = match &args.settings {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read scene settings {path}"))?;
-            SceneSettings::from_toml(&text, path)?
-        }
+        Some(path) => SceneSettings::load(Path::new(path))?,
         None => SceneSettings::default(),
     };
-    let rules = LayoutRules::default();
-    let layout = if args.layout == "random" {
-        Layout::random(args.seed, &rules)?
-    } else {
-        Layout::parse(&args.layout, &rules).with_context(|| format!("--layout {}", args.layout))?
-    };
+    let layout = layout(&args.layout, args.seed)?;
     let script = hand_script(&args.script, args.seed, &layout, &settings)?;
     let options = ScriptedOptions {
         max_time_s: args.max_time,
@@ -65,100 +55,32 @@ pub fn run(args: Args) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print_report(&layout, &report);
+        print!("{}", sim::scene_text::scene_text(&layout, &report));
     }
     Ok(())
 }
 
-/// The hand's script from a file, at random, or none.
+/// The `--layout` given: frames as text, or `random` (drawn from `seed`).
+pub fn layout(text: &str, seed: u64) -> Result<Layout> {
+    let rules = LayoutRules::default();
+    if text == "random" {
+        Ok(Layout::random(seed, &rules)?)
+    } else {
+        Layout::parse(text, &rules).with_context(|| format!("--layout {text}"))
+    }
+}
+
+/// The `--script` given, with the option named when its file is missing.
 pub fn hand_script(
     source: &str,
     seed: u64,
     layout: &Layout,
     settings: &SceneSettings,
-) -> Result<Script> {
-    match source {
-        "none" => Ok(Script::none()),
-        "random" => {
-            let objects: Vec<ScriptObject> = layout
-                .objects
-                .iter()
-                .map(|o| ScriptObject {
-                    large: o.kind == FrameKind::Large,
-                    p_cm: o.p,
-                })
-                .collect();
-            Ok(Script::random(seed, &objects, &settings.hand))
+) -> Result<human_model::Script> {
+    sim::hand_script(source, seed, layout, settings).map_err(|e| match e {
+        sim::HandScriptError::NoFile(_) => {
+            anyhow::Error::new(e).context(format!("--script {source}"))
         }
-        path => {
-            if !Path::new(path).exists() {
-                bail!("--script {path}: no such file (or use `random` or `none`)");
-            }
-            let script = Script::load(path)?;
-            script.validate(layout.objects.len())?;
-            Ok(script)
-        }
-    }
-}
-
-/// The report as text: the timeline, then the counts.
-fn print_report(layout: &Layout, report: &SceneReport) {
-    println!("layout {layout}");
-    for event in &report.events {
-        let p = |k: &usize| layout.objects.get(*k).map_or(f64::NAN, |o| o.p);
-        let line = match &event.kind {
-            SceneEventKind::SkillStarted { skill, object } => match object {
-                Some(k) => format!("robot starts {skill} of the frame at {} cm", p(k)),
-                None => format!("robot starts {skill}"),
-            },
-            SceneEventKind::SkillDone { skill } => format!("robot finished {skill}"),
-            SceneEventKind::SkillFailed { skill, reason } => {
-                format!("robot {skill} failed: {reason}")
-            }
-            SceneEventKind::RobotGrasped { object } => {
-                format!("gripper holds the frame at {} cm", p(object))
-            }
-            SceneEventKind::RobotReleased { object } => {
-                format!("gripper let go of the frame at {} cm", p(object))
-            }
-            SceneEventKind::HandGrasped { object } => {
-                format!("hand holds the frame at {} cm", p(object))
-            }
-            SceneEventKind::HandReleased { object } => {
-                format!("hand let go of the frame at {} cm", p(object))
-            }
-            SceneEventKind::FrameInContainer { object } => {
-                format!("the frame from {} cm is in the container", p(object))
-            }
-            SceneEventKind::FrameDropped { object } => {
-                format!("the frame from {} cm fell off the table", p(object))
-            }
-            SceneEventKind::RobotHandContact => "robot and hand touch".to_string(),
-            SceneEventKind::BlowUp { reason } => reason.clone(),
-        };
-        println!("{:>7.3} s  {line}", event.t);
-    }
-    println!(
-        "grasps {} (robot {}, hand {}), placements {}, in the container: {:?}",
-        report.grasps,
-        report.robot_grasps,
-        report.hand_grasps,
-        report.placements,
-        report.in_container
-    );
-    println!(
-        "robot-hand contacts {}, closest {:.3} m",
-        report.robot_hand_contacts, report.min_robot_hand_distance_m
-    );
-    println!(
-        "{:.2} s simulated in {:.3} s ({:.0}x real time, {} steps)",
-        report.sim_time_s,
-        report.wall_time_s,
-        report.sim_time_s / report.wall_time_s.max(1e-9),
-        report.steps
-    );
-    match &report.failure {
-        Some(reason) => println!("FAILED: {reason}"),
-        None => println!("no failure"),
-    }
+        e => e.into(),
+    })
 }

@@ -1,60 +1,13 @@
 //! `neatfield simulate`: an architecture from rest under fixed stimuli.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::str::FromStr;
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use controller::{Architecture, Stimulus};
-use serde_json::json;
+use controller::{Architecture, FieldStimulus, Stimulus};
 
 use super::options::SimulationOptions;
-use crate::genome_source::load_genome;
-
-/// A stimulus given on the command line as FIELD:POS[:AMP[:SIGMA]].
-#[derive(Debug, Clone, Copy)]
-pub struct StimulusArg {
-    field: u32,
-    stimulus: Stimulus,
-}
-
-impl FromStr for StimulusArg {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let parts: Vec<&str> = s.split(':').collect();
-        if !(2..=4).contains(&parts.len()) {
-            return Err(format!(
-                "`{s}` is not FIELD:POS[:AMP[:SIGMA]] (for example 1:10 or 3:30:6:3)"
-            ));
-        }
-        let field = parts[0]
-            .parse::<u32>()
-            .map_err(|_| format!("field id `{}` in `{s}` is not a whole number", parts[0]))?;
-        let number = |i: usize, what: &str, default: f64| -> Result<f64, String> {
-            match parts.get(i) {
-                None => Ok(default),
-                Some(text) => match text.parse::<f64>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(format!("{what} `{text}` in `{s}` is not a finite number")),
-                },
-            }
-        };
-        let stimulus = Stimulus {
-            position: number(1, "position", 0.0)?,
-            amplitude: number(
-                2,
-                "amplitude",
-                controller::stimulus::DEFAULT_STIMULUS_AMPLITUDE,
-            )?,
-            sigma: number(3, "sigma", controller::stimulus::DEFAULT_STIMULUS_SIGMA)?,
-        };
-        if stimulus.sigma <= 0.0 {
-            return Err(format!("sigma in `{s}` must be positive"));
-        }
-        Ok(StimulusArg { field, stimulus })
-    }
-}
+use jobs::genome_source::load_genome;
 
 /// Options of `neatfield simulate`.
 #[derive(Debug, clap::Args)]
@@ -64,7 +17,7 @@ pub struct Args {
     pub genome: String,
     /// A stimulus FIELD:POS[:AMP[:SIGMA]] (defaults: amplitude 6, sigma 3); repeat for more.
     #[arg(long = "stimulus", value_name = "FIELD:POS[:AMP[:SIGMA]]")]
-    pub stimuli: Vec<StimulusArg>,
+    pub stimuli: Vec<FieldStimulus>,
     /// Euler steps to run from rest.
     #[arg(long, default_value_t = 500)]
     pub steps: usize,
@@ -117,60 +70,18 @@ pub fn run(args: Args) -> Result<()> {
     }
     arch.run(args.steps);
     if let Some(path) = &args.plot {
-        // A genome file is named by its file name: a long path would crowd the title.
-        let genome_name = Path::new(&args.genome)
-            .file_name()
-            .map_or_else(|| args.genome.clone(), |n| n.to_string_lossy().into_owned());
-        let title = format!(
-            "Fields of {genome_name} after {} steps from rest (seed {}{})",
-            args.steps,
-            args.seed,
-            if settings.noise { "" } else { ", no noise" }
-        );
+        let title = figures::fields::title(&args.genome, args.steps, args.seed, settings.noise);
         figures::fields::draw(&arch, &title, path)
             .with_context(|| format!("cannot draw {}", path.display()))?;
     }
     if args.json {
-        let fields: Vec<_> = (0..arch.field_count())
-            .map(|i| {
-                json!({
-                    "id": arch.field_ids()[i],
-                    "u": arch.activation(i).iter().map(|&v| v as f64).collect::<Vec<f64>>(),
-                    "bumps": arch.bumps(i),
-                })
-            })
-            .collect();
-        println!(
+        let report = evolution::field_text::fields_json(&arch, args.steps);
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        print!(
             "{}",
-            serde_json::to_string(&json!({"steps": args.steps, "fields": fields}))?
+            evolution::field_text::fields_text(&arch, args.steps, args.seed)
         );
-        return Ok(());
-    }
-    println!(
-        "{} steps from rest, seed {}{}",
-        args.steps,
-        args.seed,
-        if settings.noise { "" } else { ", no noise" }
-    );
-    for i in 0..arch.field_count() {
-        let id = arch.field_ids()[i];
-        let role = evolution::genome::ids::describe(id);
-        let bumps = arch.bumps(i);
-        let summary = if bumps.is_empty() {
-            format!("no bump (max u {:.3})", arch.max_activation(i))
-        } else {
-            bumps
-                .iter()
-                .map(|b| {
-                    format!(
-                        "bump at {:.1} (amplitude {:.3}, width {:.0})",
-                        b.centroid, b.amplitude, b.width
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join("; ")
-        };
-        println!("  nf{id} {role:<16} {summary}");
     }
     Ok(())
 }

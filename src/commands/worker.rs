@@ -51,7 +51,9 @@ pub fn run(args: Args) -> Result<()> {
     if !(args.status_every > 0.0 && args.status_every.is_finite()) {
         bail!("--status-every must be a positive number of seconds");
     }
-    let name = args.name.unwrap_or_else(default_name);
+    let name = args
+        .name
+        .unwrap_or_else(cluster::names::default_worker_name);
     cluster::names::check_token("--name", &name)?;
     let mut build = BuildDigest::current();
     if let Some(commit) = args.claim_commit {
@@ -73,24 +75,4 @@ pub fn run(args: Args) -> Result<()> {
     };
     cluster::worker::run_worker(options)?;
     Ok(())
-}
-
-/// `<host>-<process id>`, with anything but letters, digits, `-` and `_` left out of the host.
-fn default_name() -> String {
-    let host = std::fs::read_to_string("/etc/hostname")
-        .ok()
-        .or_else(|| std::env::var("HOSTNAME").ok())
-        .unwrap_or_default();
-    let host: String = host
-        .trim()
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
-        .take(40)
-        .collect();
-    let host = if host.is_empty() {
-        "worker".to_string()
-    } else {
-        host
-    };
-    format!("{host}-{}", std::process::id())
 }

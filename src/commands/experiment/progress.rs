@@ -109,23 +109,7 @@ impl jobs::experiment::Progress for Progress {
     /// A run reached its end.
     fn finish(&self, run: RunProgress, plan: &Planned, end: &RunEnd) {
         let success = end.population.succeeded(&end.config);
-        let champion = match &end.population.champion {
-            Some(c) => format!(
-                "champion with {} hidden fields and {} enabled couplings, total {:.4}",
-                c.genome.hidden_count(),
-                c.genome.enabled_count(),
-                c.fitness.total
-            ),
-            None => "no champion".to_string(),
-        };
-        let text = format!(
-            "{} (seed {}): {} after {} generations ({:.1} s), {champion}",
-            plan.name,
-            plan.seed,
-            if success { "success" } else { "no success" },
-            end.population.generation + 1,
-            end.elapsed_s
-        );
+        let text = jobs::experiment::lines::finished_line(plan, end);
         if let Some(bar) = &run.bar {
             bar.finish_and_clear();
             if let Some(m) = &self.multi {
