@@ -213,14 +213,14 @@ impl Figure for ComparisonFigure {
         panel(
             &panels[2],
             "Generations to success",
-            "generations (dots: runs; mark: median, bar: its 95% interval)",
+            "generations (dots: runs; median, 95% interval)",
             &self.generations,
             self.generation_limit * 1.05,
             false,
         )?;
         legend
             .draw(&Text::new(
-                "blue: neatfield studies; red: the paper (100 runs; its generations: median only)",
+                "blue: neatfield studies; red: the paper (100 runs; its generations: median only). Generations: a dot per run, the mark at the median, the bar its 95% interval",
                 (20, 10),
                 ("sans-serif", 18),
             ))
