@@ -72,7 +72,7 @@ pub fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSe
 fn read_checked(folder: &RunFolder) -> Result<EmbodiedSettings, JobsError> {
     let path = folder.path(EMBODIED_SETTINGS_FILE);
     let earlier = |newest: NewestKey| JobsError::Earlier {
-        folder: folder.path("."),
+        folder: folder.dir().to_path_buf(),
         file: EMBODIED_SETTINGS_FILE,
         key: newest.name,
         why: newest.without,

@@ -91,7 +91,7 @@ pub fn run_in_folder(
             .any(|m| m.fitness.as_ref().is_some_and(|f| f.pareto.is_none()));
         if unranked {
             return Err(JobsError::Earlier {
-                folder: folder.path("."),
+                folder: folder.dir().to_path_buf(),
                 file: "checkpoint.json",
                 key: "pareto",
                 why: "its Pareto selection ranked the abstract objectives and two embodied ones, not the episode score's parts",
