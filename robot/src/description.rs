@@ -22,8 +22,8 @@ pub const GRIPPER_LINK: &str = "rg2_base";
 /// The tool-centre-point link, midway between the finger pads.
 pub const TCP_LINK: &str = "tcp";
 
-/// The arm's seven joints A1..A7, base to flange.
-pub const ARM_JOINTS: [&str; 7] = [
+/// The arm's joints A1..A7, base to flange.
+pub const ARM_JOINTS: &[&str] = &[
     "iiwa_joint_1",
     "iiwa_joint_2",
     "iiwa_joint_3",
@@ -33,8 +33,8 @@ pub const ARM_JOINTS: [&str; 7] = [
     "iiwa_joint_7",
 ];
 
-/// The arm's links, base (link 0) to link 7.
-pub const ARM_LINKS: [&str; 8] = [
+/// The arm's links, base (link 0) to the flange's link.
+pub const ARM_LINKS: &[&str] = &[
     "iiwa_link_0",
     "iiwa_link_1",
     "iiwa_link_2",

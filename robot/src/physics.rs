@@ -156,14 +156,14 @@ struct KinematicArm {
     /// The finger bodies, left then right (the children of the finger joints).
     finger_bodies: [RigidBodyHandle; 2],
     /// The commanded joint positions, rad (A1..A7): where the links are after the next step.
-    q: [f64; 7],
+    q: Vec<f64>,
     /// The commanded joint velocities, rad/s.
-    v: [f64; 7],
+    v: Vec<f64>,
 }
 
 impl KinematicArm {
     /// The pose of each kinematic body at `q` (world frame, rapier's types).
-    fn poses(&self, q: &[f64; 7]) -> Vec<(RigidBodyHandle, Pose)> {
+    fn poses(&self, q: &[f64]) -> Vec<(RigidBodyHandle, Pose)> {
         self.links
             .iter()
             .map(|(handle, chain)| {
@@ -284,7 +284,7 @@ fn insert_multibody(
         });
     }
     let robot = SimRobot {
-        arm: take_joints(model, &ARM_JOINTS, &inserted)?,
+        arm: take_joints(model, ARM_JOINTS, &inserted)?,
         fingers: take_joints(model, &FINGER_JOINTS, &inserted)?,
         links,
         kinematic: None,
@@ -507,7 +507,7 @@ fn insert_kinematic(
     }
     let base = pose_from_rapier(&base);
     Ok(SimRobot {
-        arm: take_joints(model, &ARM_JOINTS, &inserted)?,
+        arm: take_joints(model, ARM_JOINTS, &inserted)?,
         fingers,
         links,
         kinematic: Some(KinematicArm {
@@ -515,8 +515,8 @@ fn insert_kinematic(
             links: chains,
             palm,
             finger_bodies,
-            q: [0.0; 7],
-            v: [0.0; 7],
+            q: vec![0.0; ARM_JOINTS.len()],
+            v: vec![0.0; ARM_JOINTS.len()],
         }),
     })
 }
@@ -574,9 +574,9 @@ impl SimRobot {
     /// Sets the arm's motor targets (rad, A1..A7). Targets are used as given: keep successive
     /// targets within the joint velocity limits (see [`crate::motion`]), rapier does not. In the
     /// kinematic fidelity the links are at `q` after the next step.
-    pub fn set_arm_targets(&mut self, world: &mut PhysicsWorld, q: &[f64; 7]) {
+    pub fn set_arm_targets(&mut self, world: &mut PhysicsWorld, q: &[f64]) {
         if self.kinematic.is_some() {
-            self.set_arm_motion(world, q, &[0.0; 7]);
+            self.set_arm_motion(world, q, &vec![0.0; q.len()]);
             return;
         }
         for (joint, &target) in self.arm.iter().zip(q) {
@@ -604,15 +604,14 @@ impl SimRobot {
 
     /// The arm's joint positions (rad, A1..A7) as simulated (in the kinematic fidelity, the
     /// commanded positions the links were placed at).
-    pub fn arm_positions(&self, world: &PhysicsWorld) -> [f64; 7] {
+    pub fn arm_positions(&self, world: &PhysicsWorld) -> Vec<f64> {
         if let Some(k) = &self.kinematic {
-            return k.q;
+            return k.q.clone();
         }
-        let mut q = [0.0; 7];
-        for (value, joint) in q.iter_mut().zip(&self.arm) {
-            *value = position(world, joint);
-        }
-        q
+        self.arm
+            .iter()
+            .map(|joint| position(world, joint))
+            .collect()
     }
 
     /// The finger positions (m, left and right) as simulated; their sum is the opening.
@@ -782,7 +781,7 @@ impl SimRobot {
             multibody.update_rigid_bodies(&mut world.bodies, true);
         }
         let targets: Vec<f64> = q.to_vec();
-        self.set_arm_motion(world, &targets, &[0.0; 7]);
+        self.set_arm_motion(world, &targets, &vec![0.0; targets.len()]);
         self.set_opening_target(world, opening);
     }
 
@@ -795,7 +794,7 @@ impl SimRobot {
         for (slot, &value) in k.q.iter_mut().zip(q) {
             *slot = value;
         }
-        k.v = [0.0; 7];
+        k.v.iter_mut().for_each(|v| *v = 0.0);
         for (handle, pose) in k.poses(&k.q) {
             if let Some(body) = world.bodies.get_mut(handle) {
                 body.set_position(pose, true);
@@ -903,7 +902,7 @@ impl SimRobot {
 
     /// The poses the kinematic fidelity gives its kinematic bodies at joint positions `q`
     /// (world frame): every arm link and the palm. Empty for the multibody.
-    pub fn kinematic_link_poses(&self, q: &[f64; 7]) -> Vec<(RigidBodyHandle, crate::Pose)> {
+    pub fn kinematic_link_poses(&self, q: &[f64]) -> Vec<(RigidBodyHandle, crate::Pose)> {
         self.kinematic.as_ref().map_or_else(Vec::new, |k| {
             k.poses(q)
                 .into_iter()

@@ -173,14 +173,23 @@ impl Robot {
             return Err(RobotError::Settings { problems });
         }
         let chain = model.arm_to_tcp()?;
+        if settings.home.len() != chain.dof() {
+            return Err(RobotError::Settings {
+                problems: vec![format!(
+                    "skills.home has {} angles for an arm of {} joints",
+                    settings.home.len(),
+                    chain.dof()
+                )],
+            });
+        }
         let limits: Vec<AxisLimits> = chain
             .limits()
             .iter()
-            .zip(IIWA14_ACCELERATIONS)
+            .zip(IIWA14_ACCELERATIONS.iter().copied())
             .map(|(l, a)| AxisLimits::new(l, a))
             .collect();
         let mut sim = insert_robot_as(model, world, pose_to_rapier(&base), gains, dynamics)?;
-        let home: Vec<f64> = settings.home.to_vec();
+        let home: Vec<f64> = settings.home.clone();
         // The RG2's width changes at the URDF's finger velocity.
         let opening_rate = model
             .joint(crate::description::FINGER_JOINTS[0])
@@ -193,9 +202,11 @@ impl Robot {
                 .unwrap_or_default()
         });
         let bodies = sim.links.iter().map(|(_, h)| *h).collect();
-        let palm = sim
-            .link(crate::description::GRIPPER_LINK)
-            .or_else(|| sim.link(crate::description::ARM_LINKS[7]));
+        let palm = sim.link(crate::description::GRIPPER_LINK).or_else(|| {
+            crate::description::ARM_LINKS
+                .last()
+                .and_then(|l| sim.link(l))
+        });
         let mut robot = Self {
             chain,
             limits,
@@ -457,7 +468,7 @@ impl Robot {
             (_, Phase::Finished) => Ok(false),
             (Skill::Home, Phase::GoHome) | (Skill::Withdraw, Phase::GoHome) => {
                 self.opening = s.open_width_m;
-                self.goal = s.home.to_vec();
+                self.goal = s.home.clone();
                 Ok(self.settled(world))
             }
             (Skill::MoveTo(pose), Phase::Moving) => {
@@ -717,7 +728,7 @@ impl Robot {
         let local = self.base.inverse() * target;
         let options = IkOptions {
             max_iterations: iterations,
-            rest_posture: Some(self.settings.home.to_vec()),
+            rest_posture: Some(self.settings.home.clone()),
             ..IkOptions::default()
         };
         let p = target.translation.vector;
@@ -755,7 +766,7 @@ impl Robot {
         let local = self.base.inverse() * target;
         let options = IkOptions {
             max_iterations: iterations,
-            rest_posture: Some(self.settings.home.to_vec()),
+            rest_posture: Some(self.settings.home.clone()),
             ..IkOptions::default()
         };
         match ik::solve(&self.chain, &local, &self.goal, &options) {

@@ -94,8 +94,8 @@ pub struct SkillSettings {
     /// Fraction of the limits used while carrying with the partner (the human sets the pace;
     /// below 1 because the motors overshoot a commanded speed by a few per cent).
     pub follow_speed: f64,
-    /// Home posture, rad (A1..A7): tool down, clear of the table.
-    pub home: [f64; 7],
+    /// Home posture, rad, one angle per arm joint: tool down, clear of the table.
+    pub home: Vec<f64>,
     /// Height of the pre-grasp pose above the grasp pose, m.
     pub approach_height_m: f64,
     /// Height a small frame is lifted after the grasp, m (high enough to carry it over a hand
@@ -143,7 +143,7 @@ impl Default for SkillSettings {
         Self {
             speed: 0.5,
             follow_speed: 0.9,
-            home: [0.0, 0.2, 0.0, -1.6, 0.0, 1.3416, 0.0],
+            home: vec![0.0, 0.2, 0.0, -1.6, 0.0, 1.3416, 0.0],
             approach_height_m: 0.10,
             lift_height_m: 0.25,
             retreat_height_m: 0.10,
@@ -210,7 +210,7 @@ impl SkillSettings {
             ));
         }
         if self.home.iter().any(|q| !q.is_finite()) {
-            problems.push("skills.home must be seven finite angles".to_string());
+            problems.push("skills.home must be finite angles".to_string());
         }
         problems
     }

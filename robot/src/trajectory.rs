@@ -6,7 +6,7 @@ use crate::model::JointLimits;
 
 /// The iiwa 14's joint accelerations, rad/s^2 (Drake's `drake:acceleration`; docs/method.md,
 /// Robot 1.1); URDF has no acceleration limits, so they live here.
-pub const IIWA14_ACCELERATIONS: [f64; 7] = [8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
+pub const IIWA14_ACCELERATIONS: &[f64] = &[8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
 
 /// Speed below which a joint counts as stopped, rad/s or m/s (rounding, not motion).
 const STOPPED_SPEED: f64 = 1e-9;
@@ -149,7 +149,7 @@ mod tests {
     use super::*;
 
     fn limits() -> Vec<AxisLimits> {
-        (0..7)
+        (0..IIWA14_ACCELERATIONS.len())
             .map(|i| AxisLimits {
                 lower: -2.0,
                 upper: 2.0,
@@ -163,18 +163,18 @@ mod tests {
     fn reaches_the_goal_within_velocity_and_acceleration_limits() {
         let limits = limits();
         let goal = [1.0, -0.5, 0.3, 1.5, -1.0, 0.2, 0.0];
-        let mut m = JointMotion::at_rest(&[0.0; 7]);
+        let mut m = JointMotion::at_rest(&vec![0.0; limits.len()]);
         let dt = 1.0 / 240.0;
         let mut v_prev = m.v.clone();
         for step in 0..2400 {
             // Change of mind half-way: the motion bends without breaking the limits.
             let g: Vec<f64> = if step < 100 {
-                vec![-1.0; 7]
+                vec![-1.0; limits.len()]
             } else {
                 goal.to_vec()
             };
             m.step(&g, &limits, 0.8, dt);
-            for i in 0..7 {
+            for i in 0..limits.len() {
                 assert!(m.v[i].abs() <= limits[i].velocity * 0.8 + 1e-9);
                 let a = (m.v[i] - v_prev[i]).abs() / dt;
                 assert!(
@@ -193,9 +193,9 @@ mod tests {
     #[test]
     fn a_goal_beyond_the_limits_stops_at_the_limit() {
         let limits = limits();
-        let mut m = JointMotion::at_rest(&[0.0; 7]);
+        let mut m = JointMotion::at_rest(&vec![0.0; limits.len()]);
         for _ in 0..5000 {
-            m.step(&[5.0; 7], &limits, 1.0, 1.0 / 240.0);
+            m.step(&vec![5.0; limits.len()], &limits, 1.0, 1.0 / 240.0);
         }
         assert!(m.q.iter().all(|&q| q == 2.0));
     }

@@ -76,7 +76,7 @@ fn arm_mass_is_the_kuka_29_9_kg_and_each_link_matches_the_table() {
             .map(|i| i.mass);
         assert_eq!(got, Some(mass), "{name}");
     }
-    let arm = model.mass_of(&ARM_LINKS).unwrap();
+    let arm = model.mass_of(ARM_LINKS).unwrap();
     assert!((arm - 29.9).abs() < 1e-3, "arm mass {arm}");
     // The RG2 adds its body (0.65 kg) and two 0.25 kg pads.
     assert!(

@@ -42,7 +42,10 @@ fn the_shipped_profile_fits_its_urdf_and_the_codes_constants() {
         .check_model(&model, "shipped")
         .expect("the profile fits its URDF");
     assert_eq!(profile.arm_dof(), ARM_JOINTS.len());
-    assert_eq!(profile.arm.joints, ARM_JOINTS.map(String::from).to_vec());
+    assert_eq!(
+        profile.arm.joints,
+        ARM_JOINTS.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    );
     assert_eq!(profile.arm.home, SkillSettings::default().home.to_vec());
     assert_eq!(profile.arm.accelerations, IIWA14_ACCELERATIONS.to_vec());
     assert_eq!(

@@ -337,7 +337,7 @@ fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
         scene.frame_states(),
         &[FrameState::OnTable, FrameState::OnTable]
     );
-    let home = scene.settings().skills.home;
+    let home = scene.settings().skills.home.clone();
     let q = scene.robot().sim().arm_positions(scene.world());
     assert!(
         q.iter().zip(home).all(|(a, b)| (a - b).abs() < 0.02),
