@@ -605,13 +605,27 @@ impl SimRobot {
     /// The arm's joint positions (rad, A1..A7) as simulated (in the kinematic fidelity, the
     /// commanded positions the links were placed at).
     pub fn arm_positions(&self, world: &PhysicsWorld) -> Vec<f64> {
-        if let Some(k) = &self.kinematic {
-            return k.q.clone();
+        let mut q = vec![0.0; self.arm.len()];
+        self.read_arm_positions(world, &mut q);
+        q
+    }
+
+    /// [`SimRobot::arm_positions`] written into `out` without allocating (every control step
+    /// reads them); returns how many joints were written (the arm's, at most `out.len()`).
+    pub fn read_arm_positions(&self, world: &PhysicsWorld, out: &mut [f64]) -> usize {
+        match &self.kinematic {
+            Some(k) => {
+                for (slot, &q) in out.iter_mut().zip(&k.q) {
+                    *slot = q;
+                }
+            }
+            None => {
+                for (slot, joint) in out.iter_mut().zip(&self.arm) {
+                    *slot = position(world, joint);
+                }
+            }
         }
-        self.arm
-            .iter()
-            .map(|joint| position(world, joint))
-            .collect()
+        self.arm.len().min(out.len())
     }
 
     /// The finger positions (m, left and right) as simulated; their sum is the opening.

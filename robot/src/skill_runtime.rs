@@ -9,6 +9,7 @@ use crate::error::{RobotError, SkillError};
 use crate::ik::{self, IkOptions};
 use crate::model::RobotModel;
 use crate::physics::{insert_robot_as, pose_to_rapier, ArmDynamics, MotorGains, SimRobot};
+use crate::profile::MAX_ARM_JOINTS;
 use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
 use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
 use crate::{Chain, Pose};
@@ -296,8 +297,13 @@ impl Robot {
 
     /// The tool-centre pose in the world at the simulated joint angles.
     pub fn tcp(&self, world: &PhysicsWorld) -> Pose {
-        let q = self.sim.arm_positions(world);
-        self.base * self.chain.forward(&q).unwrap_or_else(|_| Pose::identity())
+        let mut buffer = [0.0; MAX_ARM_JOINTS];
+        let n = self.sim.read_arm_positions(world, &mut buffer);
+        self.base
+            * self
+                .chain
+                .forward(&buffer[..n])
+                .unwrap_or_else(|_| Pose::identity())
     }
 
     /// The gripper opening as simulated, m.
@@ -712,8 +718,10 @@ impl Robot {
         if !self.motion.has_arrived(&self.goal, COMMAND_ARRIVED_RAD) {
             return false;
         }
-        let q = self.sim.arm_positions(world);
-        q.iter()
+        let mut buffer = [0.0; MAX_ARM_JOINTS];
+        let n = self.sim.read_arm_positions(world, &mut buffer);
+        buffer[..n]
+            .iter()
             .zip(&self.goal)
             .all(|(a, b)| (a - b).abs() <= self.settings.settle_tolerance_rad)
     }
