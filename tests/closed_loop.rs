@@ -2,6 +2,7 @@
 //! scenario and on the regression layouts, so is the embodied run's champion on the scenarios, a
 //! genome wrong on purpose is caught, and the episode report has its documented shape.
 
+use sim::Task as _;
 use std::process::Output;
 
 use evolution::Genome;
@@ -42,8 +43,15 @@ fn assert_right_on_every_table1_scenario_in(
     let spec = genome.architecture();
     for name in scenarios::scenario::BUILTIN {
         let scenario = Scenario::builtin(name).expect("built-in scenario");
-        let result =
-            run_scenario(&spec, &Default::default(), &scenario, settings, 1).expect("episode");
+        let result = run_scenario(
+            &sim::packing::Packing,
+            &spec,
+            &Default::default(),
+            &scenario,
+            settings,
+            1,
+        )
+        .expect("episode");
         let j = &result.judgement;
         let wrong: Vec<_> = j.responses.iter().filter(|r| !r.correct).collect();
         assert!(wrong.is_empty(), "{who}, {name}: {wrong:?}");
@@ -54,7 +62,7 @@ fn assert_right_on_every_table1_scenario_in(
         );
         // The paper's identity: every large frame carried jointly, every small one by one agent.
         assert!(
-            j.task_complete(&result.outcome.record.kinds),
+            sim::packing::Packing.task_complete(j, &result.outcome.record),
             "{who}, {name}: {:?}",
             j.counts
         );
@@ -138,6 +146,7 @@ fn a_robot_slow_to_give_way_scores_low_promptness() {
     let settings = EmbodiedSettings::default();
     let run = |genome: &Genome| {
         run_scenario(
+            &sim::packing::Packing,
             &genome.architecture(),
             &Default::default(),
             &scenario,
@@ -209,8 +218,15 @@ fn a_frame_packed_jointly_stays_in_the_container() {
     let scenario = Scenario::resolve("random-20045").expect("regression scenario");
     let spec = deployed().architecture();
     let settings = EmbodiedSettings::default();
-    let result =
-        run_scenario(&spec, &Default::default(), &scenario, &settings, 20045).expect("episode");
+    let result = run_scenario(
+        &sim::packing::Packing,
+        &spec,
+        &Default::default(),
+        &scenario,
+        &settings,
+        20045,
+    )
+    .expect("episode");
     let report = &result.outcome.report;
     assert!(report.failure.is_none(), "{:?}", report.failure);
     for k in 0..4 {
@@ -233,6 +249,7 @@ fn frames_let_go_at_once_by_both_partners_both_end_in_the_container() {
     let scenario = Scenario::resolve("random-30384").expect("regression scenario");
     let spec = deployed().architecture();
     let result = run_scenario(
+        &sim::packing::Packing,
         &spec,
         &Default::default(),
         &scenario,
@@ -251,7 +268,7 @@ fn frames_let_go_at_once_by_both_partners_both_end_in_the_container() {
         report.events
     );
     assert_eq!(result.judgement.wrong, 0);
-    assert!(result.judgement.task_complete(&result.outcome.record.kinds));
+    assert!(sim::packing::Packing.task_complete(&result.judgement, &result.outcome.record));
 }
 
 #[test]
@@ -440,8 +457,15 @@ fn a_pick_that_fails_is_not_retried_before_its_cooldown() {
     // The human takes one small frame; the robot goes for the other.
     let scenario = Scenario::builtin("table1-s2l0").expect("built-in scenario");
     let spec = deployed().architecture();
-    let result =
-        run_scenario(&spec, &Default::default(), &scenario, &settings, 1).expect("episode");
+    let result = run_scenario(
+        &sim::packing::Packing,
+        &spec,
+        &Default::default(),
+        &scenario,
+        &settings,
+        1,
+    )
+    .expect("episode");
     let failed: Vec<f64> = result
         .outcome
         .report

@@ -16,6 +16,7 @@ fn deployed() -> Genome {
 fn run(name: &str, settings: &EmbodiedSettings) -> ScenarioResult {
     let scenario = Scenario::builtin(name).expect("built-in scenario");
     run_scenario(
+        &sim::packing::Packing,
         &deployed().architecture(),
         &Default::default(),
         &scenario,

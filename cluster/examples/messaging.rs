@@ -53,7 +53,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let settings = sim::fitness::EmbodiedSettings::default();
     let dnf = controller::DnfSettings::default();
     let started = Instant::now();
-    let result = sim::fitness::run_scenario(&genome.architecture(), &dnf, &scenario, &settings, 1)?;
+    let result = sim::fitness::run_scenario(
+        &sim::packing::Packing,
+        &genome.architecture(),
+        &dnf,
+        &scenario,
+        &settings,
+        1,
+    )?;
     let episode_ms = started.elapsed().as_secs_f64() * 1e3;
     let outcome = Outcome::Episode(Box::new(result.outcome));
     let json = serde_json::to_vec(&outcome)?.len();

@@ -485,6 +485,7 @@ impl EpisodeRunner for Coordinator {
         let payloads = jobs
             .iter()
             .map(|j| Payload::Episode {
+                task: (j.task.name() != sim::DEFAULT_TASK).then(|| j.task.name().to_string()),
                 spec: j.spec.clone(),
                 dnf: *j.dnf,
                 scenario: j.scenario.into(),
@@ -496,7 +497,9 @@ impl EpisodeRunner for Coordinator {
         jobs.iter()
             .zip(outcomes)
             .map(|(job, outcome)| match outcome {
-                Outcome::Episode(o) => Ok(Ok(judged(&job.scenario.name, *o, job.settings))),
+                Outcome::Episode(o) => {
+                    Ok(Ok(judged(job.task, &job.scenario.name, *o, job.settings)))
+                }
                 // What the local run's error would have said.
                 Outcome::Failed(message) => Ok(Err(SceneError::Remote(message))),
                 other => Err(format!("a worker answered an episode with {other:?}").into()),

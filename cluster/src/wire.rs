@@ -124,6 +124,9 @@ pub enum Payload {
     },
     /// One closed-loop episode.
     Episode {
+        /// The task, unless it is the default (packing), so packing's jobs read as before.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        task: Option<String>,
         /// The controller's architecture.
         spec: ArchitectureSpec,
         /// The field settings.
@@ -144,7 +147,18 @@ impl Payload {
     pub fn settings_digest(&self) -> String {
         let text = match self {
             Payload::Abstract { protocol, dnf, .. } => serde_json::to_vec(&(protocol, dnf)),
-            Payload::Episode { dnf, settings, .. } => serde_json::to_vec(&(dnf, settings)),
+            Payload::Episode {
+                dnf,
+                settings,
+                task: None,
+                ..
+            } => serde_json::to_vec(&(dnf, settings)),
+            Payload::Episode {
+                dnf,
+                settings,
+                task: Some(task),
+                ..
+            } => serde_json::to_vec(&(dnf, settings, task)),
         };
         // Serialising plain data does not fail; an empty digest would never match.
         digest(&text.unwrap_or_default())

@@ -51,14 +51,19 @@ pub fn execute(payload: &Payload) -> Outcome {
             )
         }
         Payload::Episode {
+            task,
             spec,
             dnf,
             scenario,
             settings,
             seed,
         } => {
+            let task = match tasks::named(task.as_deref()) {
+                Ok(task) => task,
+                Err(e) => return Outcome::Failed(e.to_string()),
+            };
             let scenario: Scenario = scenario.clone().into();
-            match run_scenario(spec, dnf, &scenario, settings, *seed) {
+            match run_scenario(task, spec, dnf, &scenario, settings, *seed) {
                 Ok(result) => Outcome::Episode(Box::new(result.outcome)),
                 Err(e) => Outcome::Failed(e.to_string()),
             }

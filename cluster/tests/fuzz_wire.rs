@@ -70,6 +70,7 @@ fn jobs() -> Vec<Value> {
             floor: Some(0.5),
         }),
         job(Payload::Episode {
+            task: None,
             spec: genome().architecture(),
             dnf: DnfSettings::default(),
             scenario: WireScenario::from(&scenario),
@@ -86,6 +87,7 @@ fn jobs() -> Vec<Value> {
 fn results() -> Vec<Value> {
     let scenario = Scenario::builtin("table1-s1l0").expect("a Table 1 scenario");
     let episode = sim::fitness::run_scenario(
+        &sim::packing::Packing,
         &genome().architecture(),
         &DnfSettings::default(),
         &scenario,

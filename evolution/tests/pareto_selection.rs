@@ -185,6 +185,7 @@ fn a_resumed_pareto_run_ends_as_the_uninterrupted_one() {
     let _ = std::fs::remove_dir_all(&base);
     let config = pareto(60, 8);
     let info = RunInfo {
+        task: None,
         seed: 5,
         fitness: evolution::run::FitnessKind::Abstract,
         protocol: "toy".into(),

@@ -102,6 +102,7 @@ fn a_resumed_run_ends_as_the_uninterrupted_one() {
     let _ = std::fs::remove_dir_all(&base);
     let config = config(100, 10);
     let info = RunInfo {
+        task: None,
         seed: 5,
         fitness: evolution::run::FitnessKind::Abstract,
         protocol: "toy".into(),

@@ -161,6 +161,7 @@ fn genome(base: &Genome, hidden: usize, couplings: usize) -> Genome {
 fn write_run(dir: &Path, seed: u64, run: &HandMade) {
     let config = config(run.limit);
     let info = RunInfo {
+        task: None,
         seed,
         fitness: evolution::run::FitnessKind::Abstract,
         protocol: "paper".to_string(),

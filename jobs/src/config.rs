@@ -7,18 +7,12 @@ use evolution::run::FitnessKind;
 
 use crate::error::JobsError;
 
-/// The abstract evaluation of an embodied run, its pre-filter: the paper's seven objectives on
-/// four layouts. On the paper's single layout alone, genomes learn its three positions and then
-/// miss complementary responses in episodes whose frames are 12 cm apart.
-pub const EMBODIED_PROTOCOL: &str = "paper-layouts";
-
-/// The protocol a run uses unless it names one: the paper's, or [`EMBODIED_PROTOCOL`] for an
-/// embodied run.
-pub fn default_protocol(fitness: FitnessKind) -> &'static str {
-    match fitness {
-        FitnessKind::Embodied => EMBODIED_PROTOCOL,
-        FitnessKind::Abstract => scenarios::protocol::PAPER_PROTOCOL,
-    }
+/// The protocol a run of `task` uses unless it names one: the task's abstract protocol, or its
+/// pre-filter for an embodied run (packing's: the paper's seven objectives on four layouts; on
+/// the paper's single layout alone, genomes learn its three positions and then miss
+/// complementary responses in episodes whose frames are 12 cm apart).
+pub fn default_protocol(task: &dyn sim::Task, fitness: FitnessKind) -> &'static str {
+    task.default_protocol(fitness.is_embodied())
 }
 
 /// The configuration a run of this fitness starts from: the paper's, or for an embodied run

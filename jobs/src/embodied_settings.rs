@@ -54,7 +54,11 @@ const NEWEST_KEYS: [NewestKey; 3] = [
 /// the run starts and read from it when it resumes, so that a resumed run scores as it started.
 /// A folder whose settings predate welded grasps (`scene.skills.weld_grasp`) was scored by
 /// another fitness and is refused rather than continued under this one.
-pub fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSettings, JobsError> {
+pub fn embodied_settings(
+    task: &dyn sim::Task,
+    folder: &RunFolder,
+    resumed: bool,
+) -> Result<EmbodiedSettings, JobsError> {
     let path = folder.path(EMBODIED_SETTINGS_FILE);
     if resumed {
         return read_checked(folder);
@@ -63,7 +67,7 @@ pub fn embodied_settings(folder: &RunFolder, resumed: bool) -> Result<EmbodiedSe
     if path.exists() {
         return read_embodied_settings(&path);
     }
-    let settings = EmbodiedSettings::default();
+    let settings = task.default_settings();
     write_embodied_settings(folder, &settings)?;
     Ok(settings)
 }
@@ -119,6 +123,44 @@ pub fn read_embodied_settings(path: &Path) -> Result<EmbodiedSettings, JobsError
     })
 }
 
+/// Reads embodied settings from `path` over `defaults` (a task's): every key the file leaves
+/// out keeps the defaults' value. Over packing's defaults this is [`read_embodied_settings`].
+pub fn read_embodied_settings_over(
+    path: &Path,
+    defaults: &EmbodiedSettings,
+) -> Result<EmbodiedSettings, JobsError> {
+    if *defaults == EmbodiedSettings::default() {
+        return read_embodied_settings(path);
+    }
+    let text = std::fs::read_to_string(path).map_err(|source| JobsError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let bad = |source| JobsError::EmbodiedSettings {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file: toml::Table = toml::from_str(&text).map_err(bad)?;
+    let base = toml::Table::try_from(defaults).map_err(|source| JobsError::TomlWrite {
+        what: "the task's embodied settings",
+        source,
+    })?;
+    let merged = merge(base, file);
+    toml::Value::Table(merged).try_into().map_err(bad)
+}
+
+/// `over`'s keys over `base`'s, tables merged key by key.
+fn merge(mut base: toml::Table, over: toml::Table) -> toml::Table {
+    for (key, value) in over {
+        let merged = match (base.remove(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => toml::Value::Table(merge(b, o)),
+            (_, value) => value,
+        };
+        base.insert(key, merged);
+    }
+    base
+}
+
 /// Keeps an embodied run's settings in its folder.
 pub fn write_embodied_settings(
     folder: &RunFolder,
@@ -135,6 +177,7 @@ pub fn write_embodied_settings(
 /// The settings a run's new champions are shown in: those kept in an embodied run's folder,
 /// else the defaults.
 pub fn shown_settings(
+    task: &dyn sim::Task,
     folder: &RunFolder,
     fitness: evolution::run::FitnessKind,
 ) -> Result<EmbodiedSettings, JobsError> {
@@ -142,6 +185,6 @@ pub fn shown_settings(
     if fitness.is_embodied() && path.exists() {
         read_embodied_settings(&path)
     } else {
-        Ok(EmbodiedSettings::default())
+        Ok(task.default_settings())
     }
 }

@@ -8,6 +8,12 @@ use thiserror::Error;
 /// Why a run or an experiment could not start, go on or be summed up.
 #[derive(Debug, Error)]
 pub enum JobsError {
+    /// A run, experiment or file names a task no registry entry has.
+    #[error(transparent)]
+    UnknownTask(#[from] tasks::UnknownTask),
+    /// A task's ports are no genome interface.
+    #[error(transparent)]
+    BadInterface(#[from] tasks::BadInterface),
     /// The evolution configuration cannot be read.
     #[error(transparent)]
     Config(#[from] evolution::ConfigError),

@@ -87,6 +87,7 @@ pub fn check_share(share: f64) -> Result<(), SceneError> {
 
 /// The embodied evaluator: abstract pre-filter, then closed-loop episodes.
 pub struct EmbodiedEvaluator<'a> {
+    task: &'static dyn sim::Task,
     protocol: Protocol,
     dnf: DnfSettings,
     /// The episodes of selection: the settings given, the arm in `episodes.dynamics`.
@@ -137,6 +138,7 @@ impl<'a> EmbodiedEvaluator<'a> {
     /// An evaluator over the episodes of `settings`; a genome runs them only if every abstract
     /// objective is at least `prefilter`.
     pub fn new(
+        task: &'static dyn sim::Task,
         protocol: Protocol,
         dnf: DnfSettings,
         settings: EmbodiedSettings,
@@ -160,14 +162,22 @@ impl<'a> EmbodiedEvaluator<'a> {
                 message: format!("the pre-filter threshold must be in [0, 1], not {prefilter}"),
             });
         }
-        let named = settings.episodes.named()?;
+        let problems = task.problems(&settings);
+        if !problems.is_empty() {
+            return Err(SceneError::Settings {
+                origin: format!("embodied evaluation of task `{}`", task.name()),
+                message: problems.join("; "),
+            });
+        }
+        let named = settings.episodes.named(task)?;
         // Drawn once to check the settings even when each evaluation draws its own.
-        let random = settings.episodes.random_for(0, &settings.scene)?;
+        let random = settings.episodes.random_for(task, 0, &settings.scene)?;
         let fixed_random = (settings.episodes.random_draw == RandomDraw::Fixed).then_some(random);
         let confirm_settings = settings.clone();
         let mut settings = settings;
         settings.scene.robot.dynamics = settings.episodes.dynamics;
         Ok(Self {
+            task,
             protocol,
             dnf,
             settings,
@@ -262,10 +272,10 @@ impl<'a> EmbodiedEvaluator<'a> {
     }
 
     /// Whether an episode was right: every response right, every frame handled, nothing failed.
-    fn right(r: &ScenarioResult) -> bool {
+    fn right(&self, r: &ScenarioResult) -> bool {
         r.judgement.wrong == 0
             && r.outcome.report.failure.is_none()
-            && r.judgement.task_complete(&r.outcome.record.kinds)
+            && self.task.task_complete(&r.judgement, &r.outcome.record)
     }
 
     /// Runs the episodes of `genomes` (spec, seed) in stages: the named scenarios, then the
@@ -282,27 +292,28 @@ impl<'a> EmbodiedEvaluator<'a> {
     ) -> Result<Vec<Option<Vec<ScenarioResult>>>, String> {
         let mut plans = Vec::with_capacity(genomes.len());
         for &(spec, seed) in genomes {
-            let rest = match &self.fixed_random {
-                Some(fixed) => std::borrow::Cow::Borrowed(fixed.as_slice()),
-                None => match self
-                    .settings
-                    .episodes
-                    .random_for(seed, &self.settings.scene)
-                {
-                    Ok(drawn) => std::borrow::Cow::Owned(drawn),
-                    Err(_) => {
-                        plans.push(EpisodePlan {
-                            spec,
-                            seed,
-                            rest: std::borrow::Cow::Borrowed(&[][..]),
-                            results: Vec::new(),
-                            going: false,
-                            failed: true,
-                        });
-                        continue;
-                    }
-                },
-            };
+            let rest =
+                match &self.fixed_random {
+                    Some(fixed) => std::borrow::Cow::Borrowed(fixed.as_slice()),
+                    None => match self.settings.episodes.random_for(
+                        self.task,
+                        seed,
+                        &self.settings.scene,
+                    ) {
+                        Ok(drawn) => std::borrow::Cow::Owned(drawn),
+                        Err(_) => {
+                            plans.push(EpisodePlan {
+                                spec,
+                                seed,
+                                rest: std::borrow::Cow::Borrowed(&[][..]),
+                                results: Vec::new(),
+                                going: false,
+                                failed: true,
+                            });
+                            continue;
+                        }
+                    },
+                };
             plans.push(EpisodePlan {
                 spec,
                 seed,
@@ -341,6 +352,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                 for (i, scenario) in scenarios.iter().enumerate() {
                     owners.push(p);
                     jobs.push(EpisodeJob {
+                        task: self.task,
                         spec: plan.spec,
                         dnf: &self.dnf,
                         scenario,
@@ -380,7 +392,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                     self.confirmation_episodes
                         .fetch_add(results.len(), Ordering::Relaxed);
                 }
-                plan.going = results.iter().all(Self::right);
+                plan.going = results.iter().all(|r| self.right(r));
                 plan.results.extend(results);
             }
         }
@@ -453,7 +465,7 @@ impl<'a> EmbodiedEvaluator<'a> {
             .and_then(|p| p.evidence)
             .unwrap_or_default();
         let score_sum = results.iter().map(|r| r.fitness.total).sum::<f64>();
-        let successes = results.iter().filter(|r| Self::right(r)).count();
+        let successes = results.iter().filter(|r| self.right(r)).count();
         let evidence = known.add(results.len() as u64, successes as u64, score_sum);
         let score = evidence.mean_score();
         // 1 only when every episode ever seen of the genome was right, or its record is

@@ -1,5 +1,5 @@
 //! Where a genome a command names comes from: a file, or one of the genomes shipped with
-//! neatfield (`scenarios::genomes`), so every command reads `--genome` alike.
+//! neatfield (every task's, `tasks::genome`), so every command reads `--genome` alike.
 
 use std::path::Path;
 
@@ -20,7 +20,7 @@ pub enum GenomeSourceError {
         source: GenomeError,
     },
     /// Neither a file nor a shipped genome.
-    #[error("no genome file `{name}` (and no built-in genome of that name; built-in: {})", scenarios::genomes::builtin_names().join(", "))]
+    #[error("no genome file `{name}` (and no built-in genome of that name; built-in: {})", tasks::genome_names().join(", "))]
     Unknown {
         /// What was asked for.
         name: String,
@@ -33,12 +33,15 @@ pub fn load_genome(name_or_path: &str) -> Result<Genome, GenomeSourceError> {
     if path.exists() {
         return Genome::load(path).map_err(GenomeSourceError::File);
     }
-    match scenarios::genomes::builtin(name_or_path) {
-        Some(text) => Genome::from_json_str(text, &format!("built-in genome `{name_or_path}`"))
-            .map_err(|source| GenomeSourceError::Broken {
-                name: name_or_path.to_string(),
-                source,
-            }),
+    match tasks::genome(name_or_path) {
+        Some((_, text)) => {
+            Genome::from_json_str(text, &format!("built-in genome `{name_or_path}`")).map_err(
+                |source| GenomeSourceError::Broken {
+                    name: name_or_path.to_string(),
+                    source,
+                },
+            )
+        }
         None => Err(GenomeSourceError::Unknown {
             name: name_or_path.to_string(),
         }),

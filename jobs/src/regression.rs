@@ -8,7 +8,7 @@ use controller::DnfSettings;
 use evolution::Genome;
 use rayon::prelude::*;
 use scenarios::fluency::{fluency_rows, FluencyRow};
-use scenarios::oracle::{table1, Table1Row};
+use scenarios::oracle::{summary, SummaryRow};
 use scenarios::{LayoutRules, Scenario};
 use sim::fitness::{EmbodiedSettings, ScenarioResult};
 use sim::runner::{EpisodeJob, EpisodeRunner, LocalRunner};
@@ -19,6 +19,8 @@ use crate::error::JobsError;
 /// A regression asked for.
 #[derive(Debug, Clone)]
 pub struct Regression {
+    /// The task.
+    pub task: &'static dyn sim::Task,
     /// The genome.
     pub genome: Genome,
     /// Random layouts to run.
@@ -38,6 +40,8 @@ pub struct Regression {
 /// A regression run: its episodes and what recording them left.
 #[derive(Debug)]
 pub struct RegressionOutcome {
+    /// The task.
+    pub task: &'static dyn sim::Task,
     /// The layouts and scripts, in order.
     pub scenarios: Vec<Scenario>,
     /// Each one's episode, judged and scored.
@@ -53,7 +57,7 @@ impl Regression {
     pub fn scenarios(&self) -> Result<Vec<Scenario>, JobsError> {
         (0..self.layouts as u64)
             .map(|i| {
-                Scenario::random(
+                self.task.random_scenario(
                     self.seed + i,
                     &LayoutRules::default(),
                     &self.settings.scene.hand,
@@ -103,6 +107,7 @@ impl Regression {
     /// What episode `i` of `scenario` runs with.
     fn inputs(&self, i: usize, scenario: &Scenario) -> logs::EpisodeInputs {
         logs::EpisodeInputs {
+            task: self.task,
             genome: self.genome.clone(),
             scenario: scenario.clone(),
             dnf: self.dnf,
@@ -140,6 +145,7 @@ impl Regression {
                     .iter()
                     .enumerate()
                     .map(|(i, s)| EpisodeJob {
+                        task: self.task,
                         spec: &spec,
                         dnf: &self.dnf,
                         scenario: s,
@@ -186,6 +192,7 @@ impl Regression {
             recording_errors.extend(again.into_iter().flatten());
         }
         Ok(RegressionOutcome {
+            task: self.task,
             scenarios,
             results,
             recorded,
@@ -195,9 +202,9 @@ impl Regression {
 }
 
 impl RegressionOutcome {
-    /// The episodes summed up like the paper's Table 1.
-    pub fn table(&self) -> Vec<Table1Row> {
-        table1(
+    /// The episodes summed up like the paper's Table 1, in the task's columns.
+    pub fn table(&self) -> Vec<SummaryRow> {
+        summary(
             self.scenarios
                 .iter()
                 .zip(&self.results)

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use scenarios::fluency::render_fluency_table;
-use scenarios::oracle::{render_table1, response_kinds};
+use scenarios::oracle::{render_summary, response_kinds};
 use serde_json::{json, Value};
 use sim::episode_report::episode_json;
 
@@ -43,12 +43,13 @@ impl RegressionOutcome {
             };
             writeln!(
                 out,
-                "{:<11} {:<22} responses {:>2} ({}), wrong {}, packed {}/{}  {mark}",
+                "{:<11} {:<22} responses {:>2} ({}), wrong {}, {} {}/{}  {mark}",
                 s.name,
                 s.layout.to_string(),
                 r.judgement.responses.len(),
                 response_kinds(&r.judgement),
                 r.judgement.wrong,
+                self.task.done_word(),
                 r.outcome.packed,
                 s.layout.objects.len()
             )?;
@@ -61,7 +62,11 @@ impl RegressionOutcome {
                 )?;
             }
         }
-        writeln!(out, "{}", render_table1(&self.table()))?;
+        writeln!(
+            out,
+            "{}",
+            render_summary(self.task.summary_columns(), &self.table())
+        )?;
         writeln!(
             out,
             "fluency (mean ± sd per configuration; docs/fluency.md):"

@@ -59,11 +59,12 @@ pub fn run_in_folder(
     } = setup;
     // A resumed run evaluates exactly as it started: the protocol is the copy kept in the run
     // folder, settle-early and the settings come from run.json.
+    let task = tasks::named(info.task.as_deref())?;
     let kept = folder.path(PROTOCOL_FILE);
     let mut protocol = if resumed && kept.exists() {
         Protocol::load(&kept)?
     } else {
-        Protocol::resolve(&info.protocol)?
+        task.resolve_protocol(&info.protocol)?
     };
     if !resumed {
         let text = toml::to_string(&protocol).map_err(|source| JobsError::TomlWrite {
@@ -79,7 +80,7 @@ pub fn run_in_folder(
     let settings = info.settings;
     let episode_settings = match info.fitness {
         FitnessKind::Abstract => None,
-        FitnessKind::Embodied => Some(embodied_settings(&folder, resumed)?),
+        FitnessKind::Embodied => Some(embodied_settings(task, &folder, resumed)?),
     };
     // Before 2026-12-24 an embodied Pareto run ranked the abstract objectives and two embodied
     // ones; its evaluated members carry no Pareto point, and it would continue another run.
@@ -110,8 +111,13 @@ pub fn run_in_folder(
     let embodied = match episode_settings {
         None => None,
         Some(episode_settings) => {
-            let evaluator =
-                EmbodiedEvaluator::new(protocol.clone(), settings, episode_settings, prefilter)?;
+            let evaluator = EmbodiedEvaluator::new(
+                task,
+                protocol.clone(),
+                settings,
+                episode_settings,
+                prefilter,
+            )?;
             let evaluator = match info.embodied_share {
                 Some(share) => evaluator.with_max_share(share)?,
                 None => evaluator,

@@ -18,6 +18,8 @@ use crate::names::default_run_dir;
 /// A new run as `neatfield evolve` asks for it.
 #[derive(Debug, Clone)]
 pub struct NewRun {
+    /// The task.
+    pub task: &'static dyn sim::Task,
     /// Seed of the run.
     pub seed: u64,
     /// What genomes are scored by.
@@ -42,6 +44,12 @@ pub struct NewRun {
     pub episodes_file: Option<PathBuf>,
     /// Run folder (default: runs/<timestamp>-seed<N>).
     pub out: Option<PathBuf>,
+}
+
+/// How run.json and experiment.json name a task: not at all for the default (packing), so
+/// packing's folders are as they were before tasks.
+pub fn task_key(task: &dyn sim::Task) -> Option<String> {
+    (task.name() != sim::DEFAULT_TASK).then(|| task.name().to_string())
 }
 
 /// A run ready to start or continue in its folder.
@@ -81,10 +89,11 @@ impl RunSetup {
             protocol: new
                 .protocol
                 .or_else(|| config.protocol.clone())
-                .unwrap_or_else(|| default_protocol(new.fitness).to_string()),
+                .unwrap_or_else(|| default_protocol(new.task, new.fitness).to_string()),
             settle_early: new.settle_early,
             settings: new.dnf,
             version: env!("CARGO_PKG_VERSION").to_string(),
+            task: task_key(new.task),
         };
         let dir = new.out.unwrap_or_else(|| default_run_dir(new.seed));
         Self::create(&dir, config, info, embodied.then_some(&new.episodes))
@@ -98,11 +107,13 @@ impl RunSetup {
         info: RunInfo,
         episodes: Option<&EmbodiedSettings>,
     ) -> Result<Self, JobsError> {
+        let task = tasks::named(info.task.as_deref())?;
+        let interface = tasks::interface(task)?;
         let folder = RunFolder::create(dir, &config, &info)?;
         if let Some(episodes) = episodes {
             write_embodied_settings(&folder, episodes)?;
         }
-        let population = Population::new(&config, info.seed);
+        let population = Population::for_interface(&config, &interface, info.seed);
         Ok(Self {
             folder,
             config,

@@ -24,8 +24,14 @@ fn small_set(draw: RandomDraw) -> EmbodiedSettings {
 
 fn evaluator(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
     let protocol = Protocol::resolve("paper").expect("paper protocol");
-    EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.75)
-        .expect("evaluator")
+    EmbodiedEvaluator::new(
+        &sim::packing::Packing,
+        protocol,
+        controller::DnfSettings::default(),
+        settings,
+        0.75,
+    )
+    .expect("evaluator")
 }
 
 #[test]
@@ -34,7 +40,7 @@ fn random_layouts_are_fixed_or_drawn_from_the_evaluation_seed() {
     let names = |settings: &EmbodiedSettings, seed| -> Vec<String> {
         let set = settings
             .episodes
-            .random_for(seed, &scene)
+            .random_for(&sim::packing::Packing, seed, &scene)
             .expect("scenarios");
         assert_eq!(set.len(), 2);
         set.iter().map(|s| format!("{}", s.layout)).collect()
@@ -42,8 +48,15 @@ fn random_layouts_are_fixed_or_drawn_from_the_evaluation_seed() {
     let fixed = small_set(RandomDraw::Fixed);
     assert_eq!(names(&fixed, 1), names(&fixed, 2));
     assert_eq!(
-        fixed.episodes.random_for(7, &scene).expect("scenarios"),
-        fixed.episodes.resolve(&scene).expect("scenarios")[1..].to_vec()
+        fixed
+            .episodes
+            .random_for(&sim::packing::Packing, 7, &scene)
+            .expect("scenarios"),
+        fixed
+            .episodes
+            .resolve(&sim::packing::Packing, &scene)
+            .expect("scenarios")[1..]
+            .to_vec()
     );
     let fresh = small_set(RandomDraw::PerEvaluation);
     assert_eq!(names(&fresh, 5), names(&fresh, 5));
@@ -190,9 +203,14 @@ fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
         settings.episodes.stage_size = stage_size;
         let protocol = Protocol::resolve("paper").expect("paper protocol");
         // No pre-filter: this genome fails the abstract inhibition test too.
-        let evaluator =
-            EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.0)
-                .expect("evaluator");
+        let evaluator = EmbodiedEvaluator::new(
+            &sim::packing::Packing,
+            protocol,
+            controller::DnfSettings::default(),
+            settings,
+            0.0,
+        )
+        .expect("evaluator");
         let fitness = evaluator.evaluate(&wrong, 5);
         (fitness, evaluator.take_counts().episodes)
     };
@@ -305,8 +323,13 @@ fn a_candidate_settles_only_on_a_credible_record() {
         bad.episodes.max_failure_rate = rate;
         bad.episodes.confidence = confidence;
         let protocol = Protocol::resolve("paper").expect("paper protocol");
-        let refused =
-            EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), bad, 0.75);
+        let refused = EmbodiedEvaluator::new(
+            &sim::packing::Packing,
+            protocol,
+            controller::DnfSettings::default(),
+            bad,
+            0.75,
+        );
         let message = refused.err().map(|e| e.to_string()).unwrap_or_default();
         assert!(
             message.contains("episodes."),
@@ -351,10 +374,15 @@ fn selection_runs_the_kinematic_arm_and_confirmations_the_multibody() {
     assert_eq!(settings.scene.robot.dynamics, sim::ArmDynamics::Multibody);
     let protocol = Protocol::resolve("paper").expect("paper protocol");
     let noting = Noting::default();
-    let evaluator =
-        EmbodiedEvaluator::new(protocol, controller::DnfSettings::default(), settings, 0.0)
-            .expect("evaluator")
-            .with_runner(&noting, None);
+    let evaluator = EmbodiedEvaluator::new(
+        &sim::packing::Packing,
+        protocol,
+        controller::DnfSettings::default(),
+        settings,
+        0.0,
+    )
+    .expect("evaluator")
+    .with_runner(&noting, None);
     let genome = builtin("paper-fig5");
     let taken = |noting: &Noting| std::mem::take(&mut *noting.0.lock().expect("lock"));
     let selected = evaluator.evaluate(&genome, 3);

@@ -14,6 +14,7 @@ fn folder(name: &str) -> RunFolder {
     let dir = std::env::temp_dir().join(format!("neatfield-resume-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let info = RunInfo {
+        task: None,
         seed: 1,
         fitness: FitnessKind::Embodied,
         protocol: "paper-layouts".to_string(),
@@ -32,7 +33,7 @@ fn folder(name: &str) -> RunFolder {
 #[test]
 fn settings_kept_whole_resume_as_they_were_written() {
     let folder = folder("whole");
-    let settings = embodied_settings(&folder, true).expect("resumes");
+    let settings = embodied_settings(&sim::packing::Packing, &folder, true).expect("resumes");
     assert_eq!(settings, EmbodiedSettings::default());
     let _ = std::fs::remove_dir_all(folder.dir());
 }
@@ -54,12 +55,15 @@ fn settings_without_a_newest_key_are_refused_naming_it() {
             .collect();
         assert_ne!(without, text, "{line} is in the settings");
         std::fs::write(&path, without).expect("write");
-        match embodied_settings(&folder, true) {
+        match embodied_settings(&sim::packing::Packing, &folder, true) {
             Err(JobsError::Earlier { key: missing, .. }) => assert_eq!(missing, key),
             other => panic!("{key}: {other:?}"),
         }
         // A new run never checks: it reads what it was given.
-        assert!(embodied_settings(&folder, false).is_ok(), "{key}");
+        assert!(
+            embodied_settings(&sim::packing::Packing, &folder, false).is_ok(),
+            "{key}"
+        );
         let _ = std::fs::remove_dir_all(folder.dir());
     }
 }
@@ -69,11 +73,11 @@ fn a_folder_without_settings_is_refused_and_a_new_one_gets_the_defaults() {
     let folder = folder("none");
     std::fs::remove_file(folder.path(EMBODIED_SETTINGS_FILE)).expect("remove");
     assert!(matches!(
-        embodied_settings(&folder, true),
+        embodied_settings(&sim::packing::Packing, &folder, true),
         Err(JobsError::Earlier { .. })
     ));
     assert_eq!(
-        embodied_settings(&folder, false).expect("defaults"),
+        embodied_settings(&sim::packing::Packing, &folder, false).expect("defaults"),
         EmbodiedSettings::default()
     );
     assert!(folder.path(EMBODIED_SETTINGS_FILE).exists());

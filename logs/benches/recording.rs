@@ -12,6 +12,7 @@ use sim::fitness::EmbodiedSettings;
 fn inputs() -> EpisodeInputs {
     let text = scenarios::genomes::builtin("paper-fig5").expect("built-in genome");
     EpisodeInputs {
+        task: &sim::packing::Packing,
         genome: Genome::from_json_str(text, "paper-fig5").expect("genome"),
         scenario: Scenario::resolve("table1-s2l1").expect("scenario"),
         dnf: controller::DnfSettings::default(),

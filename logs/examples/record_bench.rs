@@ -44,6 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let repeats: usize = args.get(2).and_then(|n| n.parse().ok()).unwrap_or(5);
     let text = scenarios::genomes::builtin(genome).ok_or("no such built-in genome")?;
     let inputs = EpisodeInputs {
+        task: &sim::packing::Packing,
         genome: Genome::from_json_str(text, genome)?,
         scenario: Scenario::resolve(scenario)?,
         dnf: controller::DnfSettings::default(),

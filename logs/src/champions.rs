@@ -33,6 +33,7 @@ pub struct ChampionsDirError {
 /// The episode a run's new champions are shown on: a scenario with the run's field and episode
 /// settings and its seed as the episode's seed.
 struct ChampionEpisode {
+    task: &'static dyn sim::Task,
     scenario: Scenario,
     dnf: DnfSettings,
     settings: EmbodiedSettings,
@@ -51,6 +52,7 @@ impl ChampionEpisode {
     /// The episode of `champion`.
     fn inputs(&self, champion: &Champion) -> EpisodeInputs {
         EpisodeInputs {
+            task: self.task,
             genome: champion.genome.clone(),
             scenario: self.scenario.clone(),
             dnf: self.dnf,
@@ -70,6 +72,7 @@ impl ChampionRecorder {
     /// Records `scenario` into `run_dir/champions/`, with the run's field settings and its
     /// seed as the episode's seed.
     pub fn new(
+        task: &'static dyn sim::Task,
         scenario: Scenario,
         run_dir: &Path,
         dnf: DnfSettings,
@@ -77,6 +80,7 @@ impl ChampionRecorder {
         seed: u64,
     ) -> Result<Self, ChampionsDirError> {
         let episode = ChampionEpisode {
+            task,
             scenario,
             dnf,
             settings,
@@ -134,6 +138,7 @@ pub struct ChampionStreamer {
 impl ChampionStreamer {
     /// Streams `scenario` with the run's field settings and seed.
     pub fn new(
+        task: &'static dyn sim::Task,
         scenario: Scenario,
         server: Arc<LiveServer>,
         dnf: DnfSettings,
@@ -143,6 +148,7 @@ impl ChampionStreamer {
         Self {
             server,
             episode: ChampionEpisode {
+                task,
                 scenario,
                 dnf,
                 settings,

@@ -5,7 +5,7 @@ use foxglove::messages::log::Level;
 use foxglove::messages::Timestamp;
 use robot::SkillStatus;
 use scenarios::oracle::{Response, RobotEventKind};
-use scenarios::{FrameKind, Layout};
+use scenarios::Layout;
 use sim::closed_loop::Episode;
 use sim::fitness::ScenarioResult;
 use sim::{Scene, SceneEventKind};
@@ -48,9 +48,13 @@ pub fn scene_event(scene: &Scene, t: f64, kind: &SceneEventKind) -> (Level, Stri
         SceneEventKind::HandReleased { object } => {
             (Level::Info, format!("hand released {}", f(*object)))
         }
+        // The scene's first container is "the container" (packing has no other).
         SceneEventKind::FrameInContainer { object } => (
             Level::Info,
-            format!("{} placed in the container", f(*object)),
+            match scene.container_of(*object) {
+                Some(c) if c > 0 => format!("{} placed in container {}", f(*object), c + 1),
+                _ => format!("{} placed in the container", f(*object)),
+            },
         ),
         SceneEventKind::FrameDropped { object } => {
             (Level::Warning, format!("{} fell off the table", f(*object)))
@@ -65,17 +69,21 @@ pub fn scene_event(scene: &Scene, t: f64, kind: &SceneEventKind) -> (Level, Stri
 }
 
 /// A controller decision (approach, grasp, withdrawal) as a log line.
-pub fn robot_event(scene: &Scene, t: f64, kind: &RobotEventKind) -> (Level, String) {
+pub fn robot_event(
+    task: &dyn sim::Task,
+    scene: &Scene,
+    t: f64,
+    kind: &RobotEventKind,
+) -> (Level, String) {
     let text = match kind {
         RobotEventKind::Approach { object } => {
             format!("controller: approach {}", frame(scene, *object))
         }
         RobotEventKind::Grasp { object } => {
-            let response = match scene.frames().get(*object).map(|f| f.kind) {
-                Some(FrameKind::Large) => " (cooperative)",
-                Some(FrameKind::Small) => " (complementary)",
-                None => "",
-            };
+            let response = scene
+                .frames()
+                .get(*object)
+                .map_or("", |f| task.grasp_note(f.kind));
             format!("controller: grasp {}{response}", frame(scene, *object))
         }
         RobotEventKind::Withdraw { object } => {
@@ -109,8 +117,7 @@ pub fn verdict(layout: &Layout, r: &Response) -> (Level, String) {
     } else {
         Level::Warning
     };
-    let expected = format!("{:?}", r.expected).to_lowercase();
-    let robot = format!("{:?}", r.robot).to_lowercase();
+    let (expected, robot) = (&r.expected, &r.robot);
     (
         level,
         format!(

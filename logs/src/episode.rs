@@ -27,12 +27,18 @@ pub fn run_observed(
     observer: &mut dyn EpisodeObserver,
 ) -> Result<ScenarioResult, SceneError> {
     let outcome = new_episode(inputs)?.run_observed(observer)?;
-    Ok(judged(&inputs.scenario.name, outcome, &inputs.settings))
+    Ok(judged(
+        inputs.task,
+        &inputs.scenario.name,
+        outcome,
+        &inputs.settings,
+    ))
 }
 
 /// Runs the inputs' episode without a recording (`run_scenario`).
 pub fn run_plain(inputs: &EpisodeInputs) -> Result<ScenarioResult, SceneError> {
     run_scenario(
+        inputs.task,
         &inputs.genome.architecture(),
         &inputs.dnf,
         &inputs.scenario,
@@ -41,9 +47,10 @@ pub fn run_plain(inputs: &EpisodeInputs) -> Result<ScenarioResult, SceneError> {
     )
 }
 
-fn new_episode(inputs: &EpisodeInputs) -> Result<Episode, SceneError> {
+fn new_episode(inputs: &EpisodeInputs) -> Result<Episode<'static>, SceneError> {
     let s = &inputs.settings;
     Episode::new(
+        inputs.task,
         &inputs.genome.architecture(),
         &inputs.dnf,
         &inputs.scenario.layout,

@@ -11,6 +11,8 @@ use sim::fitness::{EmbodiedSettings, ScenarioResult};
 /// The genome, the scenario, the settings and the seed of an episode.
 #[derive(Debug, Clone)]
 pub struct EpisodeInputs {
+    /// The task.
+    pub task: &'static dyn sim::Task,
     /// The controller's genome.
     pub genome: Genome,
     /// The layout and the human's script.
@@ -26,11 +28,16 @@ pub struct EpisodeInputs {
 impl EpisodeInputs {
     /// `scenario.json`: the scenario file format (`neatfield episode --scenario` reads it).
     pub fn scenario_json(&self) -> Value {
-        json!({
+        let mut value = json!({
             "layout": self.scenario.layout.to_string(),
             "script": self.scenario.script,
             "seed": self.seed,
-        })
+        });
+        // Packing's recordings name no task, so they stay as they were before tasks.
+        if self.task.name() != sim::DEFAULT_TASK {
+            value["task"] = json!(self.task.name());
+        }
+        value
     }
 
     /// `settings.json`: the DNF and embodied settings.
@@ -63,6 +70,12 @@ impl EpisodeInputs {
             .get("seed")
             .and_then(Value::as_u64)
             .ok_or("scenario.json has no seed")?;
+        let task = match file.get("task") {
+            None => None,
+            Some(Value::String(name)) => Some(name.as_str()),
+            Some(other) => return Err(format!("scenario.json task: not a name: {other}")),
+        };
+        let task = tasks::named(task).map_err(|e| format!("scenario.json: {e}"))?;
         let settings: Value =
             serde_json::from_str(settings).map_err(|e| format!("settings.json: {e}"))?;
         let dnf = serde_json::from_value(settings.get("dnf").cloned().unwrap_or(Value::Null))
@@ -71,6 +84,7 @@ impl EpisodeInputs {
             serde_json::from_value(settings.get("embodied").cloned().unwrap_or(Value::Null))
                 .map_err(|e| format!("settings.json embodied: {e}"))?;
         Ok(Self {
+            task,
             genome,
             scenario: Scenario {
                 name: name.to_string(),

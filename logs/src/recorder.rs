@@ -111,7 +111,8 @@ pub struct Recorder {
     writer: Writer,
     model: RobotModel,
     layout: scenarios::Layout,
-    roles: sim::closed_loop::FieldRoles,
+    task: &'static dyn sim::Task,
+    control: sim::closed_loop::LoopSettings,
     dx: f64,
     scene_events: usize,
     robot_events: usize,
@@ -178,7 +179,8 @@ impl Recorder {
             writer,
             model,
             layout: inputs.scenario.layout.clone(),
-            roles: inputs.settings.control.fields.clone(),
+            task: inputs.task,
+            control: inputs.settings.control.clone(),
             dx: inputs.dnf.dx,
             scene_events: 0,
             robot_events: 0,
@@ -295,7 +297,8 @@ impl Recorder {
         self.send(Outgoing::Description(ns, description));
         let ids = episode.architecture().field_ids().to_vec();
         self.fields = ids.iter().copied().enumerate().collect();
-        self.rows = scene_view::field_rows(scene.settings(), &self.roles, self.dx, &ids);
+        self.rows =
+            scene_view::field_rows(scene.settings(), self.task, &self.control, self.dx, &ids);
         self.writer.send(Outgoing::OpenFields(ids));
         self.log_robot(scene, ns);
     }
@@ -380,7 +383,7 @@ impl Recorder {
         let new: Vec<_> = robot
             .iter()
             .skip(self.robot_events)
-            .map(|e| describe::robot_event(scene, e.t, &e.kind))
+            .map(|e| describe::robot_event(self.task, scene, e.t, &e.kind))
             .collect();
         self.robot_events = robot.len();
         for (level, text) in new {
@@ -401,7 +404,7 @@ impl Recorder {
             self.last_keyframe = Some(ns);
             let table = SceneUpdate {
                 deletions: Vec::new(),
-                entities: scene_view::furniture(scene, stamp),
+                entities: scene_view::furniture(self.task, scene, stamp),
             };
             self.send(Outgoing::Table(ns, table));
         }
@@ -421,7 +424,10 @@ impl Recorder {
         }
         if changed {
             let mut update = SceneUpdate::default();
-            for (k, e) in scene_view::frames(scene, stamp).into_iter().enumerate() {
+            for (k, e) in scene_view::frames(self.task, scene, stamp)
+                .into_iter()
+                .enumerate()
+            {
                 self.dropped[k] = scene.frame_states()[k] == FrameState::Dropped;
                 if self.dropped[k] {
                     self.shown[k] = None;
@@ -604,6 +610,10 @@ fn metadata(
     };
     put("seed", inputs.seed.to_string());
     put("scenario", inputs.scenario.name.clone());
+    // Packing's recordings name no task (as before tasks); `packed` counts any task's done frames.
+    if inputs.task.name() != sim::DEFAULT_TASK {
+        put("task", inputs.task.name().to_string());
+    }
     put("layout", inputs.scenario.layout.to_string());
     put("genome_fields", inputs.genome.fields.len().to_string());
     put(

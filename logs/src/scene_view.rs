@@ -1,5 +1,5 @@
-//! The scene as Foxglove entities: the table, pedestal and container, every window frame in the
-//! colour of its type, and the hand's capsule, each with a stable id, drawn from the colliders
+//! The scene as Foxglove entities: the table, pedestal and the task's containers, every window
+//! frame in the colour the task gives its type, and the hand's capsule, each with a stable id, drawn from the colliders
 //! themselves so what is shown is what is simulated; and every field's activation drawn along
 //! the task section behind the table ([`field_rows`], [`field_entity`]).
 
@@ -13,35 +13,14 @@ use nalgebra::{UnitQuaternion, Vector3 as NVector3};
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld};
 use robot::physics::pose_from_rapier;
 use robot::Pose;
-use scenarios::FrameKind;
-use sim::Scene;
+use sim::{Scene, Task};
 
 use crate::kinematics::WORLD_FRAME;
 
-/// Colour of small frames.
-pub const SMALL_COLOUR: Color = Color {
-    r: 0.20,
-    g: 0.45,
-    b: 0.90,
-    a: 1.0,
-};
-/// Colour of large frames.
-pub const LARGE_COLOUR: Color = Color {
-    r: 0.95,
-    g: 0.55,
-    b: 0.10,
-    a: 1.0,
-};
 const TABLE_COLOUR: Color = Color {
     r: 0.62,
     g: 0.50,
     b: 0.38,
-    a: 1.0,
-};
-const CONTAINER_COLOUR: Color = Color {
-    r: 0.45,
-    g: 0.45,
-    b: 0.50,
     a: 1.0,
 };
 const PEDESTAL_COLOUR: Color = Color {
@@ -62,13 +41,6 @@ const HIDDEN_COLOUR: Color = Color {
     r: 0.60,
     g: 0.40,
     b: 0.80,
-    a: 1.0,
-};
-/// Colour of the output field.
-const OUTPUT_COLOUR: Color = Color {
-    r: 0.15,
-    g: 0.70,
-    b: 0.30,
     a: 1.0,
 };
 const ZERO_LINE_COLOUR: Color = Color {
@@ -159,21 +131,32 @@ fn add_colliders(
     }
 }
 
-/// The fixed parts: `table`, `pedestal` and `container` (logged once).
-pub fn furniture(scene: &Scene, stamp: Timestamp) -> Vec<SceneEntity> {
+/// A task's colour (RGBA) as Foxglove's.
+pub fn colour([r, g, b, a]: [f64; 4]) -> Color {
+    Color { r, g, b, a }
+}
+
+/// The fixed parts: `table`, `pedestal` and each of the task's containers (`container`, then
+/// `container-1`, ... as the task names them), logged once.
+pub fn furniture(task: &dyn Task, scene: &Scene, stamp: Timestamp) -> Vec<SceneEntity> {
     let world = scene.world();
     let f = scene.furniture();
     let mut table = entity("table", stamp);
     add_colliders(&mut table, world, &[f.table], TABLE_COLOUR);
     let mut pedestal = entity("pedestal", stamp);
     add_colliders(&mut pedestal, world, &[f.pedestal], PEDESTAL_COLOUR);
-    let mut container = entity("container", stamp);
-    add_colliders(&mut container, world, &f.container, CONTAINER_COLOUR);
-    vec![table, pedestal, container]
+    let mut entities = vec![table, pedestal];
+    for (index, colliders) in f.containers.iter().enumerate() {
+        let (id, rgba) = task.container_look(index);
+        let mut container = entity(&id, stamp);
+        add_colliders(&mut container, world, colliders, colour(rgba));
+        entities.push(container);
+    }
+    entities
 }
 
-/// Every window frame where it is now, coloured by type (`frame-<k>`).
-pub fn frames(scene: &Scene, stamp: Timestamp) -> Vec<SceneEntity> {
+/// Every window frame where it is now, coloured by type as the task says (`frame-<k>`).
+pub fn frames(task: &dyn Task, scene: &Scene, stamp: Timestamp) -> Vec<SceneEntity> {
     let world = scene.world();
     scene
         .frames()
@@ -181,11 +164,12 @@ pub fn frames(scene: &Scene, stamp: Timestamp) -> Vec<SceneEntity> {
         .enumerate()
         .map(|(k, frame)| {
             let mut e = entity(&frame_id(k), stamp);
-            let color = match frame.kind {
-                FrameKind::Small => SMALL_COLOUR,
-                FrameKind::Large => LARGE_COLOUR,
-            };
-            add_colliders(&mut e, world, &frame.colliders, color);
+            add_colliders(
+                &mut e,
+                world,
+                &frame.colliders,
+                colour(task.frame_colour(frame.kind)),
+            );
             e
         })
         .collect()
@@ -281,33 +265,33 @@ pub struct FieldRow {
     color: Color,
 }
 
-/// The rows of the fields `ids` (architecture order): the output field lowest, nearest the
-/// frames it acts on, the others above it in architecture order.
+/// The rows of the fields `ids` (architecture order): the task's output fields lowest, nearest
+/// the frames they act on, in port order, the others above them in architecture order; each
+/// port named and coloured as the task says.
 pub fn field_rows(
     settings: &sim::SceneSettings,
-    roles: &sim::closed_loop::FieldRoles,
+    task: &dyn Task,
+    control: &sim::closed_loop::LoopSettings,
     dx: f64,
     ids: &[u32],
 ) -> Vec<FieldRow> {
+    let ports = task.port_fields(control);
+    let outputs = &ports[task.inputs().len().min(ports.len())..];
     let part = |id: u32| -> (&'static str, Color) {
-        if id == roles.output {
-            ("output", OUTPUT_COLOUR)
-        } else if id == roles.small {
-            ("small", SMALL_COLOUR)
-        } else if id == roles.large {
-            ("large", LARGE_COLOUR)
-        } else if id == roles.hand {
-            ("hand", HAND_COLOUR)
-        } else {
-            ("hidden", HIDDEN_COLOUR)
+        match ports.iter().position(|&p| p == id) {
+            Some(port) => {
+                let (part, rgba) = task.port_look(port);
+                (part, colour(rgba))
+            }
+            None => ("hidden", HIDDEN_COLOUR),
         }
     };
-    let mut order: Vec<u32> = ids
+    let mut order: Vec<u32> = outputs
         .iter()
         .copied()
-        .filter(|&id| id == roles.output)
+        .filter(|id| ids.contains(id))
         .collect();
-    order.extend(ids.iter().copied().filter(|&id| id != roles.output));
+    order.extend(ids.iter().copied().filter(|id| !outputs.contains(id)));
     let x = settings.table.x_range[1] + FIELD_VIEW_BEHIND_M;
     let y0 = settings.section.y(0.0);
     let z0 = settings.table.top_z + FIELD_VIEW_ABOVE_M;

@@ -5,7 +5,8 @@ use logs::kinematics::{joint_transform, joint_values};
 use robot::physics::pose_from_rapier;
 use robot::{Pose, RobotModel, Skill};
 use scenarios::Scenario;
-use sim::{Scene, SceneSettings};
+use sim::packing::Packing;
+use sim::SceneSettings;
 
 /// The pose of `link` in the world from the base pose and the joint positions.
 fn chain_pose(model: &RobotModel, base: &Pose, q: &[(String, f64)], link: &str) -> Pose {
@@ -26,7 +27,7 @@ fn chain_pose(model: &RobotModel, base: &Pose, q: &[(String, f64)], link: &str) 
 fn tf_chain_matches_the_simulated_links() {
     let scenario = Scenario::resolve("table1-s0l1").expect("scenario");
     let mut scene =
-        Scene::new(&scenario.layout, scenario.script, SceneSettings::default()).expect("scene");
+        Packing::scene(&scenario.layout, scenario.script, SceneSettings::default()).expect("scene");
     scene.command(Skill::Pick(0));
     let model = RobotModel::iiwa14_rg2().expect("model");
     let start = joint_values(scene.robot(), scene.world());

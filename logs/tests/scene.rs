@@ -56,7 +56,7 @@ impl EpisodeObserver for Watch {
         let ns = nanos(scene.time()).max(self.last_ns);
         self.last_ns = ns;
         let stamp = timestamp(ns);
-        let frames = scene_view::frames(scene, stamp)
+        let frames = scene_view::frames(&sim::packing::Packing, scene, stamp)
             .into_iter()
             .enumerate()
             .map(|(k, e)| (e, scene.frame_states()[k] == FrameState::Dropped))

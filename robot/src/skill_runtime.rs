@@ -239,7 +239,7 @@ impl Robot {
             Skill::Home => Phase::GoHome,
             Skill::MoveTo(_) => Phase::Moving,
             Skill::Pick(_) => Phase::Approach,
-            Skill::Place => Phase::Transfer,
+            Skill::Place { .. } => Phase::Transfer,
             Skill::HoldWith(_) => Phase::AwaitPartner,
             Skill::Withdraw => Phase::Backoff,
         };
@@ -492,7 +492,7 @@ impl Robot {
                 })?;
                 self.pick(world, k, &object, active, phase, &s, next)
             }
-            (Skill::Place, Phase::Transfer) => {
+            (Skill::Place { .. }, Phase::Transfer) => {
                 if self.held.is_none() {
                     return Err(SkillError::HoldsNothing);
                 }
@@ -505,7 +505,7 @@ impl Robot {
                 }
                 Ok(false)
             }
-            (Skill::Place, Phase::Release) | (Skill::HoldWith(_), Phase::Release) => {
+            (Skill::Place { .. }, Phase::Release) | (Skill::HoldWith(_), Phase::Release) => {
                 self.opening = s.open_width_m;
                 if self.opening(world) >= s.open_width_m - OPEN_AFTER_RELEASE_M {
                     self.held = None;

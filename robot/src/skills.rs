@@ -17,8 +17,12 @@ pub enum Skill {
     /// Grasp object k by its grasp pose; a small frame is lifted, a large one is held where it
     /// lies until a partner holds it too.
     Pick(usize),
-    /// Carry what the gripper holds over the container and let it go.
-    Place,
+    /// Carry what the gripper holds over a container (the scene's index; the scene supplies its
+    /// drop pose) and let it go.
+    Place {
+        /// The container.
+        container: usize,
+    },
     /// Carry object k together with the partner, following the partner's hand, and let go when
     /// the partner does.
     HoldWith(usize),
@@ -41,7 +45,7 @@ impl Skill {
             Skill::Home => "home",
             Skill::MoveTo(_) => "move_to",
             Skill::Pick(_) => "pick",
-            Skill::Place => "place",
+            Skill::Place { .. } => "place",
             Skill::HoldWith(_) => "hold_with",
             Skill::Withdraw => "withdraw",
         }

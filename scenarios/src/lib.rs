@@ -18,9 +18,9 @@ pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};
 pub use fluency::Fluency;
 pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules, MAX_LAYOUT_FRAMES};
 pub use oracle::{
-    expected, judge, render_table1, table1, Counts, EpisodeRecord, Expectation, Expected,
-    FrameCounts, Judgement, OracleSettings, Packer, Packing, Response, RobotEvent, RobotEventKind,
-    RobotResponse, Sample, Table1Row,
+    expected, judge, render_summary, summary, EpisodeRecord, Expectation, Expected, FrameCounts,
+    Judgement, Label, OracleSettings, Packer, Packing, Response, RobotEvent, RobotEventKind,
+    RobotResponse, Sample, SummaryRow, Tally,
 };
 pub use protocol::{Check, CheckKind, Phase, Protocol, MAX_PROTOCOL_STEPS};
 pub use scenario::{Scenario, ScenarioFileError, ScenarioFormat};

@@ -214,7 +214,8 @@ pub struct Protocol {
 /// The name of the paper's protocol, the default of every command that evaluates.
 pub const PAPER_PROTOCOL: &str = "paper";
 
-const BUILTIN: [(&str, &str); 3] = [
+/// The packing task's shipped protocols (name, TOML text).
+pub const PACKING_PROTOCOLS: [(&str, &str); 3] = [
     (PAPER_PROTOCOL, include_str!("../protocols/paper.toml")),
     (
         "paper-layouts",
@@ -229,18 +230,40 @@ const BUILTIN: [(&str, &str); 3] = [
 impl Protocol {
     /// Names of the protocols shipped with neatfield.
     pub fn builtin_names() -> Vec<&'static str> {
-        BUILTIN.iter().map(|(n, _)| *n).collect()
+        PACKING_PROTOCOLS.iter().map(|(n, _)| *n).collect()
     }
 
     /// A shipped protocol by name.
     pub fn builtin(name: &str) -> Result<Protocol, ScenarioError> {
-        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        Self::builtin_in(&PACKING_PROTOCOLS, name)
+    }
+
+    /// One of `shipped` (a task's protocols) by name.
+    pub fn builtin_in(shipped: &[(&str, &str)], name: &str) -> Result<Protocol, ScenarioError> {
+        let (_, text) = shipped.iter().find(|(n, _)| *n == name).ok_or_else(|| {
             ScenarioError::UnknownProtocol {
                 name: name.to_string(),
-                known: Self::builtin_names().join(", "),
+                known: shipped
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             }
         })?;
         Protocol::from_toml(text, &format!("built-in protocol `{name}`"))
+    }
+
+    /// A protocol from a file path, or else one of `shipped` by name.
+    pub fn resolve_in(
+        shipped: &[(&str, &str)],
+        name_or_path: &str,
+    ) -> Result<Protocol, ScenarioError> {
+        let path = Path::new(name_or_path);
+        if path.exists() || name_or_path.ends_with(".toml") {
+            Protocol::load(path)
+        } else {
+            Protocol::builtin_in(shipped, name_or_path)
+        }
     }
 
     /// A protocol from a file path, or else a built-in name.

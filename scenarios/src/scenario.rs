@@ -68,6 +68,10 @@ struct ScenarioFile {
     seed: u64,
 }
 
+/// Multiplies a random scenario's seed into its human script's seed (so layout and script are
+/// drawn from unrelated streams).
+pub const RANDOM_SCRIPT_SEED_MULTIPLIER: u64 = 0x9e37_79b9_7f4a_7c15;
+
 /// The built-in scenario names.
 pub const BUILTIN: [&str; 8] = [
     "table1-s1l0",
@@ -158,6 +162,15 @@ impl Scenario {
 
     /// Reads a scenario file: JSON, or TOML by its `.toml` extension.
     pub fn load(path: &Path) -> Result<Self, ScenarioFileError> {
+        Self::load_with(path, &script_objects)
+    }
+
+    /// [`Scenario::load`] where a `"random"` script sees the frames as `objects` says (a task's
+    /// rule: which frames the human carries with the robot).
+    pub fn load_with(
+        path: &Path,
+        objects: &dyn Fn(&Layout) -> Vec<ScriptObject>,
+    ) -> Result<Self, ScenarioFileError> {
         let origin = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioFileError::Read {
             path: origin.clone(),
@@ -168,7 +181,7 @@ impl Scenario {
         } else {
             ScenarioFormat::Json
         };
-        Self::from_text(&text, format, &origin)
+        Self::from_text_with(&text, format, &origin, objects)
     }
 
     /// Reads a scenario from the text of a scenario file; `origin` names it in errors and is
@@ -177,6 +190,16 @@ impl Scenario {
         text: &str,
         format: ScenarioFormat,
         origin: &str,
+    ) -> Result<Self, ScenarioFileError> {
+        Self::from_text_with(text, format, origin, &script_objects)
+    }
+
+    /// [`Scenario::from_text`] with a task's view of the frames for a `"random"` script.
+    pub fn from_text_with(
+        text: &str,
+        format: ScenarioFormat,
+        origin: &str,
+        objects: &dyn Fn(&Layout) -> Vec<ScriptObject>,
     ) -> Result<Self, ScenarioFileError> {
         let invalid = |message: String| ScenarioFileError::Invalid {
             origin: origin.to_string(),
@@ -195,7 +218,7 @@ impl Scenario {
             Some(serde_json::Value::String(s)) if s == "none" => Script::none(),
             Some(serde_json::Value::String(s)) if s == "random" => Script::random(
                 file.seed,
-                &script_objects(&layout),
+                &objects(&layout),
                 &human_model::HandSettings::default(),
             ),
             Some(serde_json::Value::String(s)) => {
@@ -224,7 +247,7 @@ impl Scenario {
     ) -> Result<Self, crate::LayoutError> {
         let layout = Layout::random(seed, rules)?;
         let script = Script::random(
-            seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 1,
+            seed.wrapping_mul(RANDOM_SCRIPT_SEED_MULTIPLIER) ^ 1,
             &script_objects(&layout),
             hand,
         );

@@ -27,6 +27,7 @@ fn record(samples: &[(f64, bool, bool)], packed_at: Option<f64>) -> EpisodeRecor
                 t,
                 object: 0,
                 by: Packer::Human,
+                container: 0,
             })
             .into_iter()
             .collect(),

@@ -2,8 +2,9 @@
 
 use scenarios::layout::{FrameKind, Layout, LayoutRules};
 use scenarios::oracle::{
-    expected, judge, render_table1, table1, Counts, EpisodeRecord, Expected, Judgement,
-    OracleSettings, Packer, Packing, RobotEvent, RobotEventKind, RobotResponse, Sample,
+    expected, judge, packing_complete, render_summary, summary, EpisodeRecord, Expected, Judgement,
+    OracleSettings, Packer, Packing, RobotEvent, RobotEventKind, RobotResponse, Sample, Tally,
+    PACKING_COLUMNS, PACKING_COUNTS, ROBOT_COOPERATIVE, ROBOT_INHIBITORY,
 };
 
 use FrameKind::{Large, Small};
@@ -103,22 +104,28 @@ fn a_cooperative_grasp_is_correct() {
         t: 7.0,
         object: 0,
         by: Packer::Both,
+        container: 0,
     });
     let j = judged(&rec);
     assert_eq!(j.responses.len(), 1, "{j:#?}");
     let r = &j.responses[0];
     assert_eq!(
-        (r.robot, r.expected, r.object, r.human_target),
         (
-            RobotResponse::Cooperative,
-            Expected::Cooperative,
+            r.robot.clone(),
+            r.expected.clone(),
+            r.object,
+            r.human_target
+        ),
+        (
+            RobotResponse::Cooperative.label(),
+            Expected::Cooperative.label(),
             Some(0),
             Some(0)
         )
     );
     assert!(r.correct && r.reason.is_none());
-    assert_eq!(j.counts.robot_cooperative, 1);
-    assert!(j.all_correct() && j.task_complete(&rec.kinds));
+    assert_eq!(j.counts.get(ROBOT_COOPERATIVE), 1);
+    assert!(j.all_correct() && packing_complete(&j, &rec.kinds));
 }
 
 #[test]
@@ -130,8 +137,11 @@ fn grasping_the_small_frame_the_human_takes_is_wrong() {
     let j = judged(&rec);
     let r = &j.responses[0];
     assert_eq!(
-        (r.robot, r.expected),
-        (RobotResponse::Complementary, Expected::Complementary)
+        (r.robot.clone(), r.expected.clone()),
+        (
+            RobotResponse::Complementary.label(),
+            Expected::Complementary.label()
+        )
     );
     assert!(!r.correct);
     assert_eq!(
@@ -151,12 +161,12 @@ fn grasping_a_large_frame_alone_is_wrong() {
     assert_eq!(j.wrong, 1);
     let r = &j.responses[0];
     assert_eq!(
-        (r.robot, r.human_target),
-        (RobotResponse::Cooperative, None)
+        (r.robot.clone(), r.human_target),
+        (RobotResponse::Cooperative.label(), None)
     );
     assert_eq!(
-        r.expected,
-        Expected::Complementary,
+        r.expected.clone(),
+        Expected::Complementary.label(),
         "no target, a small frame free"
     );
     assert_eq!(
@@ -164,7 +174,7 @@ fn grasping_a_large_frame_alone_is_wrong() {
         Some("grasped the large frame at 12.5 cm that the human is not taking")
     );
     // The grasp still counts as a cooperative pick-up in the tallies.
-    assert_eq!(j.counts.robot_cooperative, 1);
+    assert_eq!(j.counts.get(ROBOT_COOPERATIVE), 1);
 }
 
 #[test]
@@ -183,11 +193,15 @@ fn a_withdrawal_is_a_correct_inhibitory_response() {
     );
     let r = &j.responses[0];
     assert_eq!(
-        (r.robot, r.expected, r.object),
-        (RobotResponse::Withdrawal, Expected::Inhibition, Some(0))
+        (r.robot.clone(), r.expected.clone(), r.object),
+        (
+            RobotResponse::Withdrawal.label(),
+            Expected::Inhibition.label(),
+            Some(0)
+        )
     );
     assert!(r.correct);
-    assert_eq!(j.counts.robot_inhibitory, 1);
+    assert_eq!(j.counts.get(ROBOT_INHIBITORY), 1);
     assert!(j.all_correct());
 }
 
@@ -203,7 +217,7 @@ fn a_missing_cooperative_response_is_detected_after_the_response_time_only() {
         let j = judged(&rec);
         j.responses
             .iter()
-            .filter(|r| r.robot == RobotResponse::None)
+            .filter(|r| r.robot == RobotResponse::None.label())
             .map(|r| (r.t, r.reason.clone().unwrap()))
             .collect::<Vec<_>>()
     };
@@ -355,8 +369,12 @@ fn a_missing_complementary_response_needs_an_idle_robot() {
     assert_eq!(j.wrong, 1, "{j:#?}");
     let r = &j.responses[0];
     assert_eq!(
-        (r.t, r.robot, r.expected),
-        (5.0, RobotResponse::None, Expected::Complementary)
+        (r.t, r.robot.clone(), r.expected.clone()),
+        (
+            5.0,
+            RobotResponse::None.label(),
+            Expected::Complementary.label()
+        )
     );
     assert_eq!(
         r.reason.as_deref(),
@@ -547,16 +565,19 @@ fn full_episode() -> EpisodeRecord {
             t: 4.0,
             object: 0,
             by: Packer::Human,
+            container: 0,
         },
         Packing {
             t: 6.0,
             object: 2,
             by: Packer::Robot,
+            container: 0,
         },
         Packing {
             t: 12.0,
             object: 1,
             by: Packer::Both,
+            container: 0,
         },
     ];
     rec
@@ -567,41 +588,42 @@ fn a_full_episode_keeps_the_table1_identity() {
     let rec = full_episode();
     assert!(rec.problems().is_empty(), "{:?}", rec.problems());
     let j = judged(&rec);
-    assert_eq!(
-        j.counts,
-        Counts {
-            robot_cooperative: 1,
-            robot_complementary: 1,
-            human_small: 1,
-            robot_inhibitory: 0,
-        }
-    );
+    assert_eq!(j.counts, with_counts([1, 1, 1, 0], 0).counts);
     let summary: Vec<_> = j
         .responses
         .iter()
-        .map(|r| (r.robot, r.expected, r.correct))
+        .map(|r| (r.robot.clone(), r.expected.clone(), r.correct))
         .collect();
     assert_eq!(
         summary,
         vec![
-            (RobotResponse::Complementary, Expected::Complementary, true),
-            (RobotResponse::Cooperative, Expected::Cooperative, true),
+            (
+                RobotResponse::Complementary.label(),
+                Expected::Complementary.label(),
+                true
+            ),
+            (
+                RobotResponse::Cooperative.label(),
+                Expected::Cooperative.label(),
+                true
+            ),
         ]
     );
-    assert!(j.all_correct() && j.task_complete(&rec.kinds));
+    assert!(j.all_correct() && packing_complete(&j, &rec.kinds));
     // A small frame nobody packed, or one carried jointly, breaks the identity.
     let mut short = rec.clone();
     short.packed.retain(|p| p.object != 0);
-    assert!(!judged(&short).task_complete(&short.kinds));
+    assert!(!packing_complete(&judged(&short), &short.kinds));
     let mut joint = rec.clone();
     joint.packed[0].by = Packer::Both;
-    assert!(!judged(&joint).task_complete(&joint.kinds));
+    assert!(!packing_complete(&judged(&joint), &joint.kinds));
     // A second packing of the same frame is a glitch, not a second pick-up.
     let mut twice = rec.clone();
     twice.packed.push(Packing {
         t: 12.5,
         object: 2,
         by: Packer::Human,
+        container: 0,
     });
     assert_eq!(judged(&twice).counts, j.counts);
     assert_eq!(twice.problems().len(), 1);
@@ -610,11 +632,12 @@ fn a_full_episode_keeps_the_table1_identity() {
 fn with_counts(c: [usize; 4], wrong: usize) -> Judgement {
     Judgement {
         responses: Vec::new(),
-        counts: Counts {
-            robot_cooperative: c[0],
-            robot_complementary: c[1],
-            human_small: c[2],
-            robot_inhibitory: c[3],
+        counts: {
+            let mut t = Tally::zeroed(&PACKING_COUNTS);
+            for (key, n) in PACKING_COUNTS.iter().zip(c) {
+                t.add(*key, n);
+            }
+            t
         },
         wrong,
         yield_delays: Vec::new(),
@@ -632,7 +655,7 @@ fn table1_groups_and_orders_like_the_paper() {
         ((1, 3), with_counts([3, 1, 0, 0], 0)),
         ((0, 1), with_counts([1, 0, 0, 0], 0)),
     ];
-    let rows = table1(episodes);
+    let rows = summary(episodes);
     let order: Vec<(usize, usize, usize)> = rows
         .iter()
         .map(|r| (r.small, r.large, r.episodes))
@@ -654,9 +677,9 @@ fn table1_groups_and_orders_like_the_paper() {
     // Layouts, kind lists and records all name a configuration.
     let layout = Layout::parse("s:10,l:30", &LayoutRules::default()).unwrap();
     let j = with_counts([1, 1, 0, 0], 0);
-    let by_layout = table1([(&layout, &j)]);
-    let by_kinds = table1([(vec![Small, Large], j.clone())]);
-    let by_record = table1([(EpisodeRecord::new(&layout), &j)]);
+    let by_layout = summary([(&layout, &j)]);
+    let by_kinds = summary([(vec![Small, Large], j.clone())]);
+    let by_record = summary([(EpisodeRecord::new(&layout), &j)]);
     assert_eq!(by_layout, by_kinds);
     assert_eq!(by_layout, by_record);
     assert_eq!((by_layout[0].small, by_layout[0].large), (1, 1));
@@ -682,8 +705,8 @@ fn render_table1_reproduces_the_papers_totals() {
             episodes.push((config, with_counts([0; 4], 0)));
         }
     }
-    let rows = table1(episodes);
-    let text = render_table1(&rows);
+    let rows = summary(episodes);
+    let text = render_summary(&PACKING_COLUMNS, &rows);
     let lines: Vec<Vec<&str>> = text
         .lines()
         .map(|l| l.split_whitespace().collect())
@@ -711,7 +734,7 @@ fn render_table1_reproduces_the_papers_totals() {
     let width = text.lines().next().unwrap().len();
     assert!(text.lines().all(|l| l.len() == width), "{text}");
     assert_eq!(
-        render_table1(&[])
+        render_summary(&PACKING_COLUMNS, &[])
             .lines()
             .last()
             .unwrap()
@@ -770,11 +793,13 @@ fn malformed_records_do_not_panic() {
         t: 3.0,
         object: 8,
         by: Packer::Robot,
+        container: 0,
     });
     rec.packed.push(Packing {
         t: f64::NAN,
         object: 0,
         by: Packer::Robot,
+        container: 0,
     });
     let j = judged(&rec);
     // Only the in-range, finite-time grasp of the large frame is judged; the rest is ignored.
@@ -802,7 +827,7 @@ fn malformed_records_do_not_panic() {
     }
     // An empty record judges to nothing; with no frames the task is trivially complete.
     let empty = judged(&EpisodeRecord::default());
-    assert!(empty.responses.is_empty() && empty.task_complete(&[]));
+    assert!(empty.responses.is_empty() && packing_complete(&empty, &[]));
     // Samples and events out of order are read in time order.
     let mut shuffled = full_episode();
     shuffled.samples.reverse();

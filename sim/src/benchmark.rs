@@ -43,7 +43,14 @@ pub fn run_benchmark_episode(settings: &SceneSettings) -> Result<SceneReport, Sc
         settle_s: 2.0 * BENCHMARK_SECONDS,
         ..ScriptedOptions::default()
     };
-    run_scripted(&layout, script, robot, settings.clone(), &options)
+    run_scripted(
+        &crate::packing::Packing,
+        &layout,
+        script,
+        robot,
+        settings.clone(),
+        &options,
+    )
 }
 
 /// Speed of the reference episode: physics steps per second, time per step and real-time factor.

@@ -1,8 +1,9 @@
-//! Closed-loop episodes: each control cycle the camera's percept becomes stimuli on the input
-//! fields, the architecture takes one Euler step, and the output field's read-out drives the
-//! robot's skills as on the real robot: exactly one bump -> a target -> the frame nearest it ->
-//! pick and place (small) or grasp and carry with the human (large); no target -> an action not
-//! yet at its grasp is withdrawn and the arm goes home. The physics steps in between.
+//! Closed-loop episodes: each control cycle the camera's percept becomes stimuli on the task's
+//! input fields, the architecture takes one Euler step, and the task's read-out of its output
+//! fields drives the robot's skills as on the real robot: a target -> the frame nearest it ->
+//! pick, then what the task says (packing: place a small frame, carry a large one with the
+//! human); no target -> an action not yet at its grasp is withdrawn and the arm goes home. The
+//! physics steps in between.
 
 use std::time::Instant;
 
@@ -10,7 +11,7 @@ use controller::{Architecture, ArchitectureSpec, DnfSettings};
 use human_model::{HandPhase, Script};
 use robot::{Skill, SkillStatus};
 use scenarios::oracle::{EpisodeRecord, Packer, Packing, RobotEvent, RobotEventKind, Sample};
-use scenarios::{FrameKind, Layout};
+use scenarios::Layout;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SceneError;
@@ -18,10 +19,7 @@ use crate::perception::{Perception, PerceptionSettings};
 use crate::scene::{FrameState, Scene};
 use crate::scripted::{report, SceneReport};
 use crate::settings::{PhysicsSettings, SceneSettings};
-
-/// Where the output field sits in an episode's `fields` (small, large, hand, output: the order
-/// of [`FieldRoles`] and of the percept's stimuli).
-const OUTPUT_FIELD: usize = 3;
+use crate::task::{Target, Task};
 
 /// Mixed into the episode's seed for the camera's generator, so its jitter and drops are not
 /// drawn from the same stream as the architecture's noise.
@@ -31,8 +29,8 @@ const PERCEPTION_SEED_SALT: u64 = 0x5eed_cafe;
 /// rounding (time is steps times the physics step).
 const HOLD_SLACK_S: f64 = 1e-9;
 
-/// Which field of the architecture plays which part (docs/method.md, Task 2: nf1 small, nf2 large,
-/// nf3 hand, nf4 output).
+/// Which field of the architecture plays which part of the packing task (docs/method.md, Task 2:
+/// nf1 small, nf2 large, nf3 hand, nf4 output); other tasks number their ports from 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FieldRoles {
@@ -78,7 +76,7 @@ pub struct LoopSettings {
     pub max_time_s: f64,
     /// Simulated time after everything has come to an end, s.
     pub settle_s: f64,
-    /// Which field is which.
+    /// Which field is which (the packing task's).
     pub fields: FieldRoles,
     /// The camera.
     pub perception: PerceptionSettings,
@@ -134,26 +132,31 @@ enum Intent {
     Idle,
     /// Going for frame k, not yet holding it.
     Approaching(usize),
-    /// Holding frame k: packing it (small) or carrying it with the human (large); not abandoned.
-    Committed(usize),
+    /// Holding frame k, to take it to container d (or carry it with the human); not abandoned.
+    Committed(usize, usize),
     /// Backing off after abandoning frame k.
     Withdrawing,
 }
 
 /// A closed-loop episode and everything it records.
-pub struct Episode {
+pub struct Episode<'t> {
+    task: &'t dyn Task,
     scene: Scene,
     arch: Architecture,
     perception: Perception,
     settings: LoopSettings,
-    fields: [usize; 4],
+    /// The architecture's index of each input port's field.
+    inputs: Vec<usize>,
+    /// ... and of each output port's.
+    outputs: Vec<usize>,
     intent: Intent,
-    target_p: Option<f64>,
-    /// The frame the read-out has pointed at since `since` (not yet acted on if recent).
-    candidate: Option<usize>,
+    target: Option<Target>,
+    /// The frame and destination the read-out has pointed at since `since` (not yet acted on if
+    /// recent).
+    candidate: Option<(usize, usize)>,
     since: f64,
     /// The read-out the robot acts on: `candidate` once it has held long enough.
-    settled: Option<usize>,
+    settled: Option<(usize, usize)>,
     /// When each frame's last failed pick happened, s.
     failed_at: Vec<f64>,
     record: EpisodeRecord,
@@ -168,16 +171,18 @@ pub struct EpisodeOutcome {
     pub record: EpisodeRecord,
     /// What happened in the scene.
     pub report: SceneReport,
-    /// Frames packed.
+    /// Frames done (packing: packed), as the task counts them.
     pub packed: usize,
-    /// Simulated time when the last frame was packed, s (None if some were not).
+    /// Simulated time when the last frame was done, s (None if some were not).
     pub finished_at: Option<f64>,
 }
 
-impl Episode {
-    /// Sets up an episode: the scene for `layout` with the hand following `script`, and the
-    /// architecture at rest with its noise seeded from `seed`.
+impl<'t> Episode<'t> {
+    /// Sets up an episode of `task`: the scene for `layout` with the hand following `script`,
+    /// and the architecture at rest with its noise seeded from `seed`.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
+        task: &'t dyn Task,
         spec: &ArchitectureSpec,
         dnf: &DnfSettings,
         layout: &Layout,
@@ -195,18 +200,16 @@ impl Episode {
         }
         let physics_per_cycle = settings.physics_per_cycle(&scene_settings.physics) as usize;
         let arch = Architecture::new(spec, *dnf, seed)?;
-        let roles = &settings.fields;
-        let mut fields = [0; 4];
-        for (slot, id) in
-            fields
-                .iter_mut()
-                .zip([roles.small, roles.large, roles.hand, roles.output])
-        {
-            *slot = arch
-                .field_index(id)
-                .map_err(|source| SceneError::MissingField { id, source })?;
+        let mut fields = Vec::new();
+        for id in task.port_fields(&settings) {
+            fields.push(
+                arch.field_index(id)
+                    .map_err(|source| SceneError::MissingField { id, source })?,
+            );
         }
-        let scene = Scene::new(layout, script, scene_settings)?;
+        let outputs = fields.split_off(task.inputs().len().min(fields.len()));
+        let furnishing = task.furnishing(&scene_settings);
+        let scene = Scene::new(layout, script, scene_settings, furnishing)?;
         let record = EpisodeRecord {
             kinds: layout.objects.iter().map(|o| o.kind).collect(),
             positions_cm: layout.objects.iter().map(|o| o.p).collect(),
@@ -217,13 +220,15 @@ impl Episode {
         let perception = Perception::new(settings.perception.clone(), seed ^ PERCEPTION_SEED_SALT);
         Ok(Self {
             carriers: vec![None; layout.objects.len()],
+            task,
             scene,
             arch,
             perception,
             settings,
-            fields,
+            inputs: fields,
+            outputs,
             intent: Intent::Idle,
-            target_p: None,
+            target: None,
             candidate: None,
             since: 0.0,
             settled: None,
@@ -243,9 +248,14 @@ impl Episode {
         &self.arch
     }
 
-    /// The output field's current target, cm.
+    /// The output fields' current target, cm.
     pub fn target(&self) -> Option<f64> {
-        self.target_p
+        self.target.map(|t| t.p_cm)
+    }
+
+    /// The task.
+    pub fn task(&self) -> &'t dyn Task {
+        self.task
     }
 
     /// One control cycle: sense, one Euler step, read out, act, then the physics steps.
@@ -253,23 +263,20 @@ impl Episode {
         self.cycle_observed(&mut NoObserver)
     }
 
-    /// Exactly one bump -> its centroid (kept if it moved less than the minimum change).
+    /// The task's read-out of the output fields' bumps.
     fn read_out(&mut self) {
-        let bumps = self.arch.bumps(self.fields[OUTPUT_FIELD]);
-        self.target_p = match (bumps.as_slice(), self.target_p) {
-            ([bump], Some(previous))
-                if (bump.centroid - previous).abs() < self.settings.min_target_change_cm =>
-            {
-                Some(previous)
-            }
-            ([bump], _) => Some(bump.centroid),
-            _ => None,
-        };
+        let bumps: Vec<_> = self.outputs.iter().map(|&f| self.arch.bumps(f)).collect();
+        self.target = self
+            .task
+            .read_out(&bumps, self.target, self.settings.min_target_change_cm);
     }
 
-    /// The frame on the table nearest the target, within the tolerance.
-    fn target_frame(&self) -> Option<usize> {
-        let p = self.target_p?;
+    /// The frame on the table nearest the target, within the tolerance, and its destination.
+    fn target_frame(&self) -> Option<(usize, usize)> {
+        let Target {
+            p_cm: p,
+            destination,
+        } = self.target?;
         let lifted = self.perception.settings().lifted_m;
         let now = self.scene.time();
         (0..self.scene.frames().len())
@@ -278,7 +285,7 @@ impl Episode {
             .map(|k| (k, (self.scene.frame_cm(k) - p).abs()))
             .filter(|(_, d)| *d <= self.settings.target_tolerance_cm)
             .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(k, _)| k)
+            .map(|(k, _)| (k, destination))
     }
 
     fn event(&mut self, kind: RobotEventKind) {
@@ -294,8 +301,8 @@ impl Episode {
         self.intent = Intent::Approaching(k);
     }
 
-    /// The read-out frame, once it has held for the hold time.
-    fn settled_target(&mut self) -> Option<usize> {
+    /// The read-out frame and destination, once they have held for the hold time.
+    fn settled_target(&mut self) -> Option<(usize, usize)> {
         let now = self.scene.time();
         let raw = self.target_frame();
         if raw != self.candidate {
@@ -310,7 +317,8 @@ impl Episode {
 
     /// The robot's side of the read-out, as on the real robot.
     fn act(&mut self) {
-        let target = self.settled_target();
+        let settled = self.settled_target();
+        let target = settled.map(|(k, _)| k);
         let status = self.scene.robot().status().clone();
         let held = self.scene.robot().held();
         match self.intent {
@@ -325,7 +333,16 @@ impl Episode {
                 let body = self.scene.frames()[k].body;
                 if held == Some(body) {
                     self.event(RobotEventKind::Grasp { object: k });
-                    self.intent = Intent::Committed(k);
+                    // The destination is the read-out's at the grasp, and holds to the drop.
+                    let destination = settled.filter(|&(j, _)| j == k).map_or_else(
+                        || {
+                            self.scene
+                                .furnishing()
+                                .container_for(self.scene.frames()[k].kind)
+                        },
+                        |(_, d)| d,
+                    );
+                    self.intent = Intent::Committed(k, destination);
                     return;
                 }
                 match (target, &status) {
@@ -333,7 +350,7 @@ impl Episode {
                         self.failed_at[k] = self.scene.time();
                         // The read-out held on k must not outlive the failure: it would
                         // send the robot straight back to a pick it cannot do.
-                        if self.settled == Some(k) {
+                        if self.settled.is_some_and(|(j, _)| j == k) {
                             self.settled = None;
                         }
                         self.scene.command(Skill::Withdraw);
@@ -353,17 +370,14 @@ impl Episode {
                     }
                 }
             }
-            Intent::Committed(k) => {
-                let large = self.scene.frames()[k].kind == FrameKind::Large;
+            Intent::Committed(k, destination) => {
+                let kind = self.scene.frames()[k].kind;
                 match (self.scene.robot().skill().cloned(), &status) {
                     (Some(Skill::Pick(_)), SkillStatus::Done) => {
-                        self.scene.command(if large {
-                            Skill::HoldWith(k)
-                        } else {
-                            Skill::Place
-                        });
+                        let next = self.task.after_pick(k, kind, destination);
+                        self.scene.command(next);
                     }
-                    (Some(Skill::Place | Skill::HoldWith(_)), SkillStatus::Done)
+                    (Some(Skill::Place { .. } | Skill::HoldWith(_)), SkillStatus::Done)
                     | (_, SkillStatus::Failed(_)) => {
                         self.intent = Intent::Idle;
                         match target {
@@ -399,6 +413,7 @@ impl Episode {
                     t: self.scene.time(),
                     object: k,
                     by: self.carriers[k].unwrap_or(Packer::Human),
+                    container: self.scene.container_of(k).unwrap_or(0),
                 });
             }
         }
@@ -421,7 +436,7 @@ impl Episode {
             t: self.scene.time(),
             human_target: self.scene.hand().target().filter(|_| hand_cm.is_some()),
             available,
-            robot_busy: matches!(self.intent, Intent::Approaching(_) | Intent::Committed(_)),
+            robot_busy: matches!(self.intent, Intent::Approaching(_) | Intent::Committed(..)),
             human_active: matches!(
                 self.scene.hand().phase(),
                 HandPhase::Reaching { .. }
@@ -467,22 +482,26 @@ impl Episode {
         match self.intent {
             Intent::Idle => ("idle", None),
             Intent::Approaching(k) => ("approaching", Some(k)),
-            Intent::Committed(k) => ("committed", Some(k)),
+            Intent::Committed(k, _) => ("committed", Some(k)),
             Intent::Withdrawing => ("withdrawing", None),
         }
     }
 
     /// The frame the read-out selects once it has held long enough (what the robot acts on).
     pub fn selected_frame(&self) -> Option<usize> {
-        self.settled
+        self.settled.map(|(k, _)| k)
     }
 
     /// [`Episode::cycle`] with `observer` told of every physics step (a recorder): the one
     /// cycle, so an observed episode is the episode `run` gives.
     pub fn cycle_observed(&mut self, observer: &mut dyn EpisodeObserver) -> Result<(), SceneError> {
         let percept = self.perception.sense(&self.scene);
-        let stimuli = percept.stimuli(self.perception.settings(), &self.scene.settings().section);
-        for (field, stimuli) in self.fields.iter().zip(stimuli.iter()) {
+        let stimuli = self.task.stimuli(
+            &percept,
+            self.perception.settings(),
+            &self.scene.settings().section,
+        );
+        for (field, stimuli) in self.inputs.iter().zip(stimuli.iter()) {
             self.arch.set_stimuli(*field, stimuli)?;
         }
         self.arch.run(1);
@@ -519,9 +538,7 @@ impl Episode {
             }
         }
         let report = report(&self.scene, None, start.elapsed().as_secs_f64());
-        let packed = self.record.packed.len();
-        let finished_at = (packed == self.record.kinds.len())
-            .then(|| self.record.packed.iter().map(|p| p.t).fold(0.0, f64::max));
+        let (packed, finished_at) = self.task.done(&self.record);
         Ok(EpisodeOutcome {
             record: self.record,
             report,
@@ -541,5 +558,5 @@ pub trait EpisodeObserver {
     /// After every physics step (and the packing bookkeeping of that step).
     fn physics_step(&mut self, _scene: &Scene) {}
     /// Before the first control cycle and after every control cycle.
-    fn control_cycle(&mut self, _episode: &Episode) {}
+    fn control_cycle(&mut self, _episode: &Episode<'_>) {}
 }

@@ -9,6 +9,7 @@ use controller::{ArchitectureSpec, DnfSettings};
 use crate::error::SceneError;
 use crate::fitness::{embodied_fitness, run_scenario, EmbodiedSettings};
 use crate::settings::ArmDynamics;
+use crate::task::Task;
 
 /// What one measurement found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,20 +33,21 @@ pub struct EpisodesSpeed {
 /// Runs the episodes of `settings.episodes` of `spec` once on this thread (episode i with seed
 /// i), then once on every thread.
 pub fn measure_episodes(
+    task: &dyn Task,
     spec: &ArchitectureSpec,
     dnf: &DnfSettings,
     settings: &EmbodiedSettings,
 ) -> Result<EpisodesSpeed, SceneError> {
-    let scenarios = settings.episodes.resolve(&settings.scene)?;
+    let scenarios = settings.episodes.resolve(task, &settings.scene)?;
     let start = Instant::now();
     let mut simulated_s = 0.0;
     for (i, s) in scenarios.iter().enumerate() {
-        let r = run_scenario(spec, dnf, s, settings, i as u64)?;
+        let r = run_scenario(task, spec, dnf, s, settings, i as u64)?;
         simulated_s += r.outcome.report.sim_time_s;
     }
     let single_s = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let (_, results) = embodied_fitness(spec, dnf, &scenarios, settings, 0)?;
+    let (_, results) = embodied_fitness(task, spec, dnf, &scenarios, settings, 0)?;
     let parallel_s = start.elapsed().as_secs_f64();
     Ok(EpisodesSpeed {
         episodes: scenarios.len(),

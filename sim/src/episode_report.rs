@@ -4,11 +4,12 @@
 
 use std::fmt::Write;
 
-use scenarios::oracle::{robot_did, Response};
+use scenarios::oracle::Response;
 use scenarios::Scenario;
 use serde_json::{json, Value};
 
 use crate::fitness::ScenarioResult;
+use crate::task::Task;
 
 /// A position in cm of object `k`, or null.
 fn position(scenario: &Scenario, k: Option<usize>) -> Value {
@@ -52,8 +53,9 @@ pub fn episode_json(scenario: &Scenario, result: &ScenarioResult) -> Value {
     })
 }
 
-/// One response as the line `neatfield episode` prints (columns: `episode --help`).
-pub fn response_line(scenario: &Scenario, r: &Response) -> String {
+/// One response as the line `neatfield episode` prints (columns: `episode --help`), in the
+/// task's words.
+pub fn response_line(task: &dyn Task, scenario: &Scenario, r: &Response) -> String {
     let p = |k: Option<usize>| match position(scenario, k) {
         Value::Null => "-".to_string(),
         v => format!("{v} cm"),
@@ -62,8 +64,8 @@ pub fn response_line(scenario: &Scenario, r: &Response) -> String {
         "{:>7.2} s  human -> {:<7} task asks {:<14} robot {:<36} {}{}",
         r.t,
         p(r.human_target),
-        format!("{:?}", r.expected).to_lowercase(),
-        robot_did(r, &p(r.object)),
+        r.expected,
+        task.response_words(r, &p(r.object)),
         if r.correct { "ok" } else { "WRONG" },
         r.reason
             .as_ref()
@@ -73,15 +75,16 @@ pub fn response_line(scenario: &Scenario, r: &Response) -> String {
 }
 
 /// The episode as the lines `neatfield episode` prints, each ending in a newline.
-pub fn episode_text(scenario: &Scenario, result: &ScenarioResult) -> String {
+pub fn episode_text(task: &dyn Task, scenario: &Scenario, result: &ScenarioResult) -> String {
     let mut out = String::new();
     // Writing to a String cannot fail.
-    let _ = write_episode(&mut out, scenario, result);
+    let _ = write_episode(&mut out, task, scenario, result);
     out
 }
 
 fn write_episode(
     out: &mut String,
+    task: &dyn Task,
     scenario: &Scenario,
     result: &ScenarioResult,
 ) -> std::fmt::Result {
@@ -91,18 +94,13 @@ fn write_episode(
         scenario.name, scenario.layout
     )?;
     for r in &result.judgement.responses {
-        writeln!(out, "{}", response_line(scenario, r))?;
+        writeln!(out, "{}", response_line(task, scenario, r))?;
     }
-    let c = &result.judgement.counts;
-    writeln!(
-        out,
-        "robot cooperative {}, robot complementary {}, human small {}, robot inhibitory {}; wrong {}",
-        c.robot_cooperative, c.robot_complementary, c.human_small, c.robot_inhibitory, result.judgement.wrong
-    )?;
+    writeln!(out, "{}", task.counts_line(&result.judgement))?;
     let f = &result.fitness;
     writeln!(
         out,
-        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}, promptness {:.3}); {} of {} frames packed",
+        "fitness {:.3} (correct {:.3}, packed {:.3}, safety {:.3}, time {:.3}, promptness {:.3}); {} of {} frames {}",
         f.total,
         f.correctness,
         f.packed,
@@ -110,7 +108,8 @@ fn write_episode(
         f.time,
         f.promptness,
         result.outcome.packed,
-        scenario.layout.objects.len()
+        scenario.layout.objects.len(),
+        task.done_word()
     )?;
     match &result.fluency {
         Some(fluency) => writeln!(out, "fluency: {fluency}")?,
@@ -133,6 +132,7 @@ fn write_episode(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::packing::Packing;
     use scenarios::oracle::{Expected, RobotResponse};
     use scenarios::{Layout, LayoutRules};
 
@@ -149,8 +149,8 @@ mod tests {
         let r = Response {
             t: 2.5,
             human_target: Some(1),
-            expected: Expected::Cooperative,
-            robot: RobotResponse::Cooperative,
+            expected: Expected::Cooperative.label(),
+            robot: RobotResponse::Cooperative.label(),
             object: Some(1),
             correct: false,
             reason: Some("late".to_string()),
@@ -158,7 +158,7 @@ mod tests {
         let json = response_json(&scenario(), &r);
         assert_eq!(json["human_target"], 30.0);
         assert_eq!(json["object"], 30.0);
-        let line = response_line(&scenario(), &r);
+        let line = response_line(&Packing, &scenario(), &r);
         assert!(
             line.starts_with("   2.50 s  human -> 30.0 cm task asks cooperative "),
             "{line}"
@@ -171,13 +171,13 @@ mod tests {
         let none = Response {
             human_target: None,
             object: Some(7),
-            robot: RobotResponse::None,
+            robot: RobotResponse::None.label(),
             correct: true,
             reason: None,
             ..r
         };
         assert!(response_json(&scenario(), &none)["object"].is_null());
-        let line = response_line(&scenario(), &none);
+        let line = response_line(&Packing, &scenario(), &none);
         assert!(
             line.contains("human -> -       ") && line.ends_with(" ok"),
             "{line}"

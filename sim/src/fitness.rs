@@ -4,13 +4,14 @@
 
 use controller::{ArchitectureSpec, DnfSettings};
 use rayon::prelude::*;
-use scenarios::oracle::{judge, Judgement, OracleSettings};
+use scenarios::oracle::{Judgement, OracleSettings};
 use scenarios::{Fluency, LayoutRules, Scenario};
 use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::{Episode, EpisodeOutcome, LoopSettings};
 use crate::error::SceneError;
 use crate::settings::{ArmDynamics, SceneSettings};
+use crate::task::Task;
 
 /// How the components weigh in the total, and what counts as safe.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -158,18 +159,22 @@ impl Default for EpisodeSet {
 }
 
 impl EpisodeSet {
-    /// The scenarios, built-in and the fixed random ones, in a fixed order.
-    pub fn resolve(&self, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
-        let mut all = self.named()?;
-        all.extend(self.random_from(self.random_seed, scene)?);
+    /// The scenarios of `task`, built-in and the fixed random ones, in a fixed order.
+    pub fn resolve(
+        &self,
+        task: &dyn Task,
+        scene: &SceneSettings,
+    ) -> Result<Vec<Scenario>, SceneError> {
+        let mut all = self.named(task)?;
+        all.extend(self.random_from(task, self.random_seed, scene)?);
         Ok(all)
     }
 
-    /// The named scenarios (built-in or files), in order.
-    pub fn named(&self) -> Result<Vec<Scenario>, SceneError> {
+    /// The named scenarios (the task's built-in ones or files), in order.
+    pub fn named(&self, task: &dyn Task) -> Result<Vec<Scenario>, SceneError> {
         self.scenarios
             .iter()
-            .map(|name| Ok(Scenario::resolve(name)?))
+            .map(|name| Ok(task.resolve_scenario(name)?))
             .collect()
     }
 
@@ -177,21 +182,27 @@ impl EpisodeSet {
     /// from the seed.
     pub fn random_for(
         &self,
+        task: &dyn Task,
         seed: u64,
         scene: &SceneSettings,
     ) -> Result<Vec<Scenario>, SceneError> {
         match self.random_draw {
-            RandomDraw::Fixed => self.random_from(self.random_seed, scene),
+            RandomDraw::Fixed => self.random_from(task, self.random_seed, scene),
             // Mixed so that evaluation seeds that differ by one share no layouts.
-            RandomDraw::PerEvaluation => self.random_from(mix(seed), scene),
+            RandomDraw::PerEvaluation => self.random_from(task, mix(seed), scene),
         }
     }
 
-    /// `random` random scenarios from seeds `first`, `first + 1`, ...
-    fn random_from(&self, first: u64, scene: &SceneSettings) -> Result<Vec<Scenario>, SceneError> {
+    /// `random` random scenarios of `task` from seeds `first`, `first + 1`, ...
+    fn random_from(
+        &self,
+        task: &dyn Task,
+        first: u64,
+        scene: &SceneSettings,
+    ) -> Result<Vec<Scenario>, SceneError> {
         (0..self.random as u64)
             .map(|i| {
-                Ok(Scenario::random(
+                Ok(task.random_scenario(
                     first.wrapping_add(i),
                     &LayoutRules::default(),
                     &scene.hand,
@@ -426,8 +437,9 @@ pub struct ScenarioResult {
     pub fluency: Option<Fluency>,
 }
 
-/// Runs one scenario in closed loop and judges it.
+/// Runs one scenario of `task` in closed loop and judges it.
 pub fn run_scenario(
+    task: &dyn Task,
     spec: &ArchitectureSpec,
     dnf: &DnfSettings,
     scenario: &Scenario,
@@ -435,6 +447,7 @@ pub fn run_scenario(
     seed: u64,
 ) -> Result<ScenarioResult, SceneError> {
     let episode = Episode::new(
+        task,
         spec,
         dnf,
         &scenario.layout,
@@ -443,12 +456,17 @@ pub fn run_scenario(
         settings.control.clone(),
         seed,
     )?;
-    Ok(judged(&scenario.name, episode.run()?, settings))
+    Ok(judged(task, &scenario.name, episode.run()?, settings))
 }
 
-/// An episode's outcome judged by the oracle and scored (however the episode was run).
-pub fn judged(name: &str, outcome: EpisodeOutcome, settings: &EmbodiedSettings) -> ScenarioResult {
-    let judgement = judge(&outcome.record, &settings.oracle);
+/// An episode's outcome judged by the task's oracle and scored (however the episode was run).
+pub fn judged(
+    task: &dyn Task,
+    name: &str,
+    outcome: EpisodeOutcome,
+    settings: &EmbodiedSettings,
+) -> ScenarioResult {
+    let judgement = task.judge(&outcome.record, &settings.oracle);
     let fluency = Fluency::measure(&outcome.record);
     let fitness = score_episode(
         &outcome,
@@ -469,6 +487,7 @@ pub fn judged(name: &str, outcome: EpisodeOutcome, settings: &EmbodiedSettings) 
 /// The embodied score of an architecture: the mean of its episodes' components, episodes run
 /// in parallel (each with its own seed, so the result does not depend on the threads).
 pub fn embodied_fitness(
+    task: &dyn Task,
     spec: &ArchitectureSpec,
     dnf: &DnfSettings,
     scenarios: &[Scenario],
@@ -478,7 +497,7 @@ pub fn embodied_fitness(
     let results: Vec<ScenarioResult> = scenarios
         .par_iter()
         .enumerate()
-        .map(|(i, s)| run_scenario(spec, dnf, s, settings, seed.wrapping_add(i as u64)))
+        .map(|(i, s)| run_scenario(task, spec, dnf, s, settings, seed.wrapping_add(i as u64)))
         .collect::<Result<_, _>>()?;
     let n = results.len().max(1) as f64;
     let mut mean = FitnessComponents::default();

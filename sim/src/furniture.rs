@@ -1,8 +1,10 @@
-//! The fixed parts of the scene: floor, table, the robot's pedestal and the open container.
+//! The fixed parts of the scene: floor, table, the robot's pedestal and the task's open
+//! containers.
 
 use rapier3d::prelude::*;
 
-use crate::settings::SceneSettings;
+use crate::settings::{ContainerSettings, SceneSettings};
+use crate::task::Furnishing;
 
 /// Half the floor slab's size, m: 10 m square (out to the blow-up distance, 5 m from the
 /// origin) and 10 cm thick, its top at z = 0.
@@ -23,8 +25,8 @@ pub struct Furniture {
     pub table: ColliderHandle,
     /// The robot's pedestal.
     pub pedestal: ColliderHandle,
-    /// The container's floor and walls.
-    pub container: Vec<ColliderHandle>,
+    /// Each container's floor and walls, in the furnishing's order.
+    pub containers: Vec<Vec<ColliderHandle>>,
 }
 
 fn cuboid(
@@ -45,7 +47,11 @@ fn cuboid(
 }
 
 /// Inserts the furniture as fixed colliders without bodies.
-pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furniture {
+pub fn insert_furniture(
+    world: &mut PhysicsWorld,
+    s: &SceneSettings,
+    furnishing: &Furnishing,
+) -> Furniture {
     let mu = s.physics.furniture_friction;
     let floor = cuboid(
         world,
@@ -80,12 +86,31 @@ pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furnitur
             ))
             .friction(mu as f32),
     );
-    let c = &s.container;
+    let containers = furnishing
+        .containers
+        .iter()
+        .map(|spec| insert_container(world, &spec.settings, t.top_z, mu))
+        .collect();
+    Furniture {
+        floor,
+        table,
+        pedestal,
+        containers,
+    }
+}
+
+/// One open box standing on the table top `z0`: its floor, then the four walls (near, far,
+/// right, left).
+fn insert_container(
+    world: &mut PhysicsWorld,
+    c: &ContainerSettings,
+    z0: f64,
+    mu: f64,
+) -> Vec<ColliderHandle> {
     let [cx, cy] = c.centre_xy;
     let [ix, iy] = c.inner;
-    let (w, h, z0) = (c.wall, c.wall_height, t.top_z);
-    let container = vec![
-        // Floor, then the four walls (near, far, right, left).
+    let (w, h) = (c.wall, c.wall_height);
+    vec![
         cuboid(
             world,
             [cx, cy, z0 + 0.5 * w],
@@ -116,11 +141,5 @@ pub fn insert_furniture(world: &mut PhysicsWorld, s: &SceneSettings) -> Furnitur
             [0.5 * ix, 0.5 * w, 0.5 * h],
             mu,
         ),
-    ];
-    Furniture {
-        floor,
-        table,
-        pedestal,
-        container,
-    }
+    ]
 }

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use human_model::{Script, ScriptError, ScriptObject};
-use scenarios::{FrameKind, Layout};
+use human_model::{Script, ScriptError};
+use scenarios::Layout;
 
 use crate::SceneSettings;
 
@@ -19,9 +19,11 @@ pub enum HandScriptError {
     Script(#[from] ScriptError),
 }
 
-/// The script `source` names: `none`, `random` (drawn from `seed` for `layout` with the scene's
-/// hand settings) or a JSON or TOML file, checked against the layout.
+/// The script `source` names: `none`, `random` (drawn from `seed` for `layout` as `task` shows
+/// it to the human, with the scene's hand settings) or a JSON or TOML file, checked against the
+/// layout.
 pub fn hand_script(
+    task: &dyn crate::task::Task,
     source: &str,
     seed: u64,
     layout: &Layout,
@@ -29,17 +31,11 @@ pub fn hand_script(
 ) -> Result<Script, HandScriptError> {
     match source {
         "none" => Ok(Script::none()),
-        "random" => {
-            let objects: Vec<ScriptObject> = layout
-                .objects
-                .iter()
-                .map(|o| ScriptObject {
-                    large: o.kind == FrameKind::Large,
-                    p_cm: o.p,
-                })
-                .collect();
-            Ok(Script::random(seed, &objects, &settings.hand))
-        }
+        "random" => Ok(Script::random(
+            seed,
+            &task.script_objects(layout),
+            &settings.hand,
+        )),
         path => {
             if !Path::new(path).exists() {
                 return Err(HandScriptError::NoFile(PathBuf::from(path)));
@@ -60,12 +56,21 @@ mod tests {
     fn names_give_no_script_a_random_one_or_a_missing_file() {
         let layout = Layout::parse("s:10,l:30", &LayoutRules::default()).expect("layout");
         let settings = SceneSettings::default();
-        let none = hand_script("none", 1, &layout, &settings).expect("none");
+        let none =
+            hand_script(&crate::packing::Packing, "none", 1, &layout, &settings).expect("none");
         assert!(none.actions.is_empty());
-        let a = hand_script("random", 3, &layout, &settings).expect("random");
-        let b = hand_script("random", 3, &layout, &settings).expect("random");
+        let a =
+            hand_script(&crate::packing::Packing, "random", 3, &layout, &settings).expect("random");
+        let b =
+            hand_script(&crate::packing::Packing, "random", 3, &layout, &settings).expect("random");
         assert_eq!(a, b, "a seed draws one script");
-        let missing = hand_script("/no/such/script.json", 1, &layout, &settings);
+        let missing = hand_script(
+            &crate::packing::Packing,
+            "/no/such/script.json",
+            1,
+            &layout,
+            &settings,
+        );
         assert!(matches!(missing, Err(HandScriptError::NoFile(_))));
     }
 }

@@ -1,6 +1,6 @@
 //! A fixed sequence of robot skills for controller-less episodes: `"pick:50,place"`,
-//! `"pick:30,hold:30"`, `"home"`, `"withdraw"`, `"wait:1.5"`; positions name frames by their
-//! layout position (cm), within a tolerance.
+//! `"pick:30,hold:30"`, `"home"`, `"withdraw"`, `"wait:1.5"`, `"place:1"` (into the scene's
+//! second container); positions name frames by their layout position (cm), within a tolerance.
 
 use robot::Skill;
 
@@ -12,8 +12,8 @@ use crate::scene::Scene;
 pub enum RobotAction {
     /// Pick the frame laid out at this position, cm.
     Pick(f64),
-    /// Place what the gripper holds in the container.
-    Place,
+    /// Place what the gripper holds in this container (0: the first).
+    Place(usize),
     /// Carry the frame at this position with the human.
     Hold(f64),
     /// Go home.
@@ -66,15 +66,17 @@ impl RobotScript {
                 ("pick", v) => RobotAction::Pick(number(v)?),
                 ("hold" | "hold_with", v) => RobotAction::Hold(number(v)?),
                 ("wait", v) => RobotAction::Wait(number(v)?),
-                ("place", None) => RobotAction::Place,
+                ("place", None) => RobotAction::Place(0),
+                ("place", Some(v)) => RobotAction::Place(
+                    v.parse()
+                        .map_err(|_| bad("the container must be a whole number (0: the first)"))?,
+                ),
                 ("home", None) => RobotAction::Home,
                 ("withdraw", None) => RobotAction::Withdraw,
-                ("place" | "home" | "withdraw", Some(_)) => return Err(bad("takes no value")),
-                _ => {
-                    return Err(bad(
-                        "unknown action (use pick:P, place, hold:P, home, withdraw, wait:S)",
-                    ))
-                }
+                ("home" | "withdraw", Some(_)) => return Err(bad("takes no value")),
+                _ => return Err(bad(
+                    "unknown action (use pick:P, place, place:C, hold:P, home, withdraw, wait:S)",
+                )),
             };
             actions.push(action);
             texts.push(item.to_string());
@@ -145,7 +147,7 @@ impl RobotScript {
         let skill = match action {
             RobotAction::Pick(p) => Skill::Pick(frame(p)),
             RobotAction::Hold(p) => Skill::HoldWith(frame(p)),
-            RobotAction::Place => Skill::Place,
+            RobotAction::Place(container) => Skill::Place { container },
             RobotAction::Home => Skill::Home,
             RobotAction::Withdraw => Skill::Withdraw,
             RobotAction::Wait(seconds) => {

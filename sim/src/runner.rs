@@ -9,10 +9,13 @@ use scenarios::Scenario;
 
 use crate::error::SceneError;
 use crate::fitness::{run_scenario, EmbodiedSettings, ScenarioResult};
+use crate::task::Task;
 
 /// One closed-loop episode to run: what [`run_scenario`] takes.
 #[derive(Debug, Clone, Copy)]
 pub struct EpisodeJob<'a> {
+    /// The task.
+    pub task: &'a dyn Task,
     /// The controller's architecture.
     pub spec: &'a ArchitectureSpec,
     /// The field settings.
@@ -49,7 +52,7 @@ impl EpisodeRunner for LocalRunner {
     ) -> Result<Vec<Result<ScenarioResult, SceneError>>, RunnerError> {
         Ok(jobs
             .par_iter()
-            .map(|j| run_scenario(j.spec, j.dnf, j.scenario, j.settings, j.seed))
+            .map(|j| run_scenario(j.task, j.spec, j.dnf, j.scenario, j.settings, j.seed))
             .collect())
     }
 }

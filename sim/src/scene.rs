@@ -7,13 +7,14 @@ use rapier3d::parry::query;
 use rapier3d::prelude::*;
 use robot::physics::{pose_from_rapier, MotorGains};
 use robot::{ObjectView, Robot, RobotModel, Skill, SkillContext, SkillStatus};
-use scenarios::{FrameKind, Layout};
+use scenarios::Layout;
 
 use crate::error::SceneError;
 use crate::events::{SceneEvent, SceneEventKind};
 use crate::frames::{insert_frames, Frame};
 use crate::furniture::{insert_furniture, Furniture};
-use crate::settings::SceneSettings;
+use crate::settings::{ContainerSettings, SceneSettings};
+use crate::task::Furnishing;
 
 /// How far below the table top a frame's centre must be to count as fallen off, m (the centre of
 /// a frame on the table is above the top, one in the container is not below it).
@@ -30,7 +31,7 @@ pub enum FrameState {
     HeldByHand,
     /// Carried by both.
     HeldByBoth,
-    /// Resting in the container.
+    /// Resting in a container ([`Scene::container_of`] says which).
     InContainer,
     /// Fallen off the table (or out of the container).
     Dropped,
@@ -49,10 +50,13 @@ struct HandBody {
 pub struct Scene {
     world: PhysicsWorld,
     settings: SceneSettings,
+    furnishing: Furnishing,
     furniture: Furniture,
     robot: Robot,
     frames: Vec<Frame>,
     states: Vec<FrameState>,
+    /// The container each frame rests in, while it does.
+    in_container: Vec<Option<usize>>,
     hand: HandBody,
     time: f64,
     steps: u64,
@@ -65,11 +69,12 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Builds the scene for `layout` with the hand following `script`.
+    /// Builds the scene for `layout` with the hand following `script`, furnished as a task says.
     pub fn new(
         layout: &Layout,
         script: Script,
         settings: SceneSettings,
+        furnishing: Furnishing,
     ) -> Result<Self, SceneError> {
         let problems = settings.problems();
         if !problems.is_empty() {
@@ -101,7 +106,13 @@ impl Scene {
         world.integration_parameters.contact_softness.damping_ratio =
             settings.physics.contact_damping_ratio as f32;
         world.integration_parameters.friction_in_bias_pass = settings.physics.friction_in_bias_pass;
-        let furniture = insert_furniture(&mut world, &settings);
+        if furnishing.containers.is_empty() {
+            return Err(SceneError::Settings {
+                origin: "the task's furnishing".to_string(),
+                message: "a scene needs at least one container".to_string(),
+            });
+        }
+        let furniture = insert_furniture(&mut world, &settings, &furnishing);
         let model = RobotModel::iiwa14_rg2()?;
         let base = robot::Pose::from_parts(
             Translation3::from(settings.robot_base()),
@@ -140,8 +151,10 @@ impl Scene {
         };
         let states = vec![FrameState::OnTable; frames.len()];
         Ok(Self {
+            in_container: vec![None; frames.len()],
             world,
             settings,
+            furnishing,
             furniture,
             robot,
             frames,
@@ -204,6 +217,8 @@ impl Scene {
             world: &self.world,
             frames: &self.frames,
             states: &self.states,
+            in_container: &self.in_container,
+            furnishing: &self.furnishing,
             settings: &self.settings,
             robot_held: self.robot_held,
             attached: self.hand.attached.map(|(k, _)| k),
@@ -241,16 +256,17 @@ impl Scene {
             Some(ObjectView {
                 grasp: frame.grasp_pose(&self.world),
                 body: frame.body,
-                needs_partner: frame.kind == FrameKind::Large,
+                needs_partner: self.furnishing.partnered(frame.kind),
                 partner_holds: self.hand.attached.is_some_and(|(a, _)| a == k),
             })
         });
         let s = &self.settings;
+        let c = self.drop_container();
         let drop = robot::Pose::from_parts(
             Translation3::new(
-                s.container.centre_xy[0] + s.container.robot_drop_offset[0],
-                s.container.centre_xy[1] + s.container.robot_drop_offset[1],
-                s.table.top_z + s.container.drop_height,
+                c.centre_xy[0] + c.robot_drop_offset[0],
+                c.centre_xy[1] + c.robot_drop_offset[1],
+                s.table.top_z + c.drop_height,
             ),
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI),
@@ -263,6 +279,21 @@ impl Scene {
             drop,
             partner,
         }
+    }
+
+    /// The container the robot's frame goes to: the one a place names, else the one that takes
+    /// the frame the skill or the gripper concerns.
+    fn drop_container(&self) -> &ContainerSettings {
+        let index = match self.robot.skill() {
+            Some(Skill::Place { container }) => *container,
+            skill => skill
+                .and_then(|s| s.object())
+                .or(self.robot_held)
+                .and_then(|k| self.frames.get(k))
+                .map_or(0, |f| self.furnishing.container_for(f.kind)),
+        };
+        let containers = &self.furnishing.containers;
+        &containers[index.min(containers.len() - 1)].settings
     }
 
     /// Moves the kinematic hand and joins or frees its frame as commanded.
@@ -328,7 +359,7 @@ impl Scene {
         // kinematic hand would otherwise win any tug of war and shake the gripper apart); the
         // oracle still judges the grab.
         if let (Some(k), Some((h, joint))) = (held, self.hand.attached) {
-            if k == h && self.frames[k].kind == FrameKind::Small {
+            if k == h && !self.furnishing.partnered(self.frames[k].kind) {
                 self.world.remove_impulse_joint(joint);
                 self.hand.attached = None;
                 self.push(SceneEventKind::HandReleased { object: k });
@@ -336,7 +367,8 @@ impl Scene {
         }
         let hand_holds = self.hand.attached.map(|(k, _)| k);
         for k in 0..self.frames.len() {
-            let state = self.frame_state(k, held, hand_holds);
+            let (state, container) = self.frame_state(k, held, hand_holds);
+            self.in_container[k] = container;
             if state != self.states[k] {
                 if state == FrameState::InContainer {
                     self.push(SceneEventKind::FrameInContainer { object: k });
@@ -356,29 +388,52 @@ impl Scene {
         }
     }
 
-    fn frame_state(&self, k: usize, robot: Option<usize>, hand: Option<usize>) -> FrameState {
+    /// Frame `k`'s state, and the container it rests in (the first whose box holds it).
+    fn frame_state(
+        &self,
+        k: usize,
+        robot: Option<usize>,
+        hand: Option<usize>,
+    ) -> (FrameState, Option<usize>) {
         match (robot == Some(k), hand == Some(k)) {
-            (true, true) => return FrameState::HeldByBoth,
-            (true, false) => return FrameState::HeldByRobot,
-            (false, true) => return FrameState::HeldByHand,
+            (true, true) => return (FrameState::HeldByBoth, None),
+            (true, false) => return (FrameState::HeldByRobot, None),
+            (false, true) => return (FrameState::HeldByHand, None),
             _ => {}
         }
         let c = self.frames[k].centre(&self.world);
         let s = &self.settings;
-        let [cx, cy] = s.container.centre_xy;
-        let [ix, iy] = s.container.inner;
-        // Frames stack in the container, so a frame resting on others still counts while its
+        // Frames stack in a container, so a frame resting on others still counts while its
         // centre is within the walls' height.
-        let inside = (c.x - cx).abs() <= 0.5 * ix
-            && (c.y - cy).abs() <= 0.5 * iy
-            && c.z < s.table.top_z + s.container.wall_height + 0.5 * self.frames[k].spec.height;
-        if inside {
-            FrameState::InContainer
+        let inside = |b: &ContainerSettings| {
+            let [cx, cy] = b.centre_xy;
+            let [ix, iy] = b.inner;
+            (c.x - cx).abs() <= 0.5 * ix
+                && (c.y - cy).abs() <= 0.5 * iy
+                && c.z < s.table.top_z + b.wall_height + 0.5 * self.frames[k].spec.height
+        };
+        if let Some(i) = self
+            .furnishing
+            .containers
+            .iter()
+            .position(|spec| inside(&spec.settings))
+        {
+            (FrameState::InContainer, Some(i))
         } else if c.z < s.table.top_z - FALLEN_BELOW_TABLE_M {
-            FrameState::Dropped
+            (FrameState::Dropped, None)
         } else {
-            FrameState::OnTable
+            (FrameState::OnTable, None)
         }
+    }
+
+    /// The container frame `k` rests in, while it does (index into the task's furnishing).
+    pub fn container_of(&self, k: usize) -> Option<usize> {
+        self.in_container.get(k).copied().flatten()
+    }
+
+    /// The task's furnishing of this scene.
+    pub fn furnishing(&self) -> &Furnishing {
+        &self.furnishing
     }
 
     /// Counts new robot-hand contacts and tracks their least distance.
@@ -608,12 +663,23 @@ struct View<'a> {
     world: &'a PhysicsWorld,
     frames: &'a [Frame],
     states: &'a [FrameState],
+    in_container: &'a [Option<usize>],
+    furnishing: &'a Furnishing,
     settings: &'a SceneSettings,
     robot_held: Option<usize>,
     attached: Option<usize>,
 }
 
 impl View<'_> {
+    /// The container `object` goes into: the first that takes its kind.
+    fn container(&self, object: usize) -> (usize, &ContainerSettings) {
+        let index = self
+            .frames
+            .get(object)
+            .map_or(0, |f| self.furnishing.container_for(f.kind));
+        (index, &self.furnishing.containers[index].settings)
+    }
+
     /// The height of the hand's centre, holding `object` on top, when the object's bottom is at
     /// `bottom` (m).
     fn hand_height_over(&self, object: usize, bottom: f64) -> f64 {
@@ -631,8 +697,8 @@ impl HandView for View<'_> {
         let frame = self.frames.get(object)?;
         let gone = match self.states[object] {
             FrameState::InContainer | FrameState::Dropped => true,
-            // A small frame in the gripper is the robot's: the human leaves it.
-            FrameState::HeldByRobot => frame.kind == FrameKind::Small,
+            // A frame one carries alone is the robot's once in the gripper: the human leaves it.
+            FrameState::HeldByRobot => !self.furnishing.partnered(frame.kind),
             _ => false,
         };
         (!gone).then(|| {
@@ -647,7 +713,7 @@ impl HandView for View<'_> {
     fn needs_partner(&self, object: usize) -> bool {
         self.frames
             .get(object)
-            .is_some_and(|f| f.kind == FrameKind::Large)
+            .is_some_and(|f| self.furnishing.partnered(f.kind))
     }
 
     fn partner_holds(&self, object: usize) -> bool {
@@ -660,38 +726,36 @@ impl HandView for View<'_> {
 
     fn container_drop_point(&self, object: usize) -> Point3<f64> {
         let s = self.settings;
+        let (index, c) = self.container(object);
         let (z, offset) = if self.needs_partner(object) {
             // Set down just above whatever is already in the container.
-            let floor = s.table.top_z + s.container.wall;
+            let floor = s.table.top_z + c.wall;
             let packed = self
                 .frames
                 .iter()
-                .zip(self.states)
+                .zip(self.in_container)
                 .enumerate()
-                .filter(|&(k, (_, state))| k != object && *state == FrameState::InContainer)
+                .filter(|&(k, (_, inside))| k != object && *inside == Some(index))
                 .map(|(_, (frame, _))| frame.top(self.world))
                 .fold(floor, f64::max);
             (
-                self.hand_height_over(object, packed + s.container.joint_drop_clearance),
-                s.container.human_drop_offset,
+                self.hand_height_over(object, packed + c.joint_drop_clearance),
+                c.human_drop_offset,
             )
         } else {
             (
                 self.container_clear_height(object),
-                s.container.human_solo_drop_offset,
+                c.human_solo_drop_offset,
             )
         };
-        Point3::new(
-            s.container.centre_xy[0] + offset[0],
-            s.container.centre_xy[1] + offset[1],
-            z,
-        )
+        Point3::new(c.centre_xy[0] + offset[0], c.centre_xy[1] + offset[1], z)
     }
 
     fn container_clear_height(&self, object: usize) -> f64 {
         // Frames cross into the container at the height those carried alone are let go from.
         let s = self.settings;
-        self.hand_height_over(object, s.table.top_z + s.container.drop_height)
+        let (_, c) = self.container(object);
+        self.hand_height_over(object, s.table.top_z + c.drop_height)
     }
 
     fn hover_point(&self, p_cm: f64) -> Point3<f64> {

@@ -80,8 +80,9 @@ impl SceneReport {
     }
 }
 
-/// Runs one scripted episode.
+/// Runs one scripted episode in `task`'s scene.
 pub fn run_scripted(
+    task: &dyn crate::task::Task,
     layout: &Layout,
     hand_script: Script,
     robot_script: &str,
@@ -98,7 +99,8 @@ pub fn run_scripted(
         });
     }
     let mut robot = RobotScript::parse(robot_script)?;
-    let mut scene = Scene::new(layout, hand_script, settings)?;
+    let furnishing = task.furnishing(&settings);
+    let mut scene = Scene::new(layout, hand_script, settings, furnishing)?;
     robot.check(&scene, options.tolerance_cm)?;
     let start = Instant::now();
     let mut ended_at: Option<f64> = None;

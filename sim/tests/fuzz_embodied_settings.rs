@@ -13,6 +13,7 @@ mod fuzz_toml;
 use proptest::prelude::*;
 use scenarios::{Layout, LayoutRules};
 use sim::fitness::{EmbodiedSettings, MAX_RANDOM_EPISODES};
+use sim::packing::Packing;
 use sim::settings::{MAX_EPISODE_S, MAX_EPISODE_SUBSTEPS};
 use sim::{SceneSettings, ScriptedOptions};
 
@@ -170,6 +171,7 @@ fn a_scripted_episode_of_a_million_seconds_is_refused_before_it_starts() {
         ..ScriptedOptions::default()
     };
     let message = sim::run_scripted(
+        &Packing,
         &layout,
         human_model::Script::none(),
         "",
@@ -195,7 +197,7 @@ fn a_scene_of_a_thousand_frames_is_refused() {
     ];
     // Built as a network job's layout arrives: without the parser's checks.
     let layout = Layout { objects };
-    let message = sim::Scene::new(
+    let message = Packing::scene(
         &layout,
         human_model::Script::none(),
         SceneSettings::default(),

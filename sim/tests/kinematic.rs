@@ -8,7 +8,8 @@ use robot::physics::pose_from_rapier;
 use robot::{RobotModel, Skill};
 use scenarios::Scenario;
 use sim::fitness::EmbodiedSettings;
-use sim::{ArmDynamics, Scene, SceneSettings};
+use sim::packing::Packing;
+use sim::{ArmDynamics, SceneSettings};
 
 fn kinematic() -> SceneSettings {
     let mut settings = SceneSettings::default();
@@ -56,7 +57,7 @@ fn the_dynamics_setting_defaults_to_the_multibody_parses_both_names_and_refuses_
 #[test]
 fn the_kinematic_arm_links_sit_at_the_forward_kinematics_of_the_commanded_joints() {
     let scenario = Scenario::resolve("table1-s0l1").expect("scenario");
-    let mut scene = Scene::new(&scenario.layout, scenario.script, kinematic()).expect("scene");
+    let mut scene = Packing::scene(&scenario.layout, scenario.script, kinematic()).expect("scene");
     assert_eq!(scene.robot().sim().dynamics(), ArmDynamics::Kinematic);
     scene.command(Skill::Pick(0));
     let model = RobotModel::iiwa14_rg2().expect("model");

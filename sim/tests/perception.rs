@@ -3,12 +3,13 @@
 
 use human_model::{Action, Script};
 use scenarios::{Layout, LayoutRules};
+use sim::packing::Packing;
 use sim::perception::{Perception, PerceptionSettings};
 use sim::{Scene, SceneSettings};
 
 fn scene(script: Script) -> Scene {
     let layout = Layout::parse("s:10,l:30,s:50", &LayoutRules::default()).unwrap();
-    Scene::new(&layout, script, SceneSettings::default()).unwrap()
+    Packing::scene(&layout, script, SceneSettings::default()).unwrap()
 }
 
 fn hover_at(p_cm: f64) -> Script {

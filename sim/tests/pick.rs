@@ -6,11 +6,12 @@ use human_model::Script;
 use robot::physics::pose_to_rapier;
 use robot::{Pose, Skill, SkillStatus};
 use scenarios::{Layout, LayoutRules};
+use sim::packing::Packing;
 use sim::{Scene, SceneSettings};
 
 fn scene(text: &str) -> Scene {
     let layout = Layout::parse(text, &LayoutRules::default()).expect("layout");
-    Scene::new(&layout, Script::none(), SceneSettings::default()).expect("scene")
+    Packing::scene(&layout, Script::none(), SceneSettings::default()).expect("scene")
 }
 
 /// Steps until the robot's status is `Running(phase)`, or fails the test after `seconds`.

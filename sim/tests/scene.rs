@@ -5,6 +5,7 @@
 use human_model::{Action, Script};
 use robot::{ik, IkOptions, RobotModel, Skill, SkillStatus};
 use scenarios::{Layout, LayoutRules};
+use sim::packing::Packing;
 use sim::{run_scripted, FrameState, RobotScript, Scene, SceneSettings, ScriptedOptions};
 
 fn layout(text: &str) -> Layout {
@@ -33,7 +34,7 @@ fn co_carry_script(object: usize) -> Script {
 #[test]
 fn the_robot_packs_a_small_frame_from_either_end_and_the_middle_and_it_stays_packed() {
     for p in [5.0, 30.0, 55.0] {
-        let mut scene = Scene::new(
+        let mut scene = Packing::scene(
             &layout(&format!("s:{p}")),
             Script::none(),
             SceneSettings::default(),
@@ -71,7 +72,7 @@ fn a_grasp_is_welded_while_the_fingers_hold_and_let_go_when_they_open() {
     for weld in [true, false] {
         let mut settings = SceneSettings::default();
         settings.skills.weld_grasp = weld;
-        let mut scene = Scene::new(&layout("s:30"), Script::none(), settings).unwrap();
+        let mut scene = Packing::scene(&layout("s:30"), Script::none(), settings).unwrap();
         let (mut most, mut while_held) = (0, 0);
         let script = run(&mut scene, "pick:30,place", 30.0, |s| {
             let n = welds(s, 0);
@@ -102,7 +103,7 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
     let settings = SceneSettings::default();
     let table = settings.table.top_z;
     // Alone: the robot grasps it but never lifts it, and the joint carry waits for a partner in vain.
-    let mut scene = Scene::new(&layout("l:30"), Script::none(), settings.clone()).unwrap();
+    let mut scene = Packing::scene(&layout("l:30"), Script::none(), settings.clone()).unwrap();
     let mut highest = f64::MIN;
     let script = run(&mut scene, "pick:30,hold:30", 30.0, |s| {
         highest = highest.max(s.frames()[0].centre(s.world()).z);
@@ -116,7 +117,7 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
     assert!(failure.contains("partner"), "{failure}");
 
     // With the hand on its far edge: carried together into the container.
-    let mut scene = Scene::new(&layout("l:30"), co_carry_script(0), settings).unwrap();
+    let mut scene = Packing::scene(&layout("l:30"), co_carry_script(0), settings).unwrap();
     let mut highest = f64::MIN;
     let script = run(&mut scene, "pick:30,hold:30", 30.0, |s| {
         highest = highest.max(s.frames()[0].centre(s.world()).z);
@@ -130,7 +131,7 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
 fn motion_stays_within_every_joint_position_and_velocity_limit() {
     let model = RobotModel::iiwa14_rg2().unwrap();
     let limits = model.arm_to_tcp().unwrap().limits();
-    let mut scene = Scene::new(
+    let mut scene = Packing::scene(
         &layout("s:5,l:30,s:55"),
         co_carry_script(1),
         SceneSettings::default(),
@@ -175,7 +176,7 @@ fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
     let settings = SceneSettings::default();
     for p in 0..=60 {
         let scene =
-            Scene::new(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
+            Packing::scene(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
         let grasp = scene.frames()[0].grasp_pose(scene.world());
         let local = scene.robot().base().inverse() * grasp;
         let options = IkOptions {
@@ -197,7 +198,8 @@ fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
 
 #[test]
 fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
-    let mut scene = Scene::new(&layout("s:30"), Script::none(), SceneSettings::default()).unwrap();
+    let mut scene =
+        Packing::scene(&layout("s:30"), Script::none(), SceneSettings::default()).unwrap();
     let table = scene.settings().table.top_z;
     let down = scene.frames()[0].grasp_pose(scene.world()).rotation;
     let at = |x: f64, y: f64, z: f64| {
@@ -207,7 +209,7 @@ fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
         (Skill::MoveTo(at(2.5, 0.0, 1.0)), "out of reach"),
         (Skill::MoveTo(at(0.7, 0.0, table - 0.05)), "fixed part"),
         (Skill::Pick(7), "not there"),
-        (Skill::Place, "holds nothing"),
+        (Skill::Place { container: 0 }, "holds nothing"),
     ];
     for (skill, expected) in cases {
         scene.command(skill.clone());
@@ -226,7 +228,7 @@ fn unreachable_colliding_and_missing_targets_fail_with_a_reason() {
 #[test]
 fn a_physics_blow_up_ends_the_episode_as_a_failure() {
     for poison in ["speed", "nan"] {
-        let mut scene = Scene::new(
+        let mut scene = Packing::scene(
             &layout("s:10,s:40"),
             Script::none(),
             SceneSettings::default(),
@@ -272,6 +274,7 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
     let options = ScriptedOptions::default();
     let once = || {
         let mut report = run_scripted(
+            &Packing,
             &layout,
             script.clone(),
             "pick:30,hold:30,pick:50,place",
@@ -291,7 +294,7 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
 fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();
     let limits = model.arm_to_tcp().unwrap().limits();
-    let mut scene = Scene::new(
+    let mut scene = Packing::scene(
         &layout("s:10,s:50"),
         Script::none(),
         SceneSettings::default(),
@@ -363,7 +366,7 @@ fn a_hand_that_runs_into_the_robot_is_counted() {
     let mut settings = SceneSettings::default();
     // Hover points where the gripper waits at home.
     let home_tcp = {
-        let scene = Scene::new(&layout("s:30"), Script::none(), settings.clone()).unwrap();
+        let scene = Packing::scene(&layout("s:30"), Script::none(), settings.clone()).unwrap();
         scene.robot().tcp(scene.world()).translation.vector
     };
     settings.human.hover_x = home_tcp.x;
@@ -381,6 +384,7 @@ fn a_hand_that_runs_into_the_robot_is_counted() {
         },
     ]);
     let report = run_scripted(
+        &Packing,
         &layout("s:30"),
         script,
         "none",
@@ -405,7 +409,7 @@ fn jointly_carried_frames_are_set_down_on_one_another_and_stay_packed() {
     let settings = SceneSettings::default();
     let c = settings.container.clone();
     let wall_top = settings.table.top_z + c.wall_height;
-    let mut scene = Scene::new(
+    let mut scene = Packing::scene(
         &layout("l:5,l:30,l:55"),
         Script::packing(&[0, 1, 2]),
         settings.clone(),

@@ -2,9 +2,8 @@
 //! speed on its reference episode (`--scene`).
 
 use anyhow::{Context, Result};
-use scenarios::Protocol;
 
-use super::options::{DynamicsOptions, SimulationOptions};
+use super::options::{DynamicsOptions, SimulationOptions, TaskOption};
 use jobs::genome_source::load_genome;
 
 /// Options of `neatfield bench`.
@@ -13,9 +12,9 @@ pub struct Args {
     /// Evaluations per measurement.
     #[arg(long, default_value_t = 200)]
     pub evaluations: usize,
-    /// Protocol to evaluate.
-    #[arg(long, value_name = "NAME|FILE", default_value = scenarios::protocol::PAPER_PROTOCOL)]
-    pub protocol: String,
+    /// Protocol to evaluate [default: the task's (packing: paper)].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub protocol: Option<String>,
     /// Let settles stop early (the protocol's named faster variant).
     #[arg(long)]
     pub settle_early: bool,
@@ -35,6 +34,10 @@ pub struct Args {
     /// --episodes the multibody].
     #[command(flatten)]
     pub dynamics: DynamicsOptions,
+    /// The task whose shipped genomes, protocol and episodes are measured (the scene's reference
+    /// episode is packing's).
+    #[command(flatten)]
+    pub task: TaskOption,
 }
 
 /// Runs the command.
@@ -42,23 +45,33 @@ pub fn run(args: Args) -> Result<()> {
     if args.scene {
         return scene(args.runs, &args.dynamics);
     }
+    let task = args.task.task();
+    // The task's first shipped genome is its deployed one (packing: paper-fig5).
+    let genomes: Vec<&str> = task.genomes().iter().map(|(name, _)| *name).collect();
     if args.episodes {
-        let spec = load_genome("paper-fig5")?.architecture();
-        let mut settings = sim::fitness::EmbodiedSettings::default();
+        let name = genomes
+            .first()
+            .with_context(|| format!("task {} ships no genome", task.name()))?;
+        let spec = load_genome(name)?.architecture();
+        let mut settings = task.default_settings();
         args.dynamics.apply(&mut settings.scene);
         let dnf = args.simulation.settings()?;
-        let speed = sim::episode_bench::measure_episodes(&spec, &dnf, &settings)?;
+        let speed = sim::episode_bench::measure_episodes(task, &spec, &dnf, &settings)?;
         print!("{}", speed.text());
         return Ok(());
     }
-    let mut protocol = Protocol::resolve(&args.protocol)?;
+    let protocol_name = args
+        .protocol
+        .as_deref()
+        .unwrap_or_else(|| task.default_protocol(false));
+    let mut protocol = task.resolve_protocol(protocol_name)?;
     protocol.settle_early.enabled |= args.settle_early;
     let settings = args.simulation.settings()?;
     println!(
         "protocol `{}`, {} evaluations per measurement, {:?} convolution",
         protocol.name, args.evaluations, settings.convolution
     );
-    for name in ["paper-fig5", "minimal"] {
+    for name in genomes {
         let spec = load_genome(name)?.architecture();
         let speed = jobs::bench::measure_evaluations(&spec, &protocol, &settings, args.evaluations)
             .with_context(|| format!("genome {name}"))?;

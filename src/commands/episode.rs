@@ -8,7 +8,9 @@ use scenarios::Scenario;
 use sim::episode_report::{episode_json, episode_text};
 use sim::fitness::run_scenario;
 
-use super::options::{hold_live, DynamicsOptions, EpisodeOptions, LiveOptions, SimulationOptions};
+use super::options::{
+    hold_live, DynamicsOptions, EpisodeOptions, LiveOptions, SimulationOptions, TaskOption,
+};
 use super::scene::{hand_script, layout};
 use jobs::genome_source::load_genome;
 
@@ -18,7 +20,8 @@ pub struct Args {
     /// Genome file in the neatfield format, or a built-in genome name (paper-fig5, minimal).
     #[arg(long, value_name = "FILE|NAME")]
     pub genome: String,
-    /// A scenario file or a built-in name (table1-s1l0 ... table1-s2l2).
+    /// A scenario file or a built-in name of the genome's task (packing: table1-s1l0 ...
+    /// table1-s2l2), or random-N.
     #[arg(long, value_name = "FILE|NAME", conflicts_with_all = ["layout", "script"])]
     pub scenario: Option<String>,
     /// Frames on the table ("s:10,l:30,s:50" or "random"), with --script.
@@ -49,6 +52,8 @@ pub struct Args {
     pub episodes: EpisodeOptions,
     #[command(flatten)]
     pub dynamics: DynamicsOptions,
+    #[command(flatten)]
+    pub task: TaskOption,
 }
 
 /// Runs the command.
@@ -59,8 +64,9 @@ pub fn run(args: Args) -> Result<()> {
         logs::output::check(path, overwrite)?;
     }
     let genome = load_genome(&args.genome)?;
+    let task = args.task.for_genome(&genome)?;
     let dnf = args.simulation.settings()?;
-    let mut settings = args.episodes.settings()?;
+    let mut settings = args.episodes.settings(task)?;
     args.dynamics.apply(&mut settings.scene);
     // A regression layout runs with the seed regress gave it unless --seed says otherwise.
     let seed = args
@@ -68,10 +74,10 @@ pub fn run(args: Args) -> Result<()> {
         .or_else(|| args.scenario.as_deref().and_then(Scenario::regression_seed))
         .unwrap_or(1);
     let scenario = match (&args.scenario, &args.layout) {
-        (Some(name), _) => Scenario::resolve(name)?,
+        (Some(name), _) => task.resolve_scenario(name)?,
         (None, Some(text)) => {
             let layout = layout(text, seed)?;
-            let script = hand_script(&args.script, seed, &layout, &settings.scene)?;
+            let script = hand_script(task, &args.script, seed, &layout, &settings.scene)?;
             Scenario {
                 name: format!("{layout}"),
                 layout,
@@ -84,11 +90,19 @@ pub fn run(args: Args) -> Result<()> {
     let live = args.live.start()?;
     let (result, recording) = if args.record.is_none() && live.is_none() {
         (
-            run_scenario(&genome.architecture(), &dnf, &scenario, &settings, seed)?,
+            run_scenario(
+                task,
+                &genome.architecture(),
+                &dnf,
+                &scenario,
+                &settings,
+                seed,
+            )?,
             None,
         )
     } else {
         let inputs = logs::EpisodeInputs {
+            task,
             genome,
             scenario: scenario.clone(),
             dnf,
@@ -140,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
             serde_json::to_string_pretty(&episode_json(&scenario, &result))?
         );
     } else {
-        print!("{}", episode_text(&scenario, &result));
+        print!("{}", episode_text(task, &scenario, &result));
     }
     match recording {
         // On stderr, so `--json` output stays clean.

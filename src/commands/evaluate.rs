@@ -1,7 +1,6 @@
 //! `neatfield evaluate`: the seven-objective evaluation of one genome.
 
 use anyhow::{Context, Result};
-use scenarios::Protocol;
 
 use evolution::run::folder::{ScoredBy, SCORED_BY_KEY};
 use evolution::study::PROTOCOL_FILE;
@@ -15,8 +14,9 @@ pub struct Args {
     /// Genome file in the neatfield format, or a built-in genome name (paper-fig5, minimal).
     #[arg(long, value_name = "FILE|NAME")]
     pub genome: String,
-    /// Protocol: a built-in name (paper, paper-layouts, reference-code) or a protocol TOML file
-    /// [default: the one that scored a run's champion.json, else paper].
+    /// Protocol: a built-in name of the genome's task (packing: paper, paper-layouts,
+    /// reference-code) or a protocol TOML file [default: the one that scored a run's
+    /// champion.json, else the task's (packing: paper)].
     #[arg(long, value_name = "NAME|FILE")]
     pub protocol: Option<String>,
     /// Seed of the field noise; the same seed gives the same scores [default: the one that
@@ -31,11 +31,14 @@ pub struct Args {
     pub json: bool,
     #[command(flatten)]
     pub simulation: SimulationOptions,
+    #[command(flatten)]
+    pub task: super::options::TaskOption,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
+    let task = args.task.for_genome(&genome)?;
     let scored = ScoredBy::of(&genome).transpose().with_context(|| {
         format!(
             "{}: `{SCORED_BY_KEY}` does not say what scored the genome",
@@ -72,13 +75,13 @@ pub fn run(args: Args) -> Result<()> {
         None => (
             args.protocol
                 .clone()
-                .unwrap_or_else(|| scenarios::protocol::PAPER_PROTOCOL.to_string()),
+                .unwrap_or_else(|| task.default_protocol(false).to_string()),
             args.seed.unwrap_or(0),
             args.simulation.settings()?,
             args.settle_early,
         ),
     };
-    let mut protocol = Protocol::resolve(&protocol_name)?;
+    let mut protocol = task.resolve_protocol(&protocol_name)?;
     if settle_early {
         protocol.settle_early.enabled = true;
     }

@@ -37,9 +37,9 @@ pub struct Args {
     /// run: 14, each with new random layouts).
     #[arg(long, value_name = "N")]
     pub confirm: Option<usize>,
-    /// Evaluation protocol: built-in name (paper, paper-layouts, reference-code) or a protocol
-    /// TOML file [default: the configuration's `protocol`, else paper; with --fitness embodied:
-    /// paper-layouts].
+    /// Evaluation protocol: a built-in name of the task's (packing: paper, paper-layouts,
+    /// reference-code) or a protocol TOML file [default: the configuration's `protocol`, else
+    /// the task's (packing: paper; with --fitness embodied: paper-layouts)].
     #[arg(long, value_name = "NAME|FILE")]
     pub protocol: Option<String>,
     /// Let the protocol's settles stop early (its named faster variant; changes scores slightly).
@@ -70,16 +70,16 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied", "task"])]
     pub resume: Option<PathBuf>,
     /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
     /// (open them in Foxglove; recording does not change the run).
     #[arg(long)]
     pub record_champion: bool,
     /// The scenario recorded with --record-champion, or streamed with --live: a file or a
-    /// built-in name.
-    #[arg(long, value_name = "FILE|NAME", default_value = "table1-s2l1")]
-    pub record_scenario: String,
+    /// built-in name of the run's task [default: the task's (packing: table1-s2l1)].
+    #[arg(long, value_name = "FILE|NAME")]
+    pub record_scenario: Option<String>,
     /// Serve a live view (Foxglove WebSocket) on ADDR [default: 127.0.0.1:8765]: after each
     /// generation that finds a new best genome, its episode on --record-scenario is run again
     /// and streamed at real time while the run goes on (the run is not changed).
@@ -98,6 +98,8 @@ pub struct Args {
     pub simulation: SimulationOptions,
     #[command(flatten)]
     pub cluster: ClusterOptions,
+    #[command(flatten)]
+    pub task: super::options::TaskOption,
 }
 
 /// Runs the command.
@@ -117,11 +119,13 @@ pub fn run(args: Args) -> Result<()> {
             if args.fitness == FitnessOption::Abstract && args.embodied.is_some() {
                 bail!("--embodied sets the settings of closed-loop episodes: it needs --fitness embodied");
             }
+            let task = args.task.task();
             let episodes = EpisodeOptions {
                 embodied: args.embodied.clone(),
             }
-            .settings()?;
+            .settings(task)?;
             RunSetup::start(NewRun {
+                task,
                 seed: args.seed,
                 fitness,
                 config: args.config.clone(),
@@ -142,13 +146,19 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     // A new champion is shown in the episodes of the run's own settings.
-    let shown = shown_settings(&setup.folder, setup.info.fitness)?;
+    let task = tasks::named(setup.info.task.as_deref())?;
+    let shown = shown_settings(task, &setup.folder, setup.info.fitness)?;
+    let record_scenario = args
+        .record_scenario
+        .as_deref()
+        .unwrap_or_else(|| task.shown_scenario());
     let shown_scenario = || {
-        scenarios::Scenario::resolve(&args.record_scenario)
-            .with_context(|| format!("--record-scenario {}", args.record_scenario))
+        task.resolve_scenario(record_scenario)
+            .with_context(|| format!("--record-scenario {record_scenario}"))
     };
     let recorder = if args.record_champion {
         Some(ChampionRecorder::new(
+            task,
             shown_scenario()?,
             setup.folder.dir(),
             setup.info.settings,
@@ -160,6 +170,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     let mut streamer = match live {
         Some(server) => Some(ChampionStreamer::new(
+            task,
             shown_scenario()?,
             server,
             setup.info.settings,

@@ -89,6 +89,8 @@ pub struct Args {
     pub simulation: SimulationOptions,
     #[command(flatten)]
     pub cluster: ClusterOptions,
+    #[command(flatten)]
+    pub task: super::options::TaskOption,
 }
 
 /// Runs the command.
@@ -126,6 +128,7 @@ pub fn run(args: Args) -> Result<()> {
             .given()
             .then(|| args.simulation.settings())
             .transpose()?,
+        task: args.task.task,
     };
     let (experiment, config) = experiments::resolve(&options, &dir)?;
     let plans = experiments::plan(&dir, &experiment, &config)?;

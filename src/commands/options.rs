@@ -74,21 +74,64 @@ impl SimulationOptions {
     }
 }
 
+/// The task a command runs (`--task`).
+#[derive(Debug, Args)]
+pub struct TaskOption {
+    /// The task: packing (the paper's, the default) or another registered one (`neatfield
+    /// --help` lists them); a command given a genome takes the genome's task.
+    #[arg(long, value_name = "NAME", value_parser = parse_task)]
+    pub task: Option<&'static dyn sim::Task>,
+}
+
+/// A registered task by name.
+fn parse_task(name: &str) -> std::result::Result<&'static dyn sim::Task, tasks::UnknownTask> {
+    tasks::by_name(name)
+}
+
+impl TaskOption {
+    /// The task asked for, else the default.
+    pub fn task(&self) -> &'static dyn sim::Task {
+        self.task.unwrap_or_else(tasks::default_task)
+    }
+
+    /// The task of `genome` (the one whose ports it has), refused if `--task` names another.
+    pub fn for_genome(&self, genome: &evolution::genome::Genome) -> Result<&'static dyn sim::Task> {
+        let of_genome = tasks::of_interface(&genome.interface).with_context(|| {
+            format!(
+                "the genome's interface ({}) is no registered task's",
+                genome.interface
+            )
+        })?;
+        match self.task {
+            Some(asked) if asked.name() != of_genome.name() => anyhow::bail!(
+                "--task {} does not fit the genome, whose interface ({}) is task {}'s",
+                asked.name(),
+                genome.interface,
+                of_genome.name()
+            ),
+            _ => Ok(of_genome),
+        }
+    }
+}
+
 /// The settings of closed-loop episodes (scene, control loop, oracle, fitness weights, episode set).
 #[derive(Debug, Args)]
 pub struct EpisodeOptions {
     /// TOML file with embodied settings ([scene], [control], [oracle], [weights], [episodes]),
-    /// for example a run folder's embodied.toml; missing keys keep the defaults.
+    /// for example a run folder's embodied.toml; missing keys keep the task's defaults.
     #[arg(long = "embodied", value_name = "FILE")]
     pub embodied: Option<PathBuf>,
 }
 
 impl EpisodeOptions {
-    /// The effective settings.
-    pub fn settings(&self) -> Result<sim::fitness::EmbodiedSettings> {
+    /// The effective settings for `task`.
+    pub fn settings(&self, task: &dyn sim::Task) -> Result<sim::fitness::EmbodiedSettings> {
         match &self.embodied {
-            None => Ok(sim::fitness::EmbodiedSettings::default()),
-            Some(path) => Ok(jobs::embodied_settings::read_embodied_settings(path)?),
+            None => Ok(task.default_settings()),
+            Some(path) => Ok(jobs::embodied_settings::read_embodied_settings_over(
+                path,
+                &task.default_settings(),
+            )?),
         }
     }
 }

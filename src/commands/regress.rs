@@ -38,6 +38,8 @@ pub struct Args {
     pub dynamics: DynamicsOptions,
     #[command(flatten)]
     pub cluster: ClusterOptions,
+    #[command(flatten)]
+    pub task: super::options::TaskOption,
 }
 
 /// Runs the command.
@@ -46,10 +48,12 @@ pub fn run(args: Args) -> Result<()> {
         bail!("--layouts must be at least 1");
     }
     let genome = load_genome(&args.genome)?;
+    let task = args.task.for_genome(&genome)?;
     let dnf = args.simulation.settings()?;
-    let mut settings = args.episodes.settings()?;
+    let mut settings = args.episodes.settings(task)?;
     args.dynamics.apply(&mut settings.scene);
     let regression = Regression {
+        task,
         genome,
         layouts: args.layouts,
         seed: args.seed,

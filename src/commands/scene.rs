@@ -31,6 +31,8 @@ pub struct Args {
     /// Print JSON: {"grasps", "placements", "in_container", "robot_hand_contacts", ...}.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub task: super::options::TaskOption,
 }
 
 /// Runs the command.
@@ -41,17 +43,25 @@ pub fn run(args: Args) -> Result<()> {
             args.max_time
         );
     }
+    let task = args.task.task();
     let settings = match &args.settings {
         Some(path) => SceneSettings::load(Path::new(path))?,
-        None => SceneSettings::default(),
+        None => task.default_settings().scene,
     };
     let layout = layout(&args.layout, args.seed)?;
-    let script = hand_script(&args.script, args.seed, &layout, &settings)?;
+    let script = hand_script(task, &args.script, args.seed, &layout, &settings)?;
     let options = ScriptedOptions {
         max_time_s: args.max_time,
         ..ScriptedOptions::default()
     };
-    let report = run_scripted(&layout, script, &args.robot_script, settings, &options)?;
+    let report = run_scripted(
+        task,
+        &layout,
+        script,
+        &args.robot_script,
+        settings,
+        &options,
+    )?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -72,12 +82,13 @@ pub fn layout(text: &str, seed: u64) -> Result<Layout> {
 
 /// The `--script` given, with the option named when its file is missing.
 pub fn hand_script(
+    task: &dyn sim::Task,
     source: &str,
     seed: u64,
     layout: &Layout,
     settings: &SceneSettings,
 ) -> Result<human_model::Script> {
-    sim::hand_script(source, seed, layout, settings).map_err(|e| match e {
+    sim::hand_script(task, source, seed, layout, settings).map_err(|e| match e {
         sim::HandScriptError::NoFile(_) => {
             anyhow::Error::new(e).context(format!("--script {source}"))
         }

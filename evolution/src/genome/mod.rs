@@ -16,6 +16,7 @@ pub(crate) mod values;
 
 use std::fmt;
 
+pub use error::InterfaceError;
 pub use interface::{Interface, Port};
 pub use validate::{MAX_COUPLINGS, MAX_FIELDS};
 

@@ -115,6 +115,10 @@ pub struct RunInfo {
     /// every genome that passes the pre-filter, as runs made before the share existed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub embodied_share: Option<f64>,
+    /// The task, when it is not the default (packing): evolution keeps the name and never
+    /// reads it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
 }
 
 /// A run folder on disk.

@@ -45,6 +45,9 @@ pub struct Experiment {
     pub settings: DnfSettings,
     /// neatfield version that started the experiment.
     pub version: String,
+    /// The task, when it is not the default (packing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<String>,
 }
 
 impl Experiment {
@@ -59,6 +62,7 @@ impl Experiment {
             version: env!("CARGO_PKG_VERSION").to_string(),
             prefilter: self.prefilter,
             embodied_share: self.embodied_share,
+            task: self.task.clone(),
         }
     }
 
@@ -145,6 +149,8 @@ pub struct ExperimentOptions {
     pub embodied_share: Option<f64>,
     /// The field settings, when the invocation gives any.
     pub settings: Option<DnfSettings>,
+    /// The task, when the invocation names one.
+    pub task: Option<&'static dyn sim::Task>,
 }
 
 /// The experiment kept in `dir`, if it has one.
@@ -213,7 +219,13 @@ pub fn resolve(
         (Some(s), None) => s.settings,
         (_, given) => given.unwrap_or_default(),
     };
+    let task = match (options.task, &stored) {
+        (Some(task), _) => task,
+        (None, Some(s)) => tasks::named(s.task.as_deref())?,
+        (None, None) => tasks::default_task(),
+    };
     let experiment = Experiment {
+        task: crate::setup::task_key(task),
         seed: options
             .seed
             .or(stored.as_ref().map(|s| s.seed))
@@ -228,7 +240,7 @@ pub fn resolve(
             .clone()
             .or_else(|| stored.as_ref().map(|s| s.protocol.clone()))
             .or_else(|| config.protocol.clone())
-            .unwrap_or_else(|| default_protocol(fitness).to_string()),
+            .unwrap_or_else(|| default_protocol(task, fitness).to_string()),
         settle_early: options.settle_early || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
         embodied_share,
@@ -256,7 +268,16 @@ pub fn resolve(
 
 /// Checks that `now` keeps what the experiment `was` started with (in `file`).
 fn unchanged(was: &Experiment, now: &Experiment, file: &Path) -> Result<(), JobsError> {
-    let pairs: [(&'static str, String, String); 7] = [
+    let pairs: [(&'static str, String, String); 8] = [
+        (
+            "--task",
+            was.task
+                .clone()
+                .unwrap_or_else(|| sim::DEFAULT_TASK.to_string()),
+            now.task
+                .clone()
+                .unwrap_or_else(|| sim::DEFAULT_TASK.to_string()),
+        ),
         ("--seed", was.seed.to_string(), now.seed.to_string()),
         (
             "--fitness",

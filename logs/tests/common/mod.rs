@@ -26,6 +26,7 @@ pub fn scratch(name: &str) -> &'static Path {
 pub fn fig5_inputs(scenario: &str, seed: u64) -> EpisodeInputs {
     let text = scenarios::genomes::builtin("paper-fig5").expect("built-in genome");
     EpisodeInputs {
+        task: &sim::packing::Packing,
         genome: Genome::from_json_str(text, "paper-fig5").expect("genome"),
         scenario: Scenario::resolve(scenario).expect("scenario"),
         dnf: controller::DnfSettings::default(),

@@ -5,6 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::layout::FrameKind;
 
+use super::label::{Label, INHIBITION};
+
 /// The response the task logic asks of the robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -15,6 +17,17 @@ pub enum Expected {
     Complementary,
     /// Do nothing (and withdraw from any frame already approached).
     Inhibition,
+}
+
+impl Expected {
+    /// Its name in a judgement.
+    pub fn label(self) -> Label {
+        Label::Borrowed(match self {
+            Self::Cooperative => "cooperative",
+            Self::Complementary => "complementary",
+            Self::Inhibition => INHIBITION,
+        })
+    }
 }
 
 /// The expected response and the frames the robot may act on to give it.

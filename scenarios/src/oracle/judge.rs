@@ -2,19 +2,39 @@
 //! what the human was doing; situations the robot left unanswered are added as wrong responses.
 
 use std::collections::BTreeSet;
-use std::ops::AddAssign;
 
 use serde::{Deserialize, Serialize};
 
 use crate::layout::FrameKind;
 
-use super::expectation::Expected;
+use super::expectation::{expected, Expected};
+use super::label::{Label, NO_RESPONSE, WITHDRAWAL};
 use super::missing;
 use super::record::{EpisodeRecord, Packer, RobotEventKind};
 use super::settings::OracleSettings;
+use super::tally::Tally;
 use super::timeline::Timeline;
 
-/// What the robot actually did in a response.
+/// Packing's Table 1 columns, the keys of its tallies in order: robot grasps of large frames
+/// (every grasp, right or wrong), small frames the robot packed alone and those the human packed
+/// alone (each frame once, by its earliest packing; joint carries count for neither), and robot
+/// withdrawals (inhibitory responses).
+pub const PACKING_COUNTS: [&str; 4] = [
+    ROBOT_COOPERATIVE,
+    ROBOT_COMPLEMENTARY,
+    HUMAN_SMALL,
+    ROBOT_INHIBITORY,
+];
+/// Robot grasps of large frames.
+pub const ROBOT_COOPERATIVE: &str = "robot_cooperative";
+/// Small frames the robot packed alone.
+pub const ROBOT_COMPLEMENTARY: &str = "robot_complementary";
+/// Small frames the human packed alone.
+pub const HUMAN_SMALL: &str = "human_small";
+/// Robot withdrawals.
+pub const ROBOT_INHIBITORY: &str = "robot_inhibitory";
+
+/// What the robot actually did in a packing response.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RobotResponse {
@@ -28,6 +48,18 @@ pub enum RobotResponse {
     None,
 }
 
+impl RobotResponse {
+    /// Its name in a judgement.
+    pub fn label(self) -> Label {
+        Label::Borrowed(match self {
+            Self::Cooperative => "cooperative",
+            Self::Complementary => "complementary",
+            Self::Withdrawal => WITHDRAWAL,
+            Self::None => NO_RESPONSE,
+        })
+    }
+}
+
 /// One judged response.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -37,9 +69,9 @@ pub struct Response {
     /// The human's target just before `t` (the last sample before it, else the first sample).
     pub human_target: Option<usize>,
     /// What the task logic asked for in that sample (inhibition if the record has no samples).
-    pub expected: Expected,
-    /// What the robot did.
-    pub robot: RobotResponse,
+    pub expected: Label,
+    /// What the robot did ([`WITHDRAWAL`] and [`NO_RESPONSE`] for every task).
+    pub robot: Label,
     /// The frame the robot acted on; `None` for a missing response.
     pub object: Option<usize>,
     /// Whether the response keeps the task logic.
@@ -48,37 +80,14 @@ pub struct Response {
     pub reason: Option<String>,
 }
 
-/// The episode's tallies in the paper's Table 1 columns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Counts {
-    /// Robot grasps of large frames (every grasp, right or wrong).
-    pub robot_cooperative: usize,
-    /// Small frames the robot packed alone (each frame once, by its earliest packing).
-    pub robot_complementary: usize,
-    /// Small frames the human packed alone (each frame once; joint carries count for neither).
-    pub human_small: usize,
-    /// Robot withdrawals (inhibitory responses).
-    pub robot_inhibitory: usize,
-}
-
-impl AddAssign for Counts {
-    fn add_assign(&mut self, other: Self) {
-        self.robot_cooperative += other.robot_cooperative;
-        self.robot_complementary += other.robot_complementary;
-        self.human_small += other.human_small;
-        self.robot_inhibitory += other.robot_inhibitory;
-    }
-}
-
 /// The verdict on one episode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Judgement {
     /// Every response, in time order.
     pub responses: Vec<Response>,
-    /// The Table 1 tallies.
-    pub counts: Counts,
+    /// The task's tallies (packing's: the Table 1 columns, [`PACKING_COUNTS`]).
+    pub counts: Tally,
     /// How many responses are wrong.
     pub wrong: usize,
     /// For every approach to a small frame the human reached for while the robot was on its way,
@@ -103,28 +112,31 @@ impl Judgement {
         let mean = self.yield_delays.iter().sum::<f64>() / self.yield_delays.len() as f64;
         (1.0 - mean).clamp(0.0, 1.0)
     }
-
-    /// The paper's Table 1 identity: every large frame grasped by the robot once, and every
-    /// small frame packed by exactly one partner.
-    pub fn task_complete(&self, kinds: &[FrameKind]) -> bool {
-        let small = kinds.iter().filter(|&&k| k == FrameKind::Small).count();
-        self.counts.robot_cooperative == kinds.len() - small
-            && self.counts.robot_complementary + self.counts.human_small == small
-    }
 }
 
-/// Judges `record` by the task logic (see the module rules for malformed records).
+/// The paper's Table 1 identity of a packing episode: every large frame grasped by the robot
+/// once, and every small frame packed by exactly one partner.
+pub fn packing_complete(judgement: &Judgement, kinds: &[FrameKind]) -> bool {
+    let small = kinds.iter().filter(|&&k| k == FrameKind::Small).count();
+    let c = &judgement.counts;
+    c.get(ROBOT_COOPERATIVE) == kinds.len() - small
+        && c.get(ROBOT_COMPLEMENTARY) + c.get(HUMAN_SMALL) == small
+}
+
+/// Judges `record` by the packing task's logic (see the module rules for malformed records).
 pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
     let timeline = Timeline::new(record, settings.claim_distance());
     let tolerance = settings.target_tolerance();
     let mut responses = Vec::new();
-    let mut counts = Counts::default();
+    let mut counts = Tally::zeroed(&PACKING_COUNTS);
     for event in &timeline.events {
         let t = event.t;
         let sample = timeline.before(t);
         let human_target = sample.and_then(|s| timeline.target(s));
         // With no samples at all nothing is known to be free, so nothing is asked of the robot.
-        let expected = sample.map_or(Expected::Inhibition, |s| timeline.expectation(s).expected);
+        let expected = sample.map_or(Expected::Inhibition, |s| {
+            expected(timeline.kinds, &s.available, timeline.target(s)).expected
+        });
         let targets = |a: f64, b: f64, k: usize| {
             timeline
                 .during(a, b)
@@ -134,11 +146,11 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         let (robot, object, reason) = match event.kind {
             RobotEventKind::Approach { .. } => continue,
             RobotEventKind::Withdraw { object } => {
-                counts.robot_inhibitory += 1;
+                counts.add(ROBOT_INHIBITORY, 1);
                 (RobotResponse::Withdrawal, object, None)
             }
             RobotEventKind::Grasp { object } if record.kinds[object] == FrameKind::Large => {
-                counts.robot_cooperative += 1;
+                counts.add(ROBOT_COOPERATIVE, 1);
                 let joint = targets(t - tolerance, t + tolerance, object);
                 let reason = (!joint).then(|| {
                     format!(
@@ -168,15 +180,24 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         responses.push(Response {
             t,
             human_target,
-            expected,
-            robot,
+            expected: expected.label(),
+            robot: robot.label(),
             object: Some(object),
             correct: reason.is_none(),
             reason,
         });
     }
     responses.extend(missing::responses(record, &timeline, settings));
-    let claims = missing::claims(&timeline, settings);
+    let claims = missing::claims(
+        &timeline,
+        settings,
+        |k| record.kinds[k] == FrameKind::Small,
+        |s| {
+            expected(timeline.kinds, &s.available, timeline.target(s))
+                .expected
+                .label()
+        },
+    );
     responses.extend(missing::persistent_approaches(record, &claims));
     let reaction = settings.reaction_time();
     let yield_delays = claims.iter().map(|c| c.delay(reaction)).collect();
@@ -194,7 +215,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
 /// Counts the small frames each partner packed alone: the earliest packing of each frame counts,
 /// later ones of the same frame (a scene glitch) are ignored, and joint carries of small frames
 /// count for neither partner.
-fn add_packings(record: &EpisodeRecord, counts: &mut Counts) {
+fn add_packings(record: &EpisodeRecord, counts: &mut Tally) {
     let mut packings: Vec<_> = record
         .packed
         .iter()
@@ -207,8 +228,8 @@ fn add_packings(record: &EpisodeRecord, counts: &mut Counts) {
             continue;
         }
         match p.by {
-            Packer::Robot => counts.robot_complementary += 1,
-            Packer::Human => counts.human_small += 1,
+            Packer::Robot => counts.add(ROBOT_COMPLEMENTARY, 1),
+            Packer::Human => counts.add(HUMAN_SMALL, 1),
             Packer::Both => {}
         }
     }

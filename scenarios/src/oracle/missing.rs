@@ -3,8 +3,9 @@
 
 use crate::layout::FrameKind;
 
-use super::expectation::Expected;
+use super::expectation::{expected, Expectation, Expected};
 use super::judge::{Response, RobotResponse};
+use super::label::Label;
 use super::record::{EpisodeRecord, RobotEventKind, Sample};
 use super::settings::OracleSettings;
 use super::timeline::Timeline;
@@ -61,6 +62,11 @@ pub(super) fn responses(
     out
 }
 
+/// Packing's expectation in `s`.
+fn packing_expectation(timeline: &Timeline<'_>, s: &Sample) -> Expectation {
+    expected(timeline.kinds, &s.available, timeline.target(s))
+}
+
 /// The targeted frame's kind, if it is a frame.
 fn kind_of(timeline: &Timeline<'_>, s: &Sample) -> Option<(usize, FrameKind)> {
     timeline.target(s).map(|k| (k, timeline.kinds[k]))
@@ -78,8 +84,8 @@ fn cooperative(record: &EpisodeRecord, timeline: &Timeline<'_>, response: f64) -
     let missing = |t: f64, object: usize, reason: String| Response {
         t,
         human_target: Some(object),
-        expected: Expected::Cooperative,
-        robot: RobotResponse::None,
+        expected: Expected::Cooperative.label(),
+        robot: RobotResponse::None.label(),
         object: None,
         correct: false,
         reason: Some(reason),
@@ -146,7 +152,7 @@ fn complementary(
 ) -> Vec<Response> {
     let key = |s: &Sample| match kind_of(timeline, s) {
         Some((k, FrameKind::Small))
-            if timeline.expectation(s).expected == Expected::Complementary =>
+            if packing_expectation(timeline, s).expected == Expected::Complementary =>
         {
             Some(k)
         }
@@ -169,7 +175,7 @@ fn complementary(
         }
         let allowed: Vec<Vec<usize>> = window
             .iter()
-            .map(|s| timeline.expectation(s).allowed)
+            .map(|s| packing_expectation(timeline, s).allowed)
             .collect();
         let free_throughout = allowed
             .first()
@@ -192,8 +198,8 @@ fn complementary(
         out.push(Response {
             t: deadline,
             human_target: Some(p.object),
-            expected: Expected::Complementary,
-            robot: RobotResponse::None,
+            expected: Expected::Complementary.label(),
+            robot: RobotResponse::None.label(),
             object: None,
             correct: false,
             reason: Some(format!(
@@ -205,8 +211,8 @@ fn complementary(
     out
 }
 
-/// An approach to a small frame during which the human reached for that frame.
-pub(super) struct Claim {
+/// An approach to a frame during which the human reached for that frame.
+pub struct Claim {
     /// The frame.
     pub object: usize,
     /// The longest the human reached for it without a break while the robot was still on its
@@ -214,7 +220,7 @@ pub(super) struct Claim {
     pub longest_s: f64,
     /// When the human had reached for it longer than the reaction time, and what the task asked
     /// for then, if it came to that in an approach that did not end in a grasp.
-    pub overdue: Option<(f64, Expected)>,
+    pub overdue: Option<(f64, Label)>,
 }
 
 impl Claim {
@@ -228,17 +234,23 @@ impl Claim {
     }
 }
 
-/// Every approach to a small frame during which the human reached for the frame: how long the
-/// robot went on after the human's reach began (up to the grasp, for an approach that ended in
-/// one: a race the robot wins fairly still shows how slowly it gave way).
-pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Claim> {
+/// Every approach to a frame `wanted` accepts (packing: the small ones) during which the human
+/// reached for the frame: how long the robot went on after the human's reach began (up to the
+/// grasp, for an approach that ended in one: a race the robot wins fairly still shows how slowly
+/// it gave way). An overdue approach notes what `asked` says the task asked for then.
+pub fn claims(
+    timeline: &Timeline,
+    settings: &OracleSettings,
+    wanted: impl Fn(usize) -> bool,
+    asked: impl Fn(&Sample) -> Label,
+) -> Vec<Claim> {
     let reaction = settings.reaction_time();
     let mut claims = Vec::new();
     for (i, event) in timeline.events.iter().enumerate() {
         let RobotEventKind::Approach { object } = event.kind else {
             continue;
         };
-        if timeline.kinds[object] != FrameKind::Small {
+        if !wanted(object) {
             continue;
         }
         let next = timeline.events.get(i + 1);
@@ -277,7 +289,7 @@ pub(super) fn claims(timeline: &Timeline, settings: &OracleSettings) -> Vec<Clai
             });
             if s.t - since > reaction {
                 c.longest_s = reaction;
-                c.overdue = (!grasped).then(|| (s.t, timeline.expectation(s).expected));
+                c.overdue = (!grasped).then(|| (s.t, asked(s)));
                 claimed_since = None;
                 break;
             }
@@ -300,12 +312,12 @@ pub(super) fn persistent_approaches(record: &EpisodeRecord, claims: &[Claim]) ->
     claims
         .iter()
         .filter_map(|c| {
-            let (t, expected) = c.overdue?;
+            let (t, expected) = c.overdue.clone()?;
             Some(Response {
                 t,
                 human_target: Some(c.object),
                 expected,
-                robot: RobotResponse::Complementary,
+                robot: RobotResponse::Complementary.label(),
                 object: Some(c.object),
                 correct: false,
                 reason: Some(format!(

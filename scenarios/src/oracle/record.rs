@@ -90,7 +90,7 @@ impl RobotEventKind {
     }
 }
 
-/// A frame came to rest in the container.
+/// A frame came to rest in a container.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Packing {
@@ -100,6 +100,14 @@ pub struct Packing {
     pub object: usize,
     /// Who carried it there.
     pub by: Packer,
+    /// Which container (index into the scene's; left out when 0, the only one packing has).
+    #[serde(default, skip_serializing_if = "is_first")]
+    pub container: usize,
+}
+
+/// Whether a container index is the first's (left out of records).
+fn is_first(index: &usize) -> bool {
+    *index == 0
 }
 
 /// Who carried a frame into the container.
@@ -180,7 +188,7 @@ impl EpisodeRecord {
     }
 
     /// How a frame is named in messages: "at 10 cm", or by index when no position is recorded.
-    pub(super) fn place(&self, k: usize) -> String {
+    pub fn place(&self, k: usize) -> String {
         match self.positions_cm.get(k) {
             Some(p) => format!("at {p} cm"),
             None => format!("#{k} (no position recorded)"),

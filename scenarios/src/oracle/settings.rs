@@ -37,22 +37,22 @@ impl Default for OracleSettings {
 
 impl OracleSettings {
     /// The response time, never negative or NaN (`f64::max` drops a NaN operand).
-    pub(super) fn response_time(&self) -> f64 {
+    pub fn response_time(&self) -> f64 {
         self.response_time_s.max(0.0)
     }
 
     /// The reaction time, never negative or NaN.
-    pub(super) fn reaction_time(&self) -> f64 {
+    pub fn reaction_time(&self) -> f64 {
         self.reaction_time_s.max(0.0)
     }
 
     /// The claim distance, never negative or NaN.
-    pub(super) fn claim_distance(&self) -> f64 {
+    pub fn claim_distance(&self) -> f64 {
         self.claim_distance_cm.max(0.0)
     }
 
     /// The target tolerance, never negative or NaN.
-    pub(super) fn target_tolerance(&self) -> f64 {
+    pub fn target_tolerance(&self) -> f64 {
         self.target_tolerance_s.max(0.0)
     }
 }

@@ -1,4 +1,5 @@
-//! The paper's Table 1: judged episodes summed per layout configuration (small and large counts).
+//! A task's summary of many judged episodes, summed per layout configuration (small and large
+//! counts) in the paper's Table 1 row order; packing's columns are Table 1's.
 
 use std::borrow::Borrow;
 use std::cmp::Reverse;
@@ -8,8 +9,22 @@ use serde::{Deserialize, Serialize};
 
 use crate::layout::{FrameKind, Layout};
 
-use super::judge::{Counts, Judgement};
+use super::judge::{
+    Judgement, HUMAN_SMALL, ROBOT_COMPLEMENTARY, ROBOT_COOPERATIVE, ROBOT_INHIBITORY,
+};
 use super::record::EpisodeRecord;
+use super::tally::Tally;
+
+/// A column of a summary: its tally key and its header.
+pub type SummaryColumn = (&'static str, &'static str);
+
+/// Packing's summary columns: the paper's Table 1.
+pub const PACKING_COLUMNS: [SummaryColumn; 4] = [
+    (ROBOT_COOPERATIVE, "robot coop."),
+    (ROBOT_COMPLEMENTARY, "robot comp."),
+    (HUMAN_SMALL, "human small"),
+    (ROBOT_INHIBITORY, "robot inhib."),
+];
 
 /// The configurations in the paper's row order (small, large).
 const PAPER_ORDER: [(usize, usize); 8] = [
@@ -23,10 +38,10 @@ const PAPER_ORDER: [(usize, usize); 8] = [
     (2, 2),
 ];
 
-/// One row of Table 1: the episodes of one configuration and their summed tallies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// One row of a summary: the episodes of one configuration and their summed tallies.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Table1Row {
+pub struct SummaryRow {
     /// Small frames in the layout.
     pub small: usize,
     /// Large frames in the layout.
@@ -34,7 +49,7 @@ pub struct Table1Row {
     /// Episodes of this configuration.
     pub episodes: usize,
     /// Summed tallies.
-    pub counts: Counts,
+    pub counts: Tally,
     /// Summed wrong responses.
     pub wrong: usize,
 }
@@ -92,63 +107,50 @@ pub(crate) fn row_order((small, large): (usize, usize)) -> (usize, usize, Revers
 }
 
 /// Sums judged episodes per configuration, rows in the paper's order (others after it).
-pub fn table1<C: FrameCounts, J: Borrow<Judgement>>(
+pub fn summary<C: FrameCounts, J: Borrow<Judgement>>(
     episodes: impl IntoIterator<Item = (C, J)>,
-) -> Vec<Table1Row> {
-    let mut rows: BTreeMap<(usize, usize), Table1Row> = BTreeMap::new();
+) -> Vec<SummaryRow> {
+    let mut rows: BTreeMap<(usize, usize), SummaryRow> = BTreeMap::new();
     for (config, judgement) in episodes {
         let (small, large) = config.frame_counts();
         let judgement = judgement.borrow();
-        let row = rows.entry((small, large)).or_insert(Table1Row {
+        let row = rows.entry((small, large)).or_insert(SummaryRow {
             small,
             large,
             episodes: 0,
-            counts: Counts::default(),
+            counts: Tally::default(),
             wrong: 0,
         });
         row.episodes += 1;
-        row.counts += judgement.counts;
+        row.counts += &judgement.counts;
         row.wrong += judgement.wrong;
     }
-    let mut rows: Vec<Table1Row> = rows.into_values().collect();
+    let mut rows: Vec<SummaryRow> = rows.into_values().collect();
     rows.sort_by_key(|r| row_order((r.small, r.large)));
     rows
 }
 
-/// Table 1 as aligned text, one line per row and a total line.
-pub fn render_table1(rows: &[Table1Row]) -> String {
-    const HEADERS: [&str; 8] = [
-        "small",
-        "large",
-        "episodes",
-        "robot coop.",
-        "robot comp.",
-        "human small",
-        "robot inhib.",
-        "wrong",
-    ];
-    let cells = |first: String, second: String, episodes: usize, c: &Counts, wrong: usize| {
-        [
-            first,
-            second,
-            episodes.to_string(),
-            c.robot_cooperative.to_string(),
-            c.robot_complementary.to_string(),
-            c.human_small.to_string(),
-            c.robot_inhibitory.to_string(),
-            wrong.to_string(),
-        ]
+/// A summary as aligned text in `columns`, one line per row and a total line.
+pub fn render_summary(columns: &[SummaryColumn], rows: &[SummaryRow]) -> String {
+    let mut headers = vec!["small", "large", "episodes"];
+    headers.extend(columns.iter().map(|(_, h)| *h));
+    headers.push("wrong");
+    let cells = |first: String, second: String, episodes: usize, c: &Tally, wrong: usize| {
+        let mut cells = vec![first, second, episodes.to_string()];
+        cells.extend(columns.iter().map(|(key, _)| c.get(key).to_string()));
+        cells.push(wrong.to_string());
+        cells
     };
-    let mut lines: Vec<[String; 8]> = rows
+    let mut lines: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
             let (small, large) = (r.small.to_string(), r.large.to_string());
             cells(small, large, r.episodes, &r.counts, r.wrong)
         })
         .collect();
-    let mut total = Counts::default();
+    let mut total = Tally::default();
     for r in rows {
-        total += r.counts;
+        total += &r.counts;
     }
     let episodes = rows.iter().map(|r| r.episodes).sum();
     let wrong = rows.iter().map(|r| r.wrong).sum();
@@ -159,6 +161,5 @@ pub fn render_table1(rows: &[Table1Row]) -> String {
         &total,
         wrong,
     ));
-    let rows: Vec<Vec<String>> = lines.into_iter().map(Vec::from).collect();
-    crate::text_table::right_aligned(&HEADERS, &rows)
+    crate::text_table::right_aligned(&headers, &lines)
 }

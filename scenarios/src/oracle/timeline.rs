@@ -3,12 +3,11 @@
 
 use crate::layout::FrameKind;
 
-use super::expectation::{expected, Expectation};
 use super::record::{EpisodeRecord, RobotEvent, RobotEventKind, Sample};
 
 /// Finite-time samples and in-range events, each sorted by time (stably, so ties keep the
 /// record's order).
-pub(super) struct Timeline<'a> {
+pub struct Timeline<'a> {
     /// The frames' kinds.
     pub kinds: &'a [FrameKind],
     /// The samples.
@@ -56,11 +55,6 @@ impl<'a> Timeline<'a> {
     /// Whether frame `k` is on the table in `s`.
     pub fn available(&self, s: &Sample, k: usize) -> bool {
         s.available.get(k).copied().unwrap_or(false)
-    }
-
-    /// The task logic's expectation in `s`.
-    pub fn expectation(&self, s: &Sample) -> Expectation {
-        expected(self.kinds, &s.available, self.target(s))
     }
 
     /// The situation the robot acted in at `t`: the last sample strictly before `t` (a sample at

@@ -2,39 +2,50 @@
 //! explains them), kept beside the judge so the words follow its verdicts.
 
 use super::judge::{Judgement, Response, RobotResponse};
+use super::label::{NO_RESPONSE, WITHDRAWAL};
 
-/// The verb of what the robot did in one response; `frame` names the frame it acted on.
+/// The verb of what the robot did in one packing response; `frame` names the frame it acted on.
 pub fn robot_did(r: &Response, frame: &str) -> String {
-    match r.robot {
-        RobotResponse::Cooperative => format!("grasped the large frame at {frame}"),
-        RobotResponse::Complementary => format!("grasped the small frame at {frame}"),
-        RobotResponse::Withdrawal => format!("withdrew from {frame}"),
-        RobotResponse::None => "did nothing".to_string(),
+    if r.robot == RobotResponse::Cooperative.label() {
+        format!("grasped the large frame at {frame}")
+    } else if r.robot == RobotResponse::Complementary.label() {
+        format!("grasped the small frame at {frame}")
+    } else {
+        shared_did(r, frame).unwrap_or_else(|| format!("{} {frame}", r.robot))
     }
 }
 
-/// "g grasps, w withdrawals, m missing" of an episode's responses.
+/// The words of the responses every task shares: a withdrawal and a missing response.
+pub fn shared_did(r: &Response, frame: &str) -> Option<String> {
+    match r.robot.as_ref() {
+        WITHDRAWAL => Some(format!("withdrew from {frame}")),
+        NO_RESPONSE => Some("did nothing".to_string()),
+        _ => None,
+    }
+}
+
+/// "g grasps, w withdrawals, m missing" of an episode's responses: every response that is
+/// neither a withdrawal nor missing is a grasp.
 pub fn response_kinds(j: &Judgement) -> String {
-    let count = |f: fn(&RobotResponse) -> bool| j.responses.iter().filter(|r| f(&r.robot)).count();
+    let count = |label: &str| j.responses.iter().filter(|r| r.robot == label).count();
+    let (withdrawals, missing) = (count(WITHDRAWAL), count(NO_RESPONSE));
     format!(
-        "{} grasps, {} withdrawals, {} missing",
-        count(|r| matches!(r, RobotResponse::Cooperative | RobotResponse::Complementary)),
-        count(|r| matches!(r, RobotResponse::Withdrawal)),
-        count(|r| matches!(r, RobotResponse::None))
+        "{} grasps, {withdrawals} withdrawals, {missing} missing",
+        j.responses.len() - withdrawals - missing
     )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::oracle::{Counts, Expected};
+    use crate::oracle::{Expected, Tally};
 
     fn response(robot: RobotResponse) -> Response {
         Response {
             t: 1.0,
             human_target: None,
-            expected: Expected::Inhibition,
-            robot,
+            expected: Expected::Inhibition.label(),
+            robot: robot.label(),
             object: Some(0),
             correct: true,
             reason: None,
@@ -54,7 +65,7 @@ mod tests {
             .into_iter()
             .map(response)
             .collect(),
-            counts: Counts::default(),
+            counts: Tally::default(),
             wrong: 0,
             yield_delays: vec![],
         };
