@@ -8,7 +8,7 @@ use sim::task::DEFAULT_TASK;
 pub use sim::Task;
 
 /// The registered tasks, the default first.
-pub static TASKS: &[&dyn Task] = &[&Packing];
+pub static TASKS: &[&dyn Task] = &[&Packing, &sorting::Sorting];
 
 /// No registered task has the name asked for.
 #[derive(Debug, thiserror::Error)]
