@@ -184,14 +184,16 @@ pub trait Task: TaskLook + Sync + Send {
         })
     }
 
-    /// A built-in scenario by name, `random-N`, or a scenario file (JSON or TOML).
+    /// A built-in scenario by name, `random-N` (as `regress` draws it with the task's default
+    /// hand), or a scenario file (JSON or TOML).
     fn resolve_scenario(&self, name_or_path: &str) -> Result<Scenario, ScenarioFileError> {
         if let Some(s) = self.scenario(name_or_path) {
             return Ok(s);
         }
         if let Some(seed) = Scenario::regression_seed(name_or_path) {
+            let hand = self.default_settings().scene.hand;
             return self
-                .random_scenario(seed, &LayoutRules::default(), &HandSettings::default())
+                .random_scenario(seed, &LayoutRules::default(), &hand)
                 .map_err(|e| ScenarioFileError::Invalid {
                     origin: name_or_path.to_string(),
                     message: e.to_string(),
