@@ -295,7 +295,7 @@ fn plot_draws_png_and_svg_at_their_sizes() {
     }
     let result = neatfield(&["plot", path(&out)]);
     ok(&result);
-    assert_eq!(String::from_utf8_lossy(&result.stdout).lines().count(), 8);
+    assert_eq!(String::from_utf8_lossy(&result.stdout).lines().count(), 10);
     assert_figures(&out, &EXPERIMENT_FIGURES);
     let run = out.join("run-000");
     ok(&neatfield(&["plot", path(&run)]));

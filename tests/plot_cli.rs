@@ -1,7 +1,8 @@
 //! `neatfield plot` and `simulate --plot` from the command line, read back from the SVG they
 //! write: the shipped embodied run's objectives drawn as bars of their values with readable
 //! names, every figure's axes and legend labelled, a run of one species and an experiment
-//! without successes said in words, whole-number ticks without repeats, no text cut off.
+//! without successes said in words, an experiment's champion in the paper's four situations,
+//! whole-number ticks without repeats, no text cut off.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -481,5 +482,105 @@ fn a_total_rule_run_draws_its_threshold_on_the_total() {
     assert_eq!(fitness.bars().len(), 16);
     fitness.assert_whole_ticks_unique();
     fitness.assert_nothing_cut_off();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_experiment_draws_its_champions_fields_in_the_papers_four_situations() {
+    let dir = scratch("situations");
+    let experiment = dir.join("experiment");
+    ok(&neatfield(&[
+        "experiment",
+        "--runs",
+        "1",
+        "--generations",
+        "2",
+        "--population",
+        "30",
+        "--compact",
+        "--out",
+        path(&experiment),
+        "--quiet",
+    ]));
+    for ext in ["png", "svg"] {
+        std::fs::remove_file(experiment.join(format!("fields.{ext}")))
+            .expect("drawn by experiment");
+    }
+    let printed = ok(&neatfield(&["plot", path(&experiment)]));
+    for ext in ["png", "svg"] {
+        let file = experiment.join(format!("fields.{ext}"));
+        assert!(printed.contains(path(&file)), "{printed}");
+        let bytes = std::fs::metadata(&file).expect("fields figure").len();
+        assert!(
+            bytes > 20_000,
+            "{} is nearly empty ({bytes} bytes)",
+            file.display()
+        );
+    }
+    let fields = figure(&experiment, "fields");
+    // The situations are the paper protocol's phases: cooperative, two complementary,
+    // inhibition, each a column named in full (its name may wrap over two lines).
+    let protocol = scenarios::Protocol::builtin("paper").expect("the paper's protocol");
+    let phases: Vec<&str> = protocol.phases.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(phases.len(), 4, "{phases:?}");
+    assert!(phases[0].starts_with("cooperative"), "{phases:?}");
+    assert!(phases[1].starts_with("complementary") && phases[2].starts_with("complementary"));
+    assert!(phases[3].starts_with("inhibition"), "{phases:?}");
+    let texts = fields
+        .texts
+        .iter()
+        .map(|t| t.text.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
+    for (i, phase) in phases.iter().enumerate() {
+        let name = format!("{}. {phase}", i + 1);
+        assert!(texts.contains(&name), "`{name}` is not in {texts}");
+    }
+    fields.assert_has(&[
+        "Fields of the champion of run-000 at the end of the 4 situations of the paper's protocol (noise seed ",
+        "the one it was scored with)",
+        "activation u(x)",
+        "stimulus position",
+        "position along the task section (cm)",
+        "f4 ",
+        "f7 ",
+    ]);
+    // Every field of the champion, named by its role, once in each situation.
+    let champion: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(experiment.join("run-000/champion.json")).expect("champion"),
+    )
+    .expect("champion.json is JSON");
+    let ids: Vec<u64> = champion["fields"]
+        .as_array()
+        .expect("fields")
+        .iter()
+        .map(|f| f["id"].as_u64().expect("field id"))
+        .collect();
+    assert!(ids.len() >= 4, "{ids:?}");
+    for id in ids {
+        let caption = format!("nf{id}: ");
+        let count = fields
+            .texts
+            .iter()
+            .filter(|t| t.text.starts_with(&caption))
+            .count();
+        assert_eq!(
+            count, 4,
+            "field {id} is drawn {count} times, not once a situation"
+        );
+    }
+    for role in [
+        "nf1: input: small objects",
+        "nf2: input: large objects",
+        "nf3: input: human hand",
+        "nf4: output: robot action",
+    ] {
+        fields.assert_has(&[role]);
+    }
+    fields.assert_nothing_cut_off();
+    // A run without a champion yet says so rather than fail the experiment's figures.
+    std::fs::remove_file(experiment.join("run-000/champion.json")).expect("champion.json");
+    ok(&neatfield(&["plot", path(&experiment)]));
+    figure(&experiment, "fields").assert_has(&["no champion yet: run-000 has no champion.json"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -45,6 +45,27 @@ pub enum FigureError {
     /// A run folder's records (a Pareto run's front.jsonl) could not be read.
     #[error(transparent)]
     Run(#[from] evolution::run::folder::RunError),
+    /// A run's champion.json could not be read.
+    #[error(transparent)]
+    Genome(#[from] evolution::GenomeError),
+    /// A champion's `scored_by` does not say what scored it.
+    #[error("{}: `scored_by` does not say what scored the champion", path.display())]
+    ScoredBy {
+        /// The champion's file.
+        path: PathBuf,
+        /// Why it does not.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A champion could not be simulated in the paper's situations.
+    #[error("cannot simulate {} in the situations of the paper's protocol", path.display())]
+    Situations {
+        /// The champion's file.
+        path: PathBuf,
+        /// What the simulation said.
+        #[source]
+        source: scenarios::ScenarioError,
+    },
     /// An experiment figure of a run the experiment does not have.
     #[error("no run `{name}` in the experiment (runs: {})", runs.join(", "))]
     NoRun {

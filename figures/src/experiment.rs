@@ -1,5 +1,5 @@
 //! The figures of an experiment folder: the topologies of its successful champions, its
-//! generations to success, and the figures of one of its runs.
+//! generations to success, and the figures of one of its runs with its champion's fields.
 
 use std::path::{Path, PathBuf};
 
@@ -9,9 +9,10 @@ use crate::error::FigureError;
 use crate::figure;
 use crate::generations::GenerationsFigure;
 use crate::run::draw_run;
+use crate::situations::draw_situations;
 use crate::topology::TopologyFigure;
 
-/// The run whose species and fitness an experiment shows: `name`, else the successful run
+/// The run whose species, fitness and champion's fields an experiment shows: `name`, else the successful run
 /// nearest the median generations to success, else the first.
 fn traced<'a>(runs: &'a [RunOutcome], name: Option<&str>) -> Result<&'a RunOutcome, FigureError> {
     if let Some(name) = name {
@@ -38,8 +39,9 @@ fn traced<'a>(runs: &'a [RunOutcome], name: Option<&str>) -> Result<&'a RunOutco
     chosen.or(runs.first()).ok_or(FigureError::NoRuns)
 }
 
-/// Draws the topology heat map, the distribution of generations to success and the figures of
-/// one run (`run`, or the one [`traced`] picks) into the experiment folder `dir`.
+/// Draws the topology heat map, the distribution of generations to success, and the figures of
+/// one run (`run`, or the one [`traced`] picks) with its champion's fields in the paper's
+/// situations, into the experiment folder `dir`.
 pub fn draw_experiment(
     dir: &Path,
     runs: &[RunOutcome],
@@ -92,6 +94,8 @@ pub fn draw_experiment(
         dir,
         "generations",
     )?);
-    files.extend(draw_run(traced(runs, run)?, dir)?);
+    let traced = traced(runs, run)?;
+    files.extend(draw_run(traced, dir)?);
+    files.extend(draw_situations(traced, dir)?);
     Ok(files)
 }

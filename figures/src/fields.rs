@@ -39,14 +39,54 @@ const BUMP: RGBColor = RGBColor(0, 160, 70);
 const BUMP_BAR_PX: u32 = 5;
 /// Size of a bump's peak marker, px.
 const PEAK_PX: u32 = 7;
+/// Stimuli: a vertical line at each one's position.
+const STIMULUS: RGBColor = RGBColor(230, 130, 0);
 
 /// One field, as drawn.
-struct Panel {
+pub(crate) struct Panel {
     caption: String,
     /// (position, u) of every sample.
     u: Vec<(f64, f64)>,
     resting: f64,
     bumps: Vec<Bump>,
+    /// Positions of the stimuli to mark (none: unmarked).
+    pub(crate) stimuli: Vec<f64>,
+}
+
+/// Field `index` of `arch` as drawn, named by `interface`, its stimuli unmarked.
+pub(crate) fn panel(arch: &Architecture, interface: &Interface, index: usize) -> Panel {
+    let settings = arch.settings();
+    let id = arch.field_ids()[index];
+    Panel {
+        caption: format!("nf{id}: {}", interface.describe(id)),
+        u: arch
+            .activation(index)
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| (settings.coordinate(j), v as f64))
+            .collect(),
+        resting: arch.resting_level(index),
+        bumps: arch.bumps(index),
+        stimuli: Vec::new(),
+    }
+}
+
+/// The legend of every panel's marks, with the stimuli's when `stimuli`.
+pub(crate) fn legend(stimuli: bool) -> Vec<Entry> {
+    let mut entries: Vec<Entry> = vec![
+        (Mark::Line(ACTIVATION, 2), "activation u(x)".into()),
+        (Mark::Line(THRESHOLD, 1), "u = 0: bump threshold".into()),
+        (Mark::Dashed(RESTING, 1), "resting level h".into()),
+        (
+            Mark::Line(BUMP, BUMP_BAR_PX),
+            "bump width (where u is above 0)".into(),
+        ),
+        (Mark::Triangle(BUMP), "bump peak (at its centre)".into()),
+    ];
+    if stimuli {
+        entries.push((Mark::Dashed(STIMULUS, 2), "stimulus position".into()));
+    }
+    entries
 }
 
 /// Every field of an architecture after a simulation.
@@ -70,22 +110,8 @@ pub fn title(genome: &str, steps: usize, seed: u64, noise: bool) -> String {
 /// Draws one panel per field of `arch`, named by `interface`, into `path`: SVG if it ends in
 /// `.svg`, else PNG.
 pub fn draw(arch: &Architecture, interface: &Interface, title: &str, path: &Path) -> Result<()> {
-    let settings = arch.settings();
     let panels = (0..arch.field_count())
-        .map(|i| {
-            let id = arch.field_ids()[i];
-            Panel {
-                caption: format!("nf{id}: {}", interface.describe(id)),
-                u: arch
-                    .activation(i)
-                    .iter()
-                    .enumerate()
-                    .map(|(j, &v)| (settings.coordinate(j), v as f64))
-                    .collect(),
-                resting: arch.resting_level(i),
-                bumps: arch.bumps(i),
-            }
-        })
+        .map(|i| panel(arch, interface, i))
         .collect();
     figure::save_as(
         &FieldFigure {
@@ -105,16 +131,7 @@ impl Figure for FieldFigure {
     }
 
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()> {
-        let entries: Vec<Entry> = vec![
-            (Mark::Line(ACTIVATION, 2), "activation u(x)".into()),
-            (Mark::Line(THRESHOLD, 1), "u = 0: bump threshold".into()),
-            (Mark::Dashed(RESTING, 1), "resting level h".into()),
-            (
-                Mark::Line(BUMP, BUMP_BAR_PX),
-                "bump width (where u is above 0)".into(),
-            ),
-            (Mark::Triangle(BUMP), "bump peak (at its centre)".into()),
-        ];
+        let entries = legend(false);
         let area = area.titled(&self.title, (FONT, TITLE_PX)).map_err(fail)?;
         // The legend goes above the panels, so it is read before them.
         let (_, strip) = split_legend(&area, &entries)?;
@@ -134,7 +151,11 @@ impl Figure for FieldFigure {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
+/// Draws one field's panel into `area`.
+pub(crate) fn draw_panel<DB: DrawingBackend>(
+    panel: &Panel,
+    area: &DrawingArea<DB, Shift>,
+) -> Result<()> {
     let (lo, hi) = panel
         .u
         .iter()
@@ -182,6 +203,17 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             THRESHOLD.stroke_width(1),
         ))
         .map_err(fail)?;
+    // Under the activation, so that a bump on its stimulus stays in view.
+    for &at in &panel.stimuli {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(at, lo - pad), (at, hi + pad)],
+                DASH_PX,
+                DASH_PX / 2,
+                STIMULUS.stroke_width(2),
+            ))
+            .map_err(fail)?;
+    }
     chart
         .draw_series(LineSeries::new(
             panel.u.iter().copied(),

@@ -70,6 +70,44 @@ pub fn evaluate_until(
     seed: u64,
     floor: Option<f64>,
 ) -> Result<Evaluation, ScenarioError> {
+    run_protocol(spec, protocol, settings, seed, floor, &mut |_| {})
+}
+
+/// One phase of [`evaluate_phases`] once it has run: the fields as they are at its end.
+#[derive(Debug, Clone, Copy)]
+pub struct PhaseEnd<'a> {
+    /// The phase (its position among the protocol's phases is `index`).
+    pub phase: &'a Phase,
+    /// Index of the phase in the protocol, from 0.
+    pub index: usize,
+    /// The architecture at the phase's end: activations, bumps and the stimuli on each field.
+    pub arch: &'a Architecture,
+    /// The phase's objectives, scored at its end.
+    pub objectives: &'a [Objective],
+}
+
+/// [`evaluate`], calling `at_end` with the fields at the end of every phase: the same
+/// simulation and the same evaluation, seen phase by phase (the paper's Figure 7 is the
+/// paper protocol's four phases).
+pub fn evaluate_phases(
+    spec: &ArchitectureSpec,
+    protocol: &Protocol,
+    settings: &DnfSettings,
+    seed: u64,
+    mut at_end: impl FnMut(PhaseEnd<'_>),
+) -> Result<Evaluation, ScenarioError> {
+    run_protocol(spec, protocol, settings, seed, None, &mut at_end)
+}
+
+/// [`evaluate_until`], calling `at_end` after every phase that ran.
+fn run_protocol(
+    spec: &ArchitectureSpec,
+    protocol: &Protocol,
+    settings: &DnfSettings,
+    seed: u64,
+    floor: Option<f64>,
+    at_end: &mut dyn FnMut(PhaseEnd<'_>),
+) -> Result<Evaluation, ScenarioError> {
     let arch = Architecture::new(spec, *settings, seed)?;
     for id in protocol.fields_used() {
         arch.field_index(id)
@@ -87,7 +125,7 @@ pub fn evaluate_until(
     let mut weights = Vec::new();
     let mut stopped = false;
     let mut stage_start = 0;
-    for phase in &protocol.phases {
+    for (index, phase) in protocol.phases.iter().enumerate() {
         if phase.begins_stage {
             stopped |= floor.is_some_and(|f| objectives[stage_start..].iter().any(|o| o.score < f));
             stage_start = objectives.len();
@@ -95,12 +133,21 @@ pub fn evaluate_until(
         if !stopped {
             run.phase(phase)?;
         }
+        let phase_start = objectives.len();
         for check in &phase.checks {
             objectives.push(Objective {
                 name: check.name.clone(),
                 score: if stopped { 0.0 } else { run.score(check)? },
             });
             weights.push(check.weight);
+        }
+        if !stopped {
+            at_end(PhaseEnd {
+                phase,
+                index,
+                arch: &run.arch,
+                objectives: &objectives[phase_start..],
+            });
         }
     }
     let weight_sum: f64 = weights.iter().sum();
@@ -237,5 +284,81 @@ impl Run<'_> {
             CheckKind::AtRest => scoring::at_rest(&u(), self.arch.resting_level(index)),
         };
         Ok(score)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use controller::{FieldSpec, KernelSpec};
+
+    /// Four unconnected fields with the interface's ids: the inputs hold their stimuli's bumps
+    /// and the output stays quiet, so what each phase ends with is known.
+    fn four_fields() -> ArchitectureSpec {
+        let field = |id| FieldSpec {
+            id,
+            tau: 20.0,
+            h: -5.0,
+            beta: 5.0,
+            kernel: KernelSpec::Gaussian {
+                a: 4.0,
+                sigma: 2.0,
+                a_glob: -0.2,
+            },
+        };
+        ArchitectureSpec {
+            fields: (1..=4).map(field).collect(),
+            couplings: vec![],
+        }
+    }
+
+    #[test]
+    fn the_paper_protocol_ends_four_phases_and_evaluates_as_evaluate_does() {
+        let spec = four_fields();
+        let protocol = Protocol::builtin(crate::protocol::PAPER_PROTOCOL).expect("paper");
+        let settings = DnfSettings::default();
+        let mut ends = Vec::new();
+        let evaluation = evaluate_phases(&spec, &protocol, &settings, 7, |end| {
+            let hand = end.arch.field_index(3).expect("hand field");
+            let small = end.arch.field_index(1).expect("small objects field");
+            let positions =
+                |i| -> Vec<f64> { end.arch.stimuli(i).iter().map(|s| s.position).collect() };
+            ends.push((
+                end.index,
+                end.phase.name.clone(),
+                positions(small),
+                positions(hand),
+                end.objectives
+                    .iter()
+                    .map(|o| o.name.clone())
+                    .collect::<Vec<_>>(),
+            ));
+        })
+        .expect("evaluation");
+        let names: Vec<&str> = ends.iter().map(|e| e.1.as_str()).collect();
+        assert_eq!(
+            names,
+            protocol
+                .phases
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(ends.len(), 4);
+        assert!(names[0].starts_with("cooperative"), "{names:?}");
+        assert!(names[3].starts_with("inhibition"), "{names:?}");
+        // The hand reaches 30, then 10, then 50; the small object at 10 goes last.
+        let hands: Vec<&[f64]> = ends.iter().map(|e| e.3.as_slice()).collect();
+        assert_eq!(hands, [&[30.0][..], &[10.0], &[50.0], &[50.0]]);
+        assert_eq!(ends[2].2, vec![10.0, 50.0]);
+        assert_eq!(ends[3].2, vec![50.0]);
+        assert_eq!(ends[0].4, vec!["f1", "f2", "f3", "f4"]);
+        assert_eq!(ends[3].4, vec!["f7"]);
+        assert_eq!(ends.iter().map(|e| e.0).collect::<Vec<_>>(), [0, 1, 2, 3]);
+        // Watching the phases changes nothing of the evaluation.
+        assert_eq!(
+            evaluation,
+            evaluate(&spec, &protocol, &settings, 7).expect("evaluation")
+        );
     }
 }

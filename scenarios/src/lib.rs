@@ -14,7 +14,7 @@ pub mod scoring;
 pub mod text_table;
 
 pub use error::ScenarioError;
-pub use evaluation::{evaluate, evaluate_until, Evaluation, Objective};
+pub use evaluation::{evaluate, evaluate_phases, evaluate_until, Evaluation, Objective, PhaseEnd};
 pub use fluency::Fluency;
 pub use layout::{FrameKind, Layout, LayoutError, LayoutObject, LayoutRules, MAX_LAYOUT_FRAMES};
 pub use oracle::{

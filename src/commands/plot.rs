@@ -10,11 +10,15 @@ use evolution::study::{is_run_folder, load_experiment, RunOutcome};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// A run folder (draws species.png/svg 900x500 and fitness.png/svg 1100x500, 1300 wide and
-    /// a row taller each for more than seven objectives, into it) or an experiment folder (draws topology.png/svg 800x600, generations.png/svg 800x500, and the
-    /// species and fitness figures of one run, into it).
+    /// a row taller each for more than seven objectives, into it) or an experiment folder (draws topology.png/svg 800x600, generations.png/svg 800x500, the
+    /// species and fitness figures of one run, and fields.png/svg: that run's champion.json
+    /// simulated through the four situations of the paper's protocol (cooperative,
+    /// complementary twice, inhibition), every field at the end of each, a column of 440 per
+    /// situation and a row of 190 per field; noise seed: the one champion.json was scored
+    /// with, else 0, into it).
     pub dir: PathBuf,
-    /// Experiment folder: the run whose species and fitness are drawn (default: the successful
-    /// run nearest the median generations, else the first).
+    /// Experiment folder: the run whose species, fitness and champion's fields are drawn
+    /// (default: the successful run nearest the median generations, else the first).
     #[arg(long, value_name = "NAME")]
     pub run: Option<String>,
 }
