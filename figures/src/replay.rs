@@ -109,11 +109,16 @@ fn colour(u: f64, lo: f64, hi: f64) -> RGBColor {
     }
 }
 
-/// Draws the heat map of the output field into `path` (PNG or SVG by its extension).
+/// Draws the heat map of the task's first output field into `path` (PNG or SVG by its
+/// extension).
 pub fn heat_map(recording: &Recording, path: &Path) -> Result<(), PlotError> {
     let output = recording
         .inputs()
-        .map(|i| i.settings.control.fields.output)
+        .ok()
+        .and_then(|i| {
+            let ports = i.task.port_fields(&i.settings.control);
+            ports.get(i.task.inputs().len()).copied()
+        })
         .unwrap_or(sim::closed_loop::FieldRoles::default().output);
     heat_map_of(recording, &logs::topics::field_name(output), path)
 }
@@ -155,18 +160,12 @@ pub fn heat_map_of(recording: &Recording, field: &str, path: &Path) -> Result<()
 }
 
 /// What field `field` is in the recorded episode ("output field", ...), if known.
-fn field_role(recording: &Recording, field: &str) -> Option<&'static str> {
-    let roles = recording.inputs().ok()?.settings.control.fields;
+fn field_role(recording: &Recording, field: &str) -> Option<String> {
+    let inputs = recording.inputs().ok()?;
     let id: u32 = field.strip_prefix("nf")?.parse().ok()?;
-    [
-        (roles.output, "the output field"),
-        (roles.small, "the small-frame field"),
-        (roles.large, "the large-frame field"),
-        (roles.hand, "the hand field"),
-    ]
-    .into_iter()
-    .find(|(i, _)| *i == id)
-    .map(|(_, r)| r)
+    let ports = inputs.task.port_fields(&inputs.settings.control);
+    let port = ports.iter().position(|&p| p == id)?;
+    Some(inputs.task.port_role(port))
 }
 
 /// A robot action's short label: "approach frame 1", "grasp frame 2", "withdrawal from frame 0".
@@ -179,7 +178,7 @@ fn action_label(text: &str) -> String {
 struct Figure<'a> {
     recording: &'a Recording,
     field: &'a str,
-    role: Option<&'static str>,
+    role: Option<String>,
     states: &'a [(u64, logs::messages::FieldState)],
 }
 
@@ -202,7 +201,7 @@ impl Figure<'_> {
             .fold((0.0f64, 0.0f64), |(lo, hi), &v| {
                 (lo.min(v as f64), hi.max(v as f64))
             });
-        let title = match self.role {
+        let title = match &self.role {
             Some(role) => format!("{}, {role}: activation u over time", self.field),
             None => format!("{}: activation u over time", self.field),
         };

@@ -167,6 +167,17 @@ impl Task for Packing {
         }
     }
 
+    fn port_role(&self, port: usize) -> String {
+        match port {
+            0 => "the small-frame field",
+            1 => "the large-frame field",
+            2 => "the hand field",
+            3 => "the output field",
+            _ => "a hidden field",
+        }
+        .to_string()
+    }
+
     fn port_fields(&self, control: &LoopSettings) -> Vec<u32> {
         let f = &control.fields;
         vec![f.small, f.large, f.hand, f.output]

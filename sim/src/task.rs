@@ -152,6 +152,15 @@ pub trait Task: TaskLook + Sync + Send {
         previous: Option<Target>,
         min_change_cm: f64,
     ) -> Option<Target>;
+    /// What port `port` (inputs first, then outputs) is, in a figure's words ("the hand field").
+    fn port_role(&self, port: usize) -> String {
+        let names = self.inputs().iter().chain(self.outputs());
+        match names.clone().nth(port) {
+            Some(name) => format!("the {name} field"),
+            None => "a hidden field".to_string(),
+        }
+    }
+
     /// The skill after the robot has picked `frame` of `kind` for `destination`.
     fn after_pick(&self, frame: usize, kind: FrameKind, destination: usize) -> Skill;
 

@@ -96,21 +96,7 @@ impl TaskOption {
 
     /// The task of `genome` (the one whose ports it has), refused if `--task` names another.
     pub fn for_genome(&self, genome: &evolution::genome::Genome) -> Result<&'static dyn sim::Task> {
-        let of_genome = tasks::of_interface(&genome.interface).with_context(|| {
-            format!(
-                "the genome's interface ({}) is no registered task's",
-                genome.interface
-            )
-        })?;
-        match self.task {
-            Some(asked) if asked.name() != of_genome.name() => anyhow::bail!(
-                "--task {} does not fit the genome, whose interface ({}) is task {}'s",
-                asked.name(),
-                genome.interface,
-                of_genome.name()
-            ),
-            _ => Ok(of_genome),
-        }
+        Ok(tasks::for_genome(self.task, &genome.interface)?)
     }
 }
 

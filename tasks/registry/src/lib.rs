@@ -31,6 +31,48 @@ pub struct BadInterface {
     pub source: InterfaceError,
 }
 
+/// A genome does not fit the task asked for, or any task.
+#[derive(Debug, thiserror::Error)]
+pub enum GenomeTaskError {
+    /// Its interface is no registered task's.
+    #[error("the genome's interface ({interface}) is no registered task's (known: {known})")]
+    NoTask {
+        /// The genome's interface.
+        interface: Interface,
+        /// The registered names.
+        known: String,
+    },
+    /// It is another task's than the one asked for.
+    #[error("--task {asked} does not fit the genome, whose interface ({interface}) is task {of_genome}'s")]
+    Other {
+        /// The task asked for.
+        asked: &'static str,
+        /// The genome's interface.
+        interface: Interface,
+        /// The genome's task.
+        of_genome: &'static str,
+    },
+}
+
+/// The task of a genome of `interface`, refused if `asked` names another.
+pub fn for_genome(
+    asked: Option<&'static dyn Task>,
+    interface: &Interface,
+) -> Result<&'static dyn Task, GenomeTaskError> {
+    let of_genome = of_interface(interface).ok_or_else(|| GenomeTaskError::NoTask {
+        interface: interface.clone(),
+        known: names().join(", "),
+    })?;
+    match asked {
+        Some(asked) if asked.name() != of_genome.name() => Err(GenomeTaskError::Other {
+            asked: asked.name(),
+            interface: interface.clone(),
+            of_genome: of_genome.name(),
+        }),
+        _ => Ok(of_genome),
+    }
+}
+
 /// The registered names, in order.
 pub fn names() -> Vec<&'static str> {
     TASKS.iter().map(|t| t.name()).collect()
@@ -130,5 +172,17 @@ mod tests {
         assert!(err.to_string().contains("known: packing"), "{err}");
         assert_eq!(genome("paper-fig5").map(|(t, _)| t.name()), Some("packing"));
         assert!(genome("nope").is_none());
+        let default = Interface::default();
+        assert_eq!(
+            for_genome(None, &default).expect("packing").name(),
+            "packing"
+        );
+        let other = Interface::new(&["a", "b"], &["c"]).expect("ports");
+        let err = for_genome(None, &other).expect_err("no task");
+        assert!(err.to_string().contains("no registered task's"), "{err}");
+        for task in TASKS.iter().filter(|t| t.name() != "packing") {
+            let err = for_genome(Some(*task), &default).expect_err("another task's");
+            assert!(err.to_string().contains("is task packing's"), "{err}");
+        }
     }
 }
