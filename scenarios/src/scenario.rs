@@ -134,18 +134,33 @@ impl Scenario {
         name.strip_prefix("random-")?.parse().ok()
     }
 
-    /// A built-in scenario by name, or a scenario file (JSON or TOML).
+    /// A built-in (packing) scenario by name, `random-N`, or a scenario file (JSON or TOML).
     pub fn resolve(name_or_path: &str) -> Result<Self, ScenarioFileError> {
-        if let Some(s) = Self::builtin(name_or_path) {
+        let hand = human_model::HandSettings::default();
+        Self::resolve_with(
+            name_or_path,
+            &Self::builtin,
+            &|seed| Self::random(seed, &LayoutRules::default(), &hand),
+            &BUILTIN,
+            &script_objects,
+        )
+    }
+
+    /// A scenario by name or file with a task's pieces: its built-in scenarios (`builtin`,
+    /// named `known`), its `random-N` (`random`) and its view of the frames for a file's
+    /// `"random"` script (`objects`).
+    pub fn resolve_with(
+        name_or_path: &str,
+        builtin: &dyn Fn(&str) -> Option<Scenario>,
+        random: &dyn Fn(u64) -> Result<Scenario, crate::LayoutError>,
+        known: &[&str],
+        objects: &dyn Fn(&Layout) -> Vec<ScriptObject>,
+    ) -> Result<Self, ScenarioFileError> {
+        if let Some(s) = builtin(name_or_path) {
             return Ok(s);
         }
         if let Some(seed) = Self::regression_seed(name_or_path) {
-            return Self::random(
-                seed,
-                &LayoutRules::default(),
-                &human_model::HandSettings::default(),
-            )
-            .map_err(|e| ScenarioFileError::Invalid {
+            return random(seed).map_err(|e| ScenarioFileError::Invalid {
                 origin: name_or_path.to_string(),
                 message: e.to_string(),
             });
@@ -154,10 +169,10 @@ impl Scenario {
         if !path.exists() {
             return Err(ScenarioFileError::Unknown {
                 name: name_or_path.to_string(),
-                known: format!("{}, random-N", BUILTIN.join(", ")),
+                known: format!("{}, random-N", known.join(", ")),
             });
         }
-        Self::load(path)
+        Self::load_with(path, objects)
     }
 
     /// Reads a scenario file: JSON, or TOML by its `.toml` extension.

@@ -5,8 +5,6 @@
 //! (docs/tasks.md). The closed loop, the scene, the runners, the cluster and the recorder take a
 //! `&dyn Task`; the registry crate `tasks` lists them by name.
 
-use std::path::Path;
-
 use controller::Bump;
 use human_model::{HandSettings, Script, ScriptObject};
 use robot::Skill;
@@ -196,26 +194,14 @@ pub trait Task: TaskLook + Sync + Send {
     /// A built-in scenario by name, `random-N` (as `regress` draws it with the task's default
     /// hand), or a scenario file (JSON or TOML).
     fn resolve_scenario(&self, name_or_path: &str) -> Result<Scenario, ScenarioFileError> {
-        if let Some(s) = self.scenario(name_or_path) {
-            return Ok(s);
-        }
-        if let Some(seed) = Scenario::regression_seed(name_or_path) {
-            let hand = self.default_settings().scene.hand;
-            return self
-                .random_scenario(seed, &LayoutRules::default(), &hand)
-                .map_err(|e| ScenarioFileError::Invalid {
-                    origin: name_or_path.to_string(),
-                    message: e.to_string(),
-                });
-        }
-        let path = Path::new(name_or_path);
-        if !path.exists() {
-            return Err(ScenarioFileError::Unknown {
-                name: name_or_path.to_string(),
-                known: format!("{}, random-N", self.scenario_names().join(", ")),
-            });
-        }
-        Scenario::load_with(path, &|layout| self.script_objects(layout))
+        let hand = self.default_settings().scene.hand;
+        Scenario::resolve_with(
+            name_or_path,
+            &|name| self.scenario(name),
+            &|seed| self.random_scenario(seed, &LayoutRules::default(), &hand),
+            self.scenario_names(),
+            &|layout| self.script_objects(layout),
+        )
     }
 
     /// A shipped protocol by name, or a protocol file.

@@ -1,8 +1,6 @@
 //! Judging a recorded episode: every robot grasp and withdrawal is a response, checked against
 //! what the human was doing; situations the robot left unanswered are added as wrong responses.
 
-use std::collections::BTreeSet;
-
 use serde::{Deserialize, Serialize};
 
 use crate::layout::FrameKind;
@@ -216,15 +214,8 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
 /// later ones of the same frame (a scene glitch) are ignored, and joint carries of small frames
 /// count for neither partner.
 fn add_packings(record: &EpisodeRecord, counts: &mut Tally) {
-    let mut packings: Vec<_> = record
-        .packed
-        .iter()
-        .filter(|p| p.t.is_finite() && p.object < record.kinds.len())
-        .collect();
-    packings.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let mut seen = BTreeSet::new();
-    for p in packings {
-        if !seen.insert(p.object) || record.kinds[p.object] != FrameKind::Small {
+    for p in record.first_placements() {
+        if record.kinds[p.object] != FrameKind::Small {
             continue;
         }
         match p.by {

@@ -187,6 +187,20 @@ impl EpisodeRecord {
         problems
     }
 
+    /// Each frame's earliest placement, in time order: finite times and frames of the layout
+    /// only, and a later placement of the same frame (a scene glitch) left out.
+    pub fn first_placements(&self) -> Vec<&Packing> {
+        let mut placements: Vec<&Packing> = self
+            .packed
+            .iter()
+            .filter(|p| p.t.is_finite() && p.object < self.kinds.len())
+            .collect();
+        placements.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let mut seen = BTreeSet::new();
+        placements.retain(|p| seen.insert(p.object));
+        placements
+    }
+
     /// How a frame is named in messages: "at 10 cm", or by index when no position is recorded.
     pub fn place(&self, k: usize) -> String {
         match self.positions_cm.get(k) {

@@ -5,8 +5,6 @@
 //! take it, and a frame still on the table when the episode ends (left unsorted). Withdrawals
 //! are right and counted.
 
-use std::collections::BTreeSet;
-
 use scenarios::oracle::{
     claims, EpisodeRecord, Judgement, Label, OracleSettings, Packer, Response, RobotEventKind,
     Sample, SummaryColumn, Tally, Timeline, INHIBITION, NO_RESPONSE, WITHDRAWAL,
@@ -72,23 +70,11 @@ fn asked(timeline: &Timeline<'_>, s: &Sample) -> Label {
     Label::Borrowed(if free { TAKE } else { INHIBITION })
 }
 
-/// Each frame's earliest placement in time order (finite times, frames of the layout only).
-fn first_placements(record: &EpisodeRecord) -> Vec<&scenarios::Packing> {
-    let mut placements: Vec<_> = record
-        .packed
-        .iter()
-        .filter(|p| p.t.is_finite() && p.object < record.kinds.len())
-        .collect();
-    placements.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let mut seen = BTreeSet::new();
-    placements.retain(|p| seen.insert(p.object));
-    placements
-}
-
 /// Frames sorted (each in the container that takes it, by its earliest placement), and when the
 /// last of them was if every frame was.
 pub fn sorted(record: &EpisodeRecord) -> (usize, Option<f64>) {
-    let right: Vec<f64> = first_placements(record)
+    let right: Vec<f64> = record
+        .first_placements()
         .into_iter()
         .filter(|p| p.container == container_of(record.kinds[p.object]))
         .map(|p| p.t)
@@ -141,7 +127,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
             reason,
         });
     }
-    for p in first_placements(record) {
+    for p in record.first_placements() {
         let right = p.container == container_of(record.kinds[p.object]);
         match (p.by, right) {
             (Packer::Robot, true) if p.container == LEFT => counts.add(ROBOT_LEFT, 1),
