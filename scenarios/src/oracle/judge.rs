@@ -162,10 +162,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
                 // Only a reach the robot had time to see counts: the human must have been
                 // reaching for the frame throughout the reaction time before the grasp (a
                 // human who reaches for it after, or just as, the robot closes is no fault).
-                let reaction = settings.reaction_time();
-                let window = timeline.during(t - reaction, t);
-                let taken =
-                    !window.is_empty() && window.iter().all(|s| timeline.target(s) == Some(object));
+                let taken = timeline.reached_throughout(object, t, settings.reaction_time());
                 let reason = taken.then(|| {
                     format!(
                         "grasped the small frame {} that the human is taking",

@@ -74,6 +74,14 @@ impl<'a> Timeline<'a> {
         &self.samples[start..upto_b]
     }
 
+    /// Whether the human reached for frame `k` in every sample of the `window` seconds before
+    /// `t`: a reach a partner had time to see (one that starts after, or just as, the robot
+    /// acts is no fault of the robot's).
+    pub fn reached_throughout(&self, k: usize, t: f64, window: f64) -> bool {
+        let samples = self.during(t - window, t);
+        !samples.is_empty() && samples.iter().all(|s| self.target(s) == Some(k))
+    }
+
     /// Whether the robot in `s` is still busy with a frame other than `k` that it has grasped:
     /// it cannot let that frame go to start toward `k` until the skill is done.
     pub fn holding_other(&self, s: &Sample, k: usize) -> bool {

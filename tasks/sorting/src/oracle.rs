@@ -104,9 +104,7 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
             }
             RobotEventKind::Grasp { object } => {
                 // As packing's rule for small frames: only a reach the robot had time to see.
-                let window = timeline.during(t - reaction, t);
-                let taken =
-                    !window.is_empty() && window.iter().all(|s| timeline.target(s) == Some(object));
+                let taken = timeline.reached_throughout(object, t, reaction);
                 let reason = taken.then(|| {
                     format!(
                         "grasped the {} frame {} that the human is taking",
