@@ -96,6 +96,19 @@ pub struct Judgement {
 }
 
 impl Judgement {
+    /// A task's verdict from its `responses` (put in time order, the wrong ones counted), its
+    /// tallies and the delays behind promptness.
+    pub fn new(mut responses: Vec<Response>, counts: Tally, yield_delays: Vec<f64>) -> Self {
+        responses.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let wrong = responses.iter().filter(|r| !r.correct).count();
+        Self {
+            responses,
+            counts,
+            wrong,
+            yield_delays,
+        }
+    }
+
     /// No response is wrong.
     pub fn all_correct(&self) -> bool {
         self.wrong == 0
@@ -196,15 +209,8 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
     responses.extend(missing::persistent_approaches(record, &claims));
     let reaction = settings.reaction_time();
     let yield_delays = claims.iter().map(|c| c.delay(reaction)).collect();
-    responses.sort_by(|a, b| a.t.total_cmp(&b.t));
     add_packings(record, &mut counts);
-    let wrong = responses.iter().filter(|r| !r.correct).count();
-    Judgement {
-        responses,
-        counts,
-        wrong,
-        yield_delays,
-    }
+    Judgement::new(responses, counts, yield_delays)
 }
 
 /// Counts the small frames each partner packed alone: the earliest packing of each frame counts,

@@ -187,12 +187,5 @@ pub fn judge(record: &EpisodeRecord, settings: &OracleSettings) -> Judgement {
         }
     }
     let yield_delays = claims.iter().map(|c| c.delay(reaction)).collect();
-    responses.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let wrong = responses.iter().filter(|r| !r.correct).count();
-    Judgement {
-        responses,
-        counts,
-        wrong,
-        yield_delays,
-    }
+    Judgement::new(responses, counts, yield_delays)
 }
