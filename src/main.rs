@@ -102,22 +102,8 @@ fn main() {
         Command::Worker(args) => commands::worker::run(args),
     };
     if let Err(error) = result {
-        eprintln!("error: {}", said_once(&error));
+        // Each cause said once: the libraries' errors spell out their cause and return it too.
+        eprintln!("error: {}", jobs::said_once(error.as_ref()));
         std::process::exit(1);
     }
-}
-
-/// The error and its causes joined by ": " (as `{:#}` joins them), each said once: the
-/// libraries' errors spell out their cause in their own message and return it as their
-/// source too, so a cause the text already holds is not repeated.
-pub(crate) fn said_once(error: &anyhow::Error) -> String {
-    let mut text = error.to_string();
-    for cause in error.chain().skip(1) {
-        let cause = cause.to_string();
-        if !text.contains(&cause) {
-            text.push_str(": ");
-            text.push_str(&cause);
-        }
-    }
-    text
 }

@@ -147,6 +147,18 @@ pub enum JobsError {
     /// The cluster failed.
     #[error(transparent)]
     Cluster(#[from] cluster::ClusterError),
+    /// The scenario a run's champions are shown in cannot be read.
+    #[error("--record-scenario {name}")]
+    ShownScenario {
+        /// The name or file given.
+        name: String,
+        /// Why.
+        #[source]
+        source: scenarios::ScenarioFileError,
+    },
+    /// The folder of a run's champion recordings cannot be made.
+    #[error(transparent)]
+    ChampionsDir(#[from] logs::champions::ChampionsDirError),
     /// The run folders of a study cannot be read.
     #[error(transparent)]
     Study(#[from] evolution::study::StudyError),

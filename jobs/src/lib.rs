@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod champion_show;
 pub mod config;
 pub mod embodied_record;
 pub mod embodied_settings;

@@ -109,17 +109,17 @@ pub fn run_live(inputs: &EpisodeInputs, live: Live, record: Option<&Path>) -> Re
         },
         None => None,
     };
-    run_live_into(inputs, live, file)
+    run_live_into(inputs, Some(live), file)
 }
 
-/// Runs the episode feeding a live view, recording it into an open file too if given (`path`
-/// names it in messages).
+/// Runs the episode feeding a live view if given, recording it into an open file too if given
+/// (`path` names it in messages).
 pub fn run_live_into(
     inputs: &EpisodeInputs,
-    live: Live,
+    live: Option<Live>,
     file: Option<(File, &Path)>,
 ) -> RecordedEpisode {
-    match Recorder::start(file, Some(live), inputs) {
+    match Recorder::start(file, live, inputs) {
         Ok(recorder) => run_recorded(inputs, recorder),
         Err(e) => RecordedEpisode {
             result: run_plain(inputs),

@@ -23,7 +23,6 @@ use std::time::{Duration, Instant};
 use foxglove::messages::log::Level;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
 use nalgebra::Point3;
-use robot::description::IIWA14_RG2_URDF;
 use robot::{Pose, RobotModel};
 use serde_json::json;
 use sim::closed_loop::{Episode, EpisodeObserver};
@@ -110,6 +109,10 @@ pub struct Recorder {
     path: PathBuf,
     writer: Writer,
     model: RobotModel,
+    /// The robot's URDF as written, for `/robot_description`.
+    urdf: String,
+    /// The robot's name (its profile's), for the metadata.
+    robot_name: String,
     layout: scenarios::Layout,
     task: &'static dyn sim::Task,
     control: sim::closed_loop::LoopSettings,
@@ -159,10 +162,17 @@ impl Recorder {
             .as_ref()
             .map(|(_, p)| p.to_path_buf())
             .unwrap_or_default();
-        let model = RobotModel::iiwa14_rg2().map_err(|e| RecordError::Inputs {
-            path: path.clone(),
-            message: e.to_string(),
+        let robot = robot::robots::resolve(&inputs.settings.scene.robot.model).map_err(|e| {
+            RecordError::Inputs {
+                path: path.clone(),
+                message: e.to_string(),
+            }
         })?;
+        let (model, urdf) = (robot.model.clone(), robot.urdf_text.clone());
+        let urdf_name = robot.profile.urdf.file_name().map_or_else(
+            || attachments::URDF.to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
         if let Some(live) = &live {
             live.server.new_episode();
         }
@@ -178,6 +188,8 @@ impl Recorder {
             path,
             writer,
             model,
+            urdf,
+            robot_name: robot.name().to_string(),
             layout: inputs.scenario.layout.clone(),
             task: inputs.task,
             control: inputs.settings.control.clone(),
@@ -215,11 +227,7 @@ impl Recorder {
                 "application/json",
                 pretty(&inputs.settings_json()),
             ),
-            (
-                attachments::URDF,
-                "application/xml",
-                IIWA14_RG2_URDF.to_string(),
-            ),
+            (&urdf_name, "application/xml", recorder.urdf.clone()),
         ];
         for (name, media_type, text) in files {
             recorder.attach(name, media_type, text.into_bytes());
@@ -227,7 +235,7 @@ impl Recorder {
         // Written first, so that a file cut by a crash still says what episode it holds.
         recorder.writer.send(Outgoing::Metadata(
             topics::METADATA_START.to_string(),
-            start_metadata(inputs),
+            start_metadata(inputs, robot.name()),
         ));
         Ok(recorder)
     }
@@ -292,7 +300,7 @@ impl Recorder {
     fn begin(&mut self, episode: &Episode, ns: u64) {
         let scene = episode.scene();
         let description = RobotDescription {
-            data: IIWA14_RG2_URDF.to_string(),
+            data: self.urdf.clone(),
         };
         self.send(Outgoing::Description(ns, description));
         let ids = episode.architecture().field_ids().to_vec();
@@ -534,7 +542,7 @@ impl Recorder {
                     format!("episode ended with an error: {e}"),
                 ),
             }
-            let metadata = metadata(inputs, result, ns);
+            let metadata = metadata(inputs, result, ns, &self.robot_name);
             self.writer.send(Outgoing::Metadata(
                 topics::METADATA_EPISODE.to_string(),
                 metadata,
@@ -584,7 +592,7 @@ impl EpisodeObserver for Recorder {
 }
 
 /// The `episode_start` metadata: what the episode is, known before it runs.
-fn start_metadata(inputs: &EpisodeInputs) -> BTreeMap<String, String> {
+fn start_metadata(inputs: &EpisodeInputs, robot: &str) -> BTreeMap<String, String> {
     let mut m = BTreeMap::new();
     let mut put = |k: &str, v: String| {
         m.insert(k.to_string(), v);
@@ -595,6 +603,7 @@ fn start_metadata(inputs: &EpisodeInputs) -> BTreeMap<String, String> {
     put("max_time_s", inputs.settings.control.max_time_s.to_string());
     put("control_hz", inputs.settings.control.control_hz.to_string());
     put("format", FORMAT_VERSION.to_string());
+    put("robot", robot.to_string());
     m
 }
 
@@ -603,6 +612,7 @@ fn metadata(
     inputs: &EpisodeInputs,
     result: Result<&ScenarioResult, &SceneError>,
     ns: u64,
+    robot: &str,
 ) -> BTreeMap<String, String> {
     let mut m = BTreeMap::new();
     let mut put = |k: &str, v: String| {
@@ -653,5 +663,6 @@ fn metadata(
         ),
     );
     put("format", FORMAT_VERSION.to_string());
+    put("robot", robot.to_string());
     m
 }

@@ -3,7 +3,6 @@
 
 use nalgebra::{DMatrix, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::description::{BASE_LINK, FLANGE_LINK, TCP_LINK};
 use crate::error::RobotError;
 use crate::model::{JointKind, JointLimits, RobotModel};
 use crate::Pose;
@@ -79,16 +78,6 @@ impl RobotModel {
             steps,
             moving,
         })
-    }
-
-    /// The arm from the base link to the flange (A1..A7).
-    pub fn arm_to_flange(&self) -> Result<Chain, RobotError> {
-        self.chain(BASE_LINK, FLANGE_LINK)
-    }
-
-    /// The arm from the base link to the gripper's tool centre point (A1..A7, fingers excluded).
-    pub fn arm_to_tcp(&self) -> Result<Chain, RobotError> {
-        self.chain(BASE_LINK, TCP_LINK)
     }
 }
 

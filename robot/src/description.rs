@@ -1,14 +1,28 @@
-//! The robot description shipped with the crate, and the names in it that code relies on.
+//! The primitive robot (`iiwa14-rg2-primitive`, the default) as compiled into the binary, so
+//! that it loads whatever the working directory, and the names in its URDF. The code that runs a
+//! robot reads every name from the robot's profile; these constants serve tests and tools that
+//! look at this one model.
+
+/// The primitive robot's profile text.
+pub const IIWA14_RG2_PROFILE: &str =
+    include_str!("../robots/iiwa14-rg2-primitive/iiwa14-rg2-primitive.toml");
+
+/// The profile's path relative to the workspace root, used to name it in messages.
+pub const IIWA14_RG2_PROFILE_PATH: &str =
+    "robot/robots/iiwa14-rg2-primitive/iiwa14-rg2-primitive.toml";
 
 /// The URDF text of the iiwa 14 R820 with the RG2, compiled into the binary so nothing depends on
 /// the working directory.
-pub const IIWA14_RG2_URDF: &str = include_str!("../urdf/iiwa14_rg2.urdf");
+pub const IIWA14_RG2_URDF: &str = include_str!("../robots/iiwa14-rg2-primitive/iiwa14_rg2.urdf");
 
 /// The URDF's path relative to the workspace root, used to name it in messages.
-pub const IIWA14_RG2_URDF_PATH: &str = "robot/urdf/iiwa14_rg2.urdf";
+pub const IIWA14_RG2_URDF_PATH: &str = "robot/robots/iiwa14-rg2-primitive/iiwa14_rg2.urdf";
 
 /// The URDF's absolute path at build time, for tools that want a file (Foxglove, rapier's mesh directory).
-pub const IIWA14_RG2_URDF_FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/iiwa14_rg2.urdf");
+pub const IIWA14_RG2_URDF_FILE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/robots/iiwa14-rg2-primitive/iiwa14_rg2.urdf"
+);
 
 /// The robot base link: the arm's mounting face, z up.
 pub const BASE_LINK: &str = "iiwa_link_0";

@@ -1,7 +1,10 @@
-//! The KUKA LBR iiwa 14 R820 with an OnRobot RG2 gripper: neatfield's robot description, the
-//! robot model read from it, and the kinematics the scene and the controllers use.
+//! Robots as data, the KUKA LBR iiwa 14 R820 with an OnRobot RG2 gripper first: a URDF with a
+//! profile beside it, the robot model read from them, and the kinematics, physics and skills the
+//! scene runs (docs/robots.md).
 //!
-//! - [`description`]: the URDF (embedded, with its path) and the names of its joints and links;
+//! - [`robots`]: the shipped robots by name, and any profile file, loaded once per process;
+//! - [`description`]: the default (primitive) robot's profile and URDF as compiled in, and the
+//!   names in its URDF (for tests and tools; running code reads names from a profile);
 //! - [`model`]: the URDF read into a validated [`RobotModel`] (joints, limits, links, masses);
 //! - [`chain`]: serial [`Chain`]s of the model, forward kinematics and Jacobians;
 //! - [`ik`]: damped-least-squares inverse kinematics within the joint limits;
@@ -15,7 +18,8 @@
 //! - [`loader`]: a robot loaded through its profile (URDF parsed, meshes resolved, model checked);
 //! - [`mesh_file`], [`convex_parts`] and [`collision_cache`]: collision meshes (STL, OBJ) made
 //!   convex (hull or VHACD decomposition) once, and cached on disk keyed by mesh bytes and settings;
-//! - [`physics`]: the URDF inserted into a rapier3d world as a multibody with effort-limited motors.
+//! - [`physics`]: the robot inserted into a rapier3d world, as a multibody with effort-limited
+//!   motors or as kinematic links with dynamic fingers.
 
 #![warn(missing_docs)]
 
@@ -32,6 +36,7 @@ pub mod motion;
 pub mod package;
 pub mod physics;
 pub mod profile;
+pub mod robots;
 pub mod skill_runtime;
 pub mod skills;
 pub mod trajectory;
@@ -39,7 +44,7 @@ pub mod trajectory;
 pub use chain::Chain;
 pub use error::{IkError, RobotError, SkillError};
 pub use ik::{IkOptions, IkSolution};
-pub use loader::{load, LoadError, LoadedRobot};
+pub use loader::{load, GripperJoint, LoadError, LoadedRobot};
 pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
 pub use profile::{ProfileError, RobotProfile};
 pub use skill_runtime::Robot;

@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::chain::Chain;
 use crate::collision_cache::{CacheOutcome, CollisionCache, CollisionCacheError};
 use crate::convex_parts::{Approximation, ConvexParts};
 use crate::error::RobotError;
@@ -56,6 +57,8 @@ pub struct LoadedRobot {
     pub model: RobotModel,
     /// The URDF with every mesh filename replaced by the absolute path of its file.
     pub urdf: urdf_rs::Robot,
+    /// The URDF as written (recordings carry it).
+    pub urdf_text: String,
 }
 
 /// Reads the profile at `profile_path`, then its URDF, resolving every mesh (see the module).
@@ -74,19 +77,43 @@ pub fn load(profile_path: &Path) -> Result<LoadedRobot, LoadError> {
         });
     }
     let xml = std::fs::read_to_string(path).map_err(read)?;
-    let source = path.display().to_string();
-    let mut urdf = urdf_rs::read_from_string(&xml).map_err(|e| RobotError::Parse {
+    let origin = profile_path.display().to_string();
+    let urdf_dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    assemble(profile, &origin, &xml, &urdf_dir)
+}
+
+/// A robot from a profile's and a URDF's text (a robot compiled into the binary): `origin` and
+/// the profile's `urdf` name them in messages; relative mesh paths start from `urdf_dir`.
+pub fn load_text(
+    profile_text: &str,
+    origin: &str,
+    urdf_text: &str,
+    urdf_dir: &Path,
+) -> Result<LoadedRobot, LoadError> {
+    let profile = RobotProfile::from_toml(profile_text, origin)?;
+    assemble(profile, origin, urdf_text, urdf_dir)
+}
+
+/// The URDF parsed, its meshes resolved, its model built and checked against the profile.
+fn assemble(
+    profile: RobotProfile,
+    origin: &str,
+    xml: &str,
+    urdf_dir: &Path,
+) -> Result<LoadedRobot, LoadError> {
+    let source = profile.urdf.display().to_string();
+    let mut urdf = urdf_rs::read_from_string(xml).map_err(|e| RobotError::Parse {
         file: source.clone(),
         source: e,
     })?;
-    let urdf_dir = path.parent().unwrap_or(Path::new("."));
     MeshResolver::new(urdf_dir, profile.packages.clone()).resolve_robot(&mut urdf)?;
     let model = RobotModel::from_urdf(&urdf, &source)?;
-    profile.check_model(&model, &profile_path.display().to_string())?;
+    profile.check_model(&model, origin)?;
     Ok(LoadedRobot {
         profile,
         model,
         urdf,
+        urdf_text: xml.to_string(),
     })
 }
 
@@ -170,5 +197,91 @@ impl LoadedRobot {
             }
         }
         Ok(ConvexCollision { meshes })
+    }
+}
+
+/// One joint of the gripper: the driver, or a joint that follows another.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GripperJoint {
+    /// The URDF joint.
+    pub name: String,
+    /// For a follower: the joint it follows, the gain and the offset (`<mimic>` or the profile).
+    pub follows: Option<(String, f64, f64)>,
+}
+
+impl LoadedRobot {
+    /// The robot's name, as `--robot` and recordings give it.
+    pub fn name(&self) -> &str {
+        &self.profile.name
+    }
+
+    /// The arm from its base link to the tool-centre point, checked to move exactly the
+    /// profile's arm joints in their order.
+    pub fn tool_chain(&self) -> Result<Chain, RobotError> {
+        self.arm_chain(&self.profile.arm.tcp_link)
+    }
+
+    /// The arm from its base link to the flange, checked like [`LoadedRobot::tool_chain`].
+    pub fn flange_chain(&self) -> Result<Chain, RobotError> {
+        self.arm_chain(&self.profile.arm.flange_link)
+    }
+
+    fn arm_chain(&self, tip: &str) -> Result<Chain, RobotError> {
+        let chain = self.model.chain(&self.profile.arm.base_link, tip)?;
+        let moving = chain.joint_names();
+        if moving != self.profile.arm.joints {
+            return Err(RobotError::Invalid {
+                file: self.model.source().to_string(),
+                element: format!("the chain {} -> {tip}", self.profile.arm.base_link),
+                problem: format!(
+                    "moves the joints {moving:?}, not the profile's arm.joints {:?}",
+                    self.profile.arm.joints
+                ),
+            });
+        }
+        Ok(chain)
+    }
+
+    /// The gripper's joints: the driver first, then every joint that follows it, directly or
+    /// through another follower, by the URDF's `<mimic>` or the profile's `gripper.mimic`, in
+    /// URDF order.
+    pub fn gripper_joints(&self) -> Vec<GripperJoint> {
+        let driver = &self.profile.gripper.driver;
+        let leader_of = |name: &str| -> Option<(String, f64, f64)> {
+            if let Some(m) = self.profile.gripper.mimic.iter().find(|m| m.joint == name) {
+                return Some((m.follows.clone(), m.multiplier, m.offset));
+            }
+            let joint = self.model.joint(name)?;
+            let m = joint.mimic.as_ref()?;
+            Some((m.joint.clone(), m.multiplier, m.offset))
+        };
+        let mut joints = vec![GripperJoint {
+            name: driver.clone(),
+            follows: None,
+        }];
+        // A follower of a follower is found once its leader is in; the chain is at most as long
+        // as the model has joints.
+        for _ in 0..self.model.joints().len() {
+            let before = joints.len();
+            for joint in self.model.joints() {
+                if joints.iter().any(|j| j.name == joint.name) {
+                    continue;
+                }
+                if let Some(follows) = leader_of(&joint.name) {
+                    if joints.iter().any(|j| j.name == follows.0) {
+                        joints.push(GripperJoint {
+                            name: joint.name.clone(),
+                            follows: Some(follows),
+                        });
+                    }
+                }
+            }
+            if joints.len() == before {
+                break;
+            }
+        }
+        let order = |name: &str| self.model.joints().iter().position(|j| j.name == name);
+        joints[1..].sort_by_key(|j| order(&j.name));
+        joints
     }
 }

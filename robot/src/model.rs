@@ -116,7 +116,8 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
-    /// The shipped iiwa 14 R820 with the RG2 (the embedded `robot/urdf/iiwa14_rg2.urdf`).
+    /// The primitive iiwa 14 R820 with the RG2's model (the embedded
+    /// `robot/robots/iiwa14-rg2-primitive/iiwa14_rg2.urdf`), for tests and tools.
     pub fn iiwa14_rg2() -> Result<Self, RobotError> {
         Self::from_urdf_str(IIWA14_RG2_URDF, IIWA14_RG2_URDF_PATH)
     }

@@ -4,14 +4,13 @@
 
 use rapier3d::prelude::*;
 
-use crate::description::{FINGER_LINKS, GRIPPER_MAX_OPENING};
 use crate::error::{RobotError, SkillError};
 use crate::ik::{self, IkOptions};
-use crate::model::RobotModel;
+use crate::loader::LoadedRobot;
 use crate::physics::{insert_robot_as, pose_to_rapier, ArmDynamics, MotorGains, SimRobot};
-use crate::profile::MAX_ARM_JOINTS;
+use crate::profile::{GraspProfile, GripperProfile, MAX_ARM_JOINTS};
 use crate::skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};
-use crate::trajectory::{AxisLimits, JointMotion, IIWA14_ACCELERATIONS};
+use crate::trajectory::{AxisLimits, JointMotion};
 use crate::{Chain, Pose};
 
 /// How much wider than the pads' present opening the fingers may be told to open and still
@@ -28,9 +27,6 @@ const KINEMATIC_WELD_FREQUENCY_HZ: f32 = 5.0;
 
 /// The damping ratio of that spring (critically damped: the frame does not swing on it).
 const KINEMATIC_WELD_DAMPING_RATIO: f32 = 1.0;
-
-/// The RG2's finger speed, m/s, if the URDF's finger joint has no velocity limit (the URDF's value).
-const RG2_FINGER_SPEED_M_S: f64 = 0.127;
 
 /// IK iterations for a goal the skill plans and must reach (a pose, the grasp, the drop, the
 /// lift): enough to converge from across the workspace.
@@ -60,15 +56,6 @@ const COMMAND_ARRIVED_RAD: f64 = 1e-6;
 /// Orientation error up to which an IK result that missed its tolerances still counts as
 /// reaching the pose, rad (its position error must be within `reach_tolerance_m`).
 const REACH_ORIENTATION_TOLERANCE_RAD: f64 = 0.02;
-
-/// Half the gripper box's width across the finger axis (tool x), m: the RG2 body is 7.5 cm wide.
-const GRIPPER_BOX_HALF_X_M: f32 = 0.0375;
-
-/// Half the gripper box's height along tool z, m: from the flange to 2 cm past the tool centre.
-const GRIPPER_BOX_HALF_Z_M: f32 = 0.11;
-
-/// The gripper box's centre along tool z from the tool centre, m (toward the flange).
-const GRIPPER_BOX_CENTRE_Z_M: f64 = -0.09;
 
 /// The phases the skills move through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -127,10 +114,13 @@ struct Active {
     retries: u32,
 }
 
-/// The iiwa with its RG2 in a world, with its skills.
+/// A robot (an arm with its gripper, as its profile describes it) in a world, with its skills.
 #[derive(Debug, Clone)]
 pub struct Robot {
     sim: SimRobot,
+    /// The gripper's figures and its clearance box, from the profile.
+    gripper: GripperProfile,
+    grasp: GraspProfile,
     chain: Chain,
     limits: Vec<AxisLimits>,
     base: Pose,
@@ -138,7 +128,7 @@ pub struct Robot {
     motion: JointMotion,
     goal: Vec<f64>,
     opening: f64,
-    /// The opening the finger motors are given: it follows `opening` at the RG2's speed, since
+    /// The opening the finger motors are given: it follows `opening` at the fingers' speed, since
     /// rapier would snap the pads shut fast enough to tunnel into a thin bar.
     opening_command: f64,
     opening_rate: f64,
@@ -149,9 +139,10 @@ pub struct Robot {
     untouched: f64,
     /// The fixed joint holding the grasped body to the gripper (`weld_grasp`).
     weld: Option<ImpulseJointHandle>,
-    /// The body a grasp is welded to: the RG2's base (the last arm link if the URDF lacks one).
+    /// The body a grasp is welded to: the gripper's body link.
     palm: Option<RigidBodyHandle>,
-    pads: [Vec<ColliderHandle>; 2],
+    /// The colliders of each finger link.
+    pads: Vec<Vec<ColliderHandle>>,
     bodies: Vec<RigidBodyHandle>,
     dt: f64,
 }
@@ -161,7 +152,7 @@ impl Robot {
     /// gripper open, in the fidelity `dynamics`; `dt` is the physics step the skills are
     /// advanced at.
     pub fn new(
-        model: &RobotModel,
+        robot: &LoadedRobot,
         world: &mut PhysicsWorld,
         base: Pose,
         gains: MotorGains,
@@ -169,16 +160,23 @@ impl Robot {
         dt: f64,
         dynamics: ArmDynamics,
     ) -> Result<Self, RobotError> {
-        let problems = settings.problems();
+        let profile = &robot.profile;
+        let problems = settings.problems_for(&profile.gripper);
         if !problems.is_empty() {
             return Err(RobotError::Settings { problems });
         }
-        let chain = model.arm_to_tcp()?;
-        if settings.home.len() != chain.dof() {
+        let chain = robot.tool_chain()?;
+        // The settings kept hold the home in effect, so every skill finds it there.
+        let mut settings = settings;
+        if settings.home.is_empty() {
+            settings.home = profile.arm.home.clone();
+        }
+        let home = settings.home.clone();
+        if home.len() != chain.dof() {
             return Err(RobotError::Settings {
                 problems: vec![format!(
                     "skills.home has {} angles for an arm of {} joints",
-                    settings.home.len(),
+                    home.len(),
                     chain.dof()
                 )],
             });
@@ -186,34 +184,37 @@ impl Robot {
         let limits: Vec<AxisLimits> = chain
             .limits()
             .iter()
-            .zip(IIWA14_ACCELERATIONS.iter().copied())
+            .zip(profile.arm.accelerations.iter().copied())
             .map(|(l, a)| AxisLimits::new(l, a))
             .collect();
-        let mut sim = insert_robot_as(model, world, pose_to_rapier(&base), gains, dynamics)?;
-        let home: Vec<f64> = settings.home.clone();
-        // The RG2's width changes at the URDF's finger velocity.
-        let opening_rate = model
-            .joint(crate::description::FINGER_JOINTS[0])
+        let mut sim = insert_robot_as(robot, world, pose_to_rapier(&base), gains, dynamics)?;
+        // The opening changes at the URDF's driver velocity, else at the profile's finger speed.
+        let opening_rate = robot
+            .model
+            .joint(&profile.gripper.driver)
             .and_then(|j| j.limits)
-            .map_or(RG2_FINGER_SPEED_M_S, |l| l.velocity);
+            .map_or(profile.gripper.finger_speed_m_s, |l| l.velocity);
         sim.set_posture(world, &home, settings.open_width_m);
-        let pads = FINGER_LINKS.map(|name| {
-            sim.link(name)
-                .map(|h| world.bodies[h].colliders().to_vec())
-                .unwrap_or_default()
-        });
+        let pads = profile
+            .gripper
+            .finger_links
+            .iter()
+            .map(|name| {
+                sim.link(name)
+                    .map(|h| world.bodies[h].colliders().to_vec())
+                    .unwrap_or_default()
+            })
+            .collect();
         let bodies = sim.links.iter().map(|(_, h)| *h).collect();
-        let palm = sim.link(crate::description::GRIPPER_LINK).or_else(|| {
-            crate::description::ARM_LINKS
-                .last()
-                .and_then(|l| sim.link(l))
-        });
+        let palm = sim.link(&profile.gripper.body_link);
         let mut robot = Self {
+            gripper: profile.gripper.clone(),
+            grasp: profile.grasp.clone(),
             chain,
             limits,
             base,
             motion: JointMotion::at_rest(&home),
-            goal: home,
+            goal: home.clone(),
             opening: settings.open_width_m,
             opening_command: settings.open_width_m,
             opening_rate,
@@ -283,6 +284,11 @@ impl Robot {
     /// The skill settings.
     pub fn settings(&self) -> &SkillSettings {
         &self.settings
+    }
+
+    /// The home posture (the skill settings', else the robot profile's).
+    pub fn home(&self) -> &[f64] {
+        &self.settings.home
     }
 
     /// The base pose in the world.
@@ -446,9 +452,7 @@ impl Robot {
         self.sim.set_opening_target(world, self.opening_command);
         self.sim.set_grip_force(
             world,
-            self.settings
-                .grip_force_n
-                .min(crate::description::GRIPPER_MAX_FORCE),
+            self.settings.grip_force_n.min(self.gripper.max_force_n),
         );
     }
 
@@ -787,14 +791,14 @@ impl Robot {
     /// Fails if the gripper at tool pose `tcp` would overlap a fixed part of the scene (table,
     /// container, pedestal): such a request is refused before the arm moves.
     fn check_free(&self, world: &PhysicsWorld, tcp: &Pose) -> Result<(), SkillError> {
-        // The RG2 body and the open pads as one box: from the flange to 2 cm past the tool centre.
+        // The gripper's body and the open pads as one box (the profile's grasp box).
         let half = Vector::new(
-            GRIPPER_BOX_HALF_X_M,
-            0.5 * GRIPPER_MAX_OPENING as f32,
-            GRIPPER_BOX_HALF_Z_M,
+            self.grasp.box_half_x_m as f32,
+            0.5 * self.gripper.max_opening_m as f32,
+            self.grasp.box_half_z_m as f32,
         );
         let shape = Cuboid::new(half);
-        let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, GRIPPER_BOX_CENTRE_Z_M);
+        let centre = tcp * nalgebra::Translation3::new(0.0, 0.0, self.grasp.box_centre_z_m);
         let own = &self.bodies;
         let predicate =
             |_: ColliderHandle, c: &Collider| c.parent().is_none_or(|p| !own.contains(&p));

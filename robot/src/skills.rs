@@ -98,7 +98,9 @@ pub struct SkillSettings {
     /// Fraction of the limits used while carrying with the partner (the human sets the pace;
     /// below 1 because the motors overshoot a commanded speed by a few per cent).
     pub follow_speed: f64,
-    /// Home posture, rad, one angle per arm joint: tool down, clear of the table.
+    /// Home posture, rad, one angle per arm joint: tool down, clear of the table (empty: the
+    /// robot profile's `arm.home`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub home: Vec<f64>,
     /// Height of the pre-grasp pose above the grasp pose, m.
     pub approach_height_m: f64,
@@ -109,7 +111,7 @@ pub struct SkillSettings {
     pub retreat_height_m: f64,
     /// Opening before a grasp, m between the pads.
     pub open_width_m: f64,
-    /// Grip force, N (the RG2 gives up to 40).
+    /// Grip force, N (at most the gripper profile's max_force_n).
     pub grip_force_n: f64,
     /// Opening below which a closing gripper has missed (it holds nothing), m.
     pub closed_on_nothing_m: f64,
@@ -147,7 +149,7 @@ impl Default for SkillSettings {
         Self {
             speed: 0.5,
             follow_speed: 0.9,
-            home: vec![0.0, 0.2, 0.0, -1.6, 0.0, 1.3416, 0.0],
+            home: Vec::new(),
             approach_height_m: 0.10,
             lift_height_m: 0.25,
             retreat_height_m: 0.10,
@@ -170,7 +172,25 @@ impl Default for SkillSettings {
 }
 
 impl SkillSettings {
-    /// Every problem with the settings (empty when they are usable).
+    /// Every problem with the settings for a robot with `gripper` (empty when they are usable).
+    pub fn problems_for(&self, gripper: &crate::profile::GripperProfile) -> Vec<String> {
+        let mut problems = self.problems();
+        if self.open_width_m > gripper.max_opening_m {
+            problems.push(format!(
+                "skills.open_width_m {} exceeds the gripper's largest opening, {} m",
+                self.open_width_m, gripper.max_opening_m
+            ));
+        }
+        if self.grip_force_n > gripper.max_force_n {
+            problems.push(format!(
+                "skills.grip_force_n {} exceeds the gripper's largest force, {} N",
+                self.grip_force_n, gripper.max_force_n
+            ));
+        }
+        problems
+    }
+
+    /// Every problem with the settings that needs no robot (empty when they are usable).
     pub fn problems(&self) -> Vec<String> {
         let mut problems = Vec::new();
         let mut positive = |name: &str, value: f64| {
@@ -200,18 +220,6 @@ impl SkillSettings {
             if value > 1.0 {
                 problems.push(format!("skills.{name} must be at most 1, not {value}"));
             }
-        }
-        if self.open_width_m > crate::description::GRIPPER_MAX_OPENING {
-            problems.push(format!(
-                "skills.open_width_m {} exceeds the RG2's 0.110 m",
-                self.open_width_m
-            ));
-        }
-        if self.grip_force_n > crate::description::GRIPPER_MAX_FORCE {
-            problems.push(format!(
-                "skills.grip_force_n {} exceeds the RG2's 40 N",
-                self.grip_force_n
-            ));
         }
         if self.home.iter().any(|q| !q.is_finite()) {
             problems.push("skills.home must be finite angles".to_string());

@@ -4,10 +4,6 @@
 
 use crate::model::JointLimits;
 
-/// The iiwa 14's joint accelerations, rad/s^2 (Drake's `drake:acceleration`; docs/method.md,
-/// Robot 1.1); URDF has no acceleration limits, so they live here.
-pub const IIWA14_ACCELERATIONS: &[f64] = &[8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
-
 /// Speed below which a joint counts as stopped, rad/s or m/s (rounding, not motion).
 const STOPPED_SPEED: f64 = 1e-9;
 
@@ -148,13 +144,18 @@ impl JointMotion {
 mod tests {
     use super::*;
 
+    /// Accelerations of an arm's joints for the tests, rad/s^2 (the iiwa 14's, as its profile).
+    const ACCELERATIONS: [f64; 7] = [8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72];
+
     fn limits() -> Vec<AxisLimits> {
-        (0..IIWA14_ACCELERATIONS.len())
-            .map(|i| AxisLimits {
+        ACCELERATIONS
+            .iter()
+            .enumerate()
+            .map(|(i, &acceleration)| AxisLimits {
                 lower: -2.0,
                 upper: 2.0,
                 velocity: 1.0 + 0.2 * i as f64,
-                acceleration: IIWA14_ACCELERATIONS[i],
+                acceleration,
             })
             .collect()
     }

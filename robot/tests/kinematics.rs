@@ -17,7 +17,12 @@ const READY: [f64; 7] = [0.0, 0.5, 0.0, -1.3, 0.0, 1.3416, 0.0];
 #[test]
 fn at_q_zero_every_joint_and_the_flange_are_at_the_tabled_heights() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let flange = model.arm_to_flange().unwrap();
+    let flange = model
+        .chain(
+            robot::description::BASE_LINK,
+            robot::description::FLANGE_LINK,
+        )
+        .unwrap();
     let frames = flange.joint_frames(&[0.0; 7]).unwrap();
     for (i, (frame, height)) in frames.iter().zip(JOINT_HEIGHTS).enumerate() {
         let p = frame.translation.vector;
@@ -42,7 +47,11 @@ fn at_q_zero_every_joint_and_the_flange_are_at_the_tabled_heights() {
         "flange off axis: {p:?}"
     );
     assert!(pose.rotation.angle() < 1e-12);
-    let tcp = model.arm_to_tcp().unwrap().forward(&[0.0; 7]).unwrap();
+    let tcp = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap()
+        .forward(&[0.0; 7])
+        .unwrap();
     assert!(
         (tcp.translation.z - TCP_HEIGHT).abs() < 1e-9,
         "tcp at {}",
@@ -54,7 +63,13 @@ fn at_q_zero_every_joint_and_the_flange_are_at_the_tabled_heights() {
 fn reach_from_the_shoulder_is_the_r820_plus_the_flange() {
     // A2 at 90 deg lays the arm out horizontally: the flange is 0.42 + 0.40 + 0.126 = 0.946 m from
     // the A2 axis, at the shoulder height.
-    let chain = RobotModel::iiwa14_rg2().unwrap().arm_to_flange().unwrap();
+    let chain = RobotModel::iiwa14_rg2()
+        .unwrap()
+        .chain(
+            robot::description::BASE_LINK,
+            robot::description::FLANGE_LINK,
+        )
+        .unwrap();
     let q = [0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0];
     let p = chain.forward(&q).unwrap().translation.vector;
     assert!(
@@ -65,7 +80,10 @@ fn reach_from_the_shoulder_is_the_r820_plus_the_flange() {
 
 #[test]
 fn the_jacobian_matches_finite_differences_of_forward_kinematics() {
-    let chain = RobotModel::iiwa14_rg2().unwrap().arm_to_tcp().unwrap();
+    let chain = RobotModel::iiwa14_rg2()
+        .unwrap()
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let q = [0.3, 0.5, -0.4, -1.2, 0.7, 1.1, -0.6];
     let (pose, jacobian) = chain.jacobian(&q).unwrap();
     let h = 1e-6;
@@ -105,7 +123,9 @@ fn downward(x: f64, y: f64, z: f64, yaw: f64) -> Pose {
 #[test]
 fn ik_reaches_pick_poses_over_the_whole_60_cm_section_within_the_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let chain = model.arm_to_tcp().unwrap();
+    let chain = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let limits = chain.limits();
     let options = IkOptions::default();
     let mut worst: f64 = 0.0;
@@ -150,7 +170,10 @@ fn ik_reaches_pick_poses_over_the_whole_60_cm_section_within_the_limits() {
 
 #[test]
 fn ik_stays_within_the_limits_when_the_target_is_out_of_reach() {
-    let chain = RobotModel::iiwa14_rg2().unwrap().arm_to_tcp().unwrap();
+    let chain = RobotModel::iiwa14_rg2()
+        .unwrap()
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let limits = chain.limits();
     let target = downward(1.6, 0.0, 0.0, 0.0);
     match ik::solve(&chain, &target, &READY, &IkOptions::default()) {
@@ -166,7 +189,10 @@ fn ik_stays_within_the_limits_when_the_target_is_out_of_reach() {
 
 #[test]
 fn ik_rejects_a_bad_seed_or_target() {
-    let chain = RobotModel::iiwa14_rg2().unwrap().arm_to_tcp().unwrap();
+    let chain = RobotModel::iiwa14_rg2()
+        .unwrap()
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let target = downward(0.6, 0.0, 0.1, 0.0);
     assert!(ik::solve(&chain, &target, &READY[..6], &IkOptions::default()).is_err());
     let nan = downward(f64::NAN, 0.0, 0.1, 0.0);

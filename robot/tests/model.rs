@@ -60,10 +60,21 @@ fn every_arm_joint_has_the_tabled_position_velocity_and_effort_limits() {
 #[test]
 fn the_arm_chain_lists_a1_to_a7_with_their_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let chain = model.arm_to_tcp().unwrap();
+    let chain = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     assert_eq!(chain.joint_names(), ARM_JOINTS.to_vec());
     assert_eq!(chain.limits().len(), 7);
-    assert_eq!(model.arm_to_flange().unwrap().dof(), 7);
+    assert_eq!(
+        model
+            .chain(
+                robot::description::BASE_LINK,
+                robot::description::FLANGE_LINK
+            )
+            .unwrap()
+            .dof(),
+        7
+    );
 }
 
 #[test]
@@ -268,7 +279,12 @@ fn unknown_links_and_inverted_chains_are_errors() {
         model.chain("rg2_finger_left", "tcp"),
         Err(RobotError::NotAChain { .. })
     ));
-    let chain = model.arm_to_flange().unwrap();
+    let chain = model
+        .chain(
+            robot::description::BASE_LINK,
+            robot::description::FLANGE_LINK,
+        )
+        .unwrap();
     assert!(matches!(
         chain.forward(&[0.0; 6]),
         Err(RobotError::JointCount {

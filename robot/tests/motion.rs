@@ -7,7 +7,7 @@ use robot::RobotModel;
 fn targets_move_no_faster_than_the_velocity_limits_and_arrive_together() {
     let limits = RobotModel::iiwa14_rg2()
         .unwrap()
-        .arm_to_tcp()
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()
         .limits();
     let dt = 1.0 / 240.0;
@@ -46,7 +46,7 @@ fn targets_move_no_faster_than_the_velocity_limits_and_arrive_together() {
 fn a_goal_beyond_the_limits_stops_at_the_limits() {
     let limits = RobotModel::iiwa14_rg2()
         .unwrap()
-        .arm_to_tcp()
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()
         .limits();
     let mut q = vec![0.0; 7];

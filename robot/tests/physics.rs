@@ -10,13 +10,19 @@ use robot::{motion, Pose as RobotPose, RobotModel};
 const DT: f64 = 1.0 / 240.0;
 const READY: [f64; 7] = [0.0, 0.5, 0.0, -1.3, 0.0, 1.3416, 0.0];
 
-fn world_with_robot(model: &RobotModel) -> (PhysicsWorld, SimRobot) {
+fn world_with_robot() -> (PhysicsWorld, SimRobot) {
+    let primitive = robot::robots::resolve(robot::robots::PRIMITIVE).expect("primitive robot");
     let mut world = PhysicsWorld::new();
     // PhysicsWorld's default gravity is -Y; URDF is Z-up.
     world.gravity = Vector::new(0.0, 0.0, -9.81);
     world.integration_parameters.dt = DT as f32;
-    let robot = insert_robot(model, &mut world, Pose::IDENTITY, MotorGains::default())
-        .expect("robot inserts");
+    let robot = insert_robot(
+        &primitive,
+        &mut world,
+        Pose::IDENTITY,
+        MotorGains::default(),
+    )
+    .expect("robot inserts");
     (world, robot)
 }
 
@@ -42,8 +48,7 @@ fn to_robot_pose(p: &Pose) -> RobotPose {
 
 #[test]
 fn the_multibody_has_every_link_and_joint_and_holds_still_under_gravity() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
-    let (mut world, robot) = world_with_robot(&model);
+    let (mut world, robot) = world_with_robot();
     assert_eq!(
         robot
             .arm
@@ -85,10 +90,12 @@ fn the_multibody_has_every_link_and_joint_and_holds_still_under_gravity() {
 #[test]
 fn rate_limited_motion_to_a_pick_pose_respects_velocity_limits_and_reaches_the_ik_target() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let chain = model.arm_to_tcp().unwrap();
+    let chain = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let limits = chain.limits();
     let link7_chain = model.chain("iiwa_link_0", "iiwa_link_7").unwrap();
-    let (mut world, mut robot) = world_with_robot(&model);
+    let (mut world, mut robot) = world_with_robot();
     let gripper = robot.link("rg2_base").unwrap();
     let link7 = robot.link("iiwa_link_7").unwrap();
 

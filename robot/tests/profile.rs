@@ -11,11 +11,11 @@ use robot::description::{
 };
 use robot::package::{MeshError, MeshResolver};
 use robot::profile::CollisionShape;
-use robot::trajectory::IIWA14_ACCELERATIONS;
 use robot::{ProfileError, RobotModel, RobotProfile, SkillSettings};
 
 fn shipped_profile_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/iiwa14-rg2-primitive.toml")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("robots/iiwa14-rg2-primitive/iiwa14-rg2-primitive.toml")
 }
 
 fn shipped() -> RobotProfile {
@@ -46,8 +46,16 @@ fn the_shipped_profile_fits_its_urdf_and_the_codes_constants() {
         profile.arm.joints,
         ARM_JOINTS.iter().map(|s| s.to_string()).collect::<Vec<_>>()
     );
-    assert_eq!(profile.arm.home, SkillSettings::default().home.to_vec());
-    assert_eq!(profile.arm.accelerations, IIWA14_ACCELERATIONS.to_vec());
+    // The skills take the profile's home unless their settings name one.
+    assert!(SkillSettings::default().home.is_empty());
+    // Both iiwa profiles take Drake's acceleration limits and the same home.
+    let published = RobotProfile::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("robots/iiwa14-rg2-published/iiwa14-rg2-published.toml"),
+    )
+    .expect("published profile");
+    assert_eq!(profile.arm.accelerations, published.arm.accelerations);
+    assert_eq!(profile.arm.home, published.arm.home);
     assert_eq!(
         profile.gripper.finger_links,
         FINGER_LINKS.map(String::from).to_vec()

@@ -238,7 +238,12 @@ fn drakes_flange_is_the_primitive_models_flange_and_the_tcp_is_2_mm_further() {
     let flange = published
         .chain("iiwa_link_0", "iiwa_link_ee_kuka")
         .expect("chain");
-    let primitive_flange = primitive.arm_to_flange().expect("chain");
+    let primitive_flange = primitive
+        .chain(
+            robot::description::BASE_LINK,
+            robot::description::FLANGE_LINK,
+        )
+        .expect("chain");
     let tcp = published.chain("iiwa_link_0", "tcp").expect("chain");
     let home = load().profile.arm.home;
     let zero = vec![0.0; 7];

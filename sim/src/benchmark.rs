@@ -79,7 +79,8 @@ impl EpisodeSpeed {
 /// The heading of `neatfield bench --scene`: the episode, the physics rate, and `runs`.
 pub fn heading(settings: &SceneSettings, runs: usize) -> String {
     format!(
-        "reference episode ({BENCHMARK_SECONDS} s: arm, RG2, three frames, hand; {:.0} Hz x {} substeps), fastest of {runs}:",
+        "reference episode ({BENCHMARK_SECONDS} s: robot {}, three frames, hand; {:.0} Hz x {} substeps), fastest of {runs}:",
+        settings.robot.model,
         1.0 / settings.physics.dt_s,
         settings.physics.solver_iterations
     )

@@ -6,7 +6,7 @@ use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::parry::query;
 use rapier3d::prelude::*;
 use robot::physics::{pose_from_rapier, MotorGains};
-use robot::{ObjectView, Robot, RobotModel, Skill, SkillContext, SkillStatus};
+use robot::{ObjectView, Robot, Skill, SkillContext, SkillStatus};
 use scenarios::Layout;
 
 use crate::error::SceneError;
@@ -113,13 +113,14 @@ impl Scene {
             });
         }
         let furniture = insert_furniture(&mut world, &settings, &furnishing);
-        let model = RobotModel::iiwa14_rg2()?;
+        let description = robot::robots::resolve(&settings.robot.model)
+            .map_err(|e| SceneError::RobotModel(Box::new(e)))?;
         let base = robot::Pose::from_parts(
             Translation3::from(settings.robot_base()),
             UnitQuaternion::identity(),
         );
         let robot = Robot::new(
-            &model,
+            &description,
             &mut world,
             base,
             MotorGains::default(),

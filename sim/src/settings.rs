@@ -306,10 +306,13 @@ impl Default for ContainerSettings {
     }
 }
 
-/// Where the robot's base stands (on its pedestal).
+/// Which robot stands where (its base on a pedestal), simulated how.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotPlacement {
+    /// The robot: a shipped robot's name (`iiwa14-rg2-primitive`, the default, or
+    /// `iiwa14-rg2-published`) or a robot profile file (docs/robots.md).
+    pub model: String,
     /// Base (mounting face) position, m; the base faces +x.
     pub base: [f64; 3],
     /// Pedestal radius, m (a cylinder from the floor to the base).
@@ -323,6 +326,7 @@ pub struct RobotPlacement {
 impl Default for RobotPlacement {
     fn default() -> Self {
         Self {
+            model: robot::robots::DEFAULT.to_string(),
             base: [0.0, 0.0, 0.67],
             pedestal_radius: 0.15,
             dynamics: ArmDynamics::Multibody,

@@ -130,7 +130,10 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
 #[test]
 fn motion_stays_within_every_joint_position_and_velocity_limit() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let limits = model.arm_to_tcp().unwrap().limits();
+    let limits = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap()
+        .limits();
     let mut scene = Packing::scene(
         &layout("s:5,l:30,s:55"),
         co_carry_script(1),
@@ -172,19 +175,22 @@ fn motion_stays_within_every_joint_position_and_velocity_limit() {
 #[test]
 fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let chain = model.arm_to_tcp().unwrap();
+    let chain = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap();
     let settings = SceneSettings::default();
     for p in 0..=60 {
         let scene =
             Packing::scene(&layout(&format!("s:{p}")), Script::none(), settings.clone()).unwrap();
         let grasp = scene.frames()[0].grasp_pose(scene.world());
         let local = scene.robot().base().inverse() * grasp;
+        let home = scene.robot().home();
         let options = IkOptions {
-            rest_posture: Some(settings.skills.home.to_vec()),
+            rest_posture: Some(home.to_vec()),
             ..IkOptions::default()
         };
-        let solution = ik::solve(&chain, &local, &settings.skills.home, &options)
-            .unwrap_or_else(|e| panic!("p = {p}: {e}"));
+        let solution =
+            ik::solve(&chain, &local, home, &options).unwrap_or_else(|e| panic!("p = {p}: {e}"));
         assert!(
             solution.position_error <= 0.005,
             "p = {p}: {}",
@@ -293,7 +299,10 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
 #[test]
 fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
     let model = RobotModel::iiwa14_rg2().unwrap();
-    let limits = model.arm_to_tcp().unwrap().limits();
+    let limits = model
+        .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
+        .unwrap()
+        .limits();
     let mut scene = Packing::scene(
         &layout("s:10,s:50"),
         Script::none(),
@@ -340,7 +349,8 @@ fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
         scene.frame_states(),
         &[FrameState::OnTable, FrameState::OnTable]
     );
-    let home = scene.settings().skills.home.clone();
+    let home = scene.robot().home().to_vec();
+    assert_eq!(home.len(), q_len(&scene), "a home angle per arm joint");
     let q = scene.robot().sim().arm_positions(scene.world());
     assert!(
         q.iter().zip(home).all(|(a, b)| (a - b).abs() < 0.02),
@@ -359,6 +369,11 @@ fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
     }
     assert_eq!(scene.robot().status(), &SkillStatus::Done);
     assert_eq!(scene.robot().held(), Some(scene.frames()[1].body));
+}
+
+/// The number of the robot's arm joints.
+fn q_len(scene: &Scene) -> usize {
+    scene.robot().sim().arm.len()
 }
 
 #[test]

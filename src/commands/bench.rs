@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result};
 
-use super::options::{DynamicsOptions, SimulationOptions, TaskOption};
+use super::options::{RobotOptions, SimulationOptions, TaskOption};
 use jobs::genome_source::load_genome;
 
 /// Options of `neatfield bench`.
@@ -33,7 +33,7 @@ pub struct Args {
     /// With --scene or --episodes: the robot's fidelity [default: --scene measures both,
     /// --episodes the multibody].
     #[command(flatten)]
-    pub dynamics: DynamicsOptions,
+    pub robot: RobotOptions,
     /// The task whose shipped genomes, protocol and episodes are measured (the scene's reference
     /// episode is packing's).
     #[command(flatten)]
@@ -43,7 +43,7 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
     if args.scene {
-        return scene(args.runs, &args.dynamics);
+        return scene(args.runs, &args.robot);
     }
     let task = args.task.task();
     // The task's first shipped genome is its deployed one (packing: paper-fig5).
@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
             .with_context(|| format!("task {} ships no genome", task.name()))?;
         let spec = load_genome(name)?.architecture();
         let mut settings = task.default_settings();
-        args.dynamics.apply(&mut settings.scene);
+        args.robot.apply(&mut settings.scene);
         let dnf = args.simulation.settings()?;
         let speed = sim::episode_bench::measure_episodes(task, &spec, &dnf, &settings)?;
         print!("{}", speed.text());
@@ -81,12 +81,13 @@ pub fn run(args: Args) -> Result<()> {
 }
 
 /// The scene's speed on the reference episode, in each fidelity asked for (both by default).
-fn scene(runs: usize, dynamics: &DynamicsOptions) -> Result<()> {
-    let fidelities: Vec<sim::ArmDynamics> = match dynamics.dynamics {
-        Some(d) => vec![d.into()],
+fn scene(runs: usize, robot: &RobotOptions) -> Result<()> {
+    let fidelities: Vec<sim::ArmDynamics> = match robot.dynamics {
+        Some(d) => vec![d],
         None => sim::ArmDynamics::ALL.to_vec(),
     };
-    let defaults = sim::SceneSettings::default();
+    let mut defaults = sim::SceneSettings::default();
+    robot.apply(&mut defaults);
     println!("{}", sim::benchmark::heading(&defaults, runs));
     for fidelity in fidelities {
         let mut settings = defaults.clone();

@@ -9,7 +9,7 @@ use sim::episode_report::{episode_json, episode_text};
 use sim::fitness::run_scenario;
 
 use super::options::{
-    hold_live, DynamicsOptions, EpisodeOptions, LiveOptions, SimulationOptions, TaskOption,
+    hold_live, EpisodeOptions, LiveOptions, RobotOptions, SimulationOptions, TaskOption,
 };
 use super::scene::{hand_script, layout};
 use jobs::genome_source::load_genome;
@@ -51,7 +51,7 @@ pub struct Args {
     #[command(flatten)]
     pub episodes: EpisodeOptions,
     #[command(flatten)]
-    pub dynamics: DynamicsOptions,
+    pub robot: RobotOptions,
     #[command(flatten)]
     pub task: TaskOption,
 }
@@ -67,7 +67,7 @@ pub fn run(args: Args) -> Result<()> {
     let task = args.task.for_genome(&genome)?;
     let dnf = args.simulation.settings()?;
     let mut settings = args.episodes.settings(task)?;
-    args.dynamics.apply(&mut settings.scene);
+    args.robot.apply(&mut settings.scene);
     // A regression layout runs with the seed regress gave it unless --seed says otherwise.
     let seed = args
         .seed
@@ -115,20 +115,12 @@ pub fn run(args: Args) -> Result<()> {
             Some(path) => Some((logs::output::create(path, overwrite)?, path.as_path())),
             None => None,
         };
-        let recorded = match (&live, file) {
-            (Some(server), file) => {
-                let live = logs::Live {
-                    server: server.clone(),
-                    speed,
-                    cancel: None,
-                };
-                logs::episode::run_live_into(&inputs, live, file)
-            }
-            (None, Some((file, path))) => {
-                logs::episode::record_scenario_to_file(&inputs, file, path)
-            }
-            (None, None) => unreachable!("an episode without a recording runs above"),
-        };
+        let live = live.as_ref().map(|server| logs::Live {
+            server: server.clone(),
+            speed,
+            cancel: None,
+        });
+        let recorded = logs::episode::run_live_into(&inputs, live, file);
         // Live only, there is no file to report.
         let recording = args.record.as_ref().map(|_| recorded.recording);
         match recorded.result {

@@ -3,16 +3,15 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use jobs::champion_show::ChampionShow;
 use jobs::config::Overrides;
-use jobs::embodied_settings::shown_settings;
 use jobs::evaluator::{DEFAULT_EMBODIED_SHARE, DEFAULT_PREFILTER};
 use jobs::names::cluster_run_id;
 use jobs::{run_in_folder, NewRun, RunSetup};
 
 use super::options::{ClusterOptions, EpisodeOptions, FitnessOption, SimulationOptions};
-use logs::champions::{ChampionRecorder, ChampionStreamer};
 
 /// Options of `neatfield evolve`.
 #[derive(Debug, clap::Args)]
@@ -70,7 +69,7 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Continue the run in DIR from its last checkpoint (its configuration, seed, protocol and
     /// settings are taken from the run folder).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied", "task"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "seed", "population", "confirm", "out", "protocol", "settle_early", "settings", "no_noise", "convolution", "fitness", "prefilter", "embodied_share", "embodied", "task", "robot", "dynamics"])]
     pub resume: Option<PathBuf>,
     /// Record a closed-loop episode of every new best genome to DIR/champions/gen-NNNN.mcap
     /// (open them in Foxglove; recording does not change the run).
@@ -100,6 +99,8 @@ pub struct Args {
     pub cluster: ClusterOptions,
     #[command(flatten)]
     pub task: super::options::TaskOption,
+    #[command(flatten)]
+    pub robot: super::options::RobotOptions,
 }
 
 /// Runs the command.
@@ -116,14 +117,16 @@ pub fn run(args: Args) -> Result<()> {
         }
         None => {
             let fitness = args.fitness.into();
-            if args.fitness == FitnessOption::Abstract && args.embodied.is_some() {
-                bail!("--embodied sets the settings of closed-loop episodes: it needs --fitness embodied");
+            let robot_given = args.robot.robot.is_some() || args.robot.dynamics.is_some();
+            if args.fitness == FitnessOption::Abstract && (args.embodied.is_some() || robot_given) {
+                bail!("--embodied, --robot and --dynamics set closed-loop episodes: they need --fitness embodied");
             }
             let task = args.task.task();
-            let episodes = EpisodeOptions {
+            let mut episodes = EpisodeOptions {
                 embodied: args.embodied.clone(),
             }
             .settings(task)?;
+            args.robot.apply(&mut episodes.scene);
             RunSetup::start(NewRun {
                 task,
                 seed: args.seed,
@@ -146,39 +149,12 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     // A new champion is shown in the episodes of the run's own settings.
-    let task = tasks::named(setup.info.task.as_deref())?;
-    let shown = shown_settings(task, &setup.folder, setup.info.fitness)?;
-    let record_scenario = args
-        .record_scenario
-        .as_deref()
-        .unwrap_or_else(|| task.shown_scenario());
-    let shown_scenario = || {
-        task.resolve_scenario(record_scenario)
-            .with_context(|| format!("--record-scenario {record_scenario}"))
-    };
-    let recorder = if args.record_champion {
-        Some(ChampionRecorder::new(
-            task,
-            shown_scenario()?,
-            setup.folder.dir(),
-            setup.info.settings,
-            shown.clone(),
-            setup.info.seed,
-        )?)
-    } else {
-        None
-    };
-    let mut streamer = match live {
-        Some(server) => Some(ChampionStreamer::new(
-            task,
-            shown_scenario()?,
-            server,
-            setup.info.settings,
-            shown,
-            setup.info.seed,
-        )),
-        None => None,
-    };
+    let mut show = ChampionShow::new(
+        &setup,
+        args.record_champion,
+        args.record_scenario.as_deref(),
+        live,
+    )?;
     let interactive = std::io::stderr().is_terminal() && !args.quiet;
     let quiet = args.quiet;
     let heading = jobs::run_end::heading(&setup);
@@ -220,13 +196,7 @@ pub fn run(args: Args) -> Result<()> {
                 None if !quiet => eprintln!("generation {:>3}: {line}", record.generation),
                 None => {}
             }
-            if let Some(streamer) = streamer.as_mut() {
-                streamer.after_generation(population);
-            }
-            if let Some(file) = recorder
-                .as_ref()
-                .and_then(|r| r.after_generation(population))
-            {
+            if let Some(file) = show.after_generation(population) {
                 if !quiet {
                     let message = format!("recorded the new champion: {}", file.display());
                     match bar.get() {
@@ -240,9 +210,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(bar) = bar.get() {
         bar.finish_and_clear();
     }
-    if let Some(streamer) = streamer.as_mut() {
-        streamer.finish();
-    }
+    show.finish();
     if let Some(c) = coordinator {
         let dropped = c.finish()?;
         if !quiet && dropped.duplicates + dropped.stale > 0 {

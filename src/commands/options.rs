@@ -6,15 +6,6 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use controller::{ConvolutionMethod, DnfSettings};
 
-/// How convolutions are computed (see the README's Performance section).
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Convolution {
-    /// Direct periodic convolution over the truncated kernel support.
-    Direct,
-    /// Spectral convolution with rustfft.
-    Fft,
-}
-
 /// What genomes are scored by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FitnessOption {
@@ -43,9 +34,10 @@ pub struct SimulationOptions {
     /// Simulate without noise (deterministic whatever the seed).
     #[arg(long)]
     pub no_noise: bool,
-    /// Override the convolution method.
-    #[arg(long, value_enum)]
-    pub convolution: Option<Convolution>,
+    /// Override the convolution method: direct (over the truncated kernel support) or fft
+    /// (spectral, with rustfft); see the README's Performance section.
+    #[arg(long, value_name = "METHOD", value_parser = settings_name::<ConvolutionMethod>)]
+    pub convolution: Option<ConvolutionMethod>,
 }
 
 impl SimulationOptions {
@@ -64,10 +56,7 @@ impl SimulationOptions {
             settings.noise = false;
         }
         if let Some(c) = self.convolution {
-            settings.convolution = match c {
-                Convolution::Direct => ConvolutionMethod::Direct,
-                Convolution::Fft => ConvolutionMethod::Fft,
-            };
+            settings.convolution = c;
         }
         settings.validate().context("DNF settings")?;
         Ok(settings)
@@ -122,39 +111,29 @@ impl EpisodeOptions {
     }
 }
 
-/// The robot's fidelity on the command line (`scene.robot.dynamics`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Dynamics {
-    /// A rapier multibody with effort-limited joint motors (the reference, the default).
-    Multibody,
-    /// Kinematic links that follow the commanded joints exactly, dynamic fingers (faster).
-    Kinematic,
-}
-
-impl From<Dynamics> for sim::ArmDynamics {
-    fn from(d: Dynamics) -> Self {
-        match d {
-            Dynamics::Multibody => sim::ArmDynamics::Multibody,
-            Dynamics::Kinematic => sim::ArmDynamics::Kinematic,
-        }
-    }
-}
-
-/// The robot's fidelity, overriding `scene.robot.dynamics` of the settings.
+/// The robot and its fidelity, overriding `scene.robot` of the settings.
 #[derive(Debug, Args)]
-pub struct DynamicsOptions {
+pub struct RobotOptions {
+    /// The robot: a shipped one (iiwa14-rg2-primitive, iiwa14-rg2-published) or a robot
+    /// profile file (docs/robots.md) [default: the settings' scene.robot.model, else
+    /// iiwa14-rg2-primitive].
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
     /// How the arm is simulated: multibody (effort-limited motors) or kinematic (links follow
     /// the commanded motion) [default: the scene settings' scene.robot.dynamics (--embodied
     /// FILE, where the command has it), else multibody].
-    #[arg(long, value_enum, value_name = "MODEL")]
-    pub dynamics: Option<Dynamics>,
+    #[arg(long, value_name = "MODEL", value_parser = settings_name::<sim::ArmDynamics>)]
+    pub dynamics: Option<sim::ArmDynamics>,
 }
 
-impl DynamicsOptions {
-    /// Applies the option, if given, to the scene settings.
+impl RobotOptions {
+    /// Applies the options given to the scene settings.
     pub fn apply(&self, scene: &mut sim::SceneSettings) {
+        if let Some(robot) = &self.robot {
+            scene.robot.model = robot.clone();
+        }
         if let Some(d) = self.dynamics {
-            scene.robot.dynamics = d.into();
+            scene.robot.dynamics = d;
         }
     }
 }
@@ -301,6 +280,15 @@ impl ClusterOptions {
         }
         Ok(Some(coordinator))
     }
+}
+
+/// A value by its name in the settings files (`fft`, `kinematic`); a wrong one is told the
+/// names there are.
+fn settings_name<T: serde::de::DeserializeOwned>(text: &str) -> anyhow::Result<T> {
+    use serde::de::IntoDeserializer;
+    let name: serde::de::value::StrDeserializer<'_, serde::de::value::Error> =
+        text.into_deserializer();
+    Ok(T::deserialize(name)?)
 }
 
 /// A seed: a whole number from 0 to 2^64 - 1 (a negative one is named as such, not taken for an

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use super::options::{ClusterOptions, DynamicsOptions, EpisodeOptions, SimulationOptions};
+use super::options::{ClusterOptions, EpisodeOptions, RobotOptions, SimulationOptions};
 use anyhow::{bail, Result};
 use jobs::genome_source::load_genome;
 use jobs::regression::Regression;
@@ -35,7 +35,7 @@ pub struct Args {
     #[command(flatten)]
     pub episodes: EpisodeOptions,
     #[command(flatten)]
-    pub dynamics: DynamicsOptions,
+    pub robot: RobotOptions,
     #[command(flatten)]
     pub cluster: ClusterOptions,
     #[command(flatten)]
@@ -51,7 +51,7 @@ pub fn run(args: Args) -> Result<()> {
     let task = args.task.for_genome(&genome)?;
     let dnf = args.simulation.settings()?;
     let mut settings = args.episodes.settings(task)?;
-    args.dynamics.apply(&mut settings.scene);
+    args.robot.apply(&mut settings.scene);
     let regression = Regression {
         task,
         genome,

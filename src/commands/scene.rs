@@ -33,6 +33,8 @@ pub struct Args {
     pub json: bool,
     #[command(flatten)]
     pub task: super::options::TaskOption,
+    #[command(flatten)]
+    pub robot: super::options::RobotOptions,
 }
 
 /// Runs the command.
@@ -44,10 +46,11 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let task = args.task.task();
-    let settings = match &args.settings {
+    let mut settings = match &args.settings {
         Some(path) => SceneSettings::load(Path::new(path))?,
         None => task.default_settings().scene,
     };
+    args.robot.apply(&mut settings);
     let layout = layout(&args.layout, args.seed)?;
     let script = hand_script(task, &args.script, args.seed, &layout, &settings)?;
     let options = ScriptedOptions {
