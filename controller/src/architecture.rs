@@ -245,6 +245,40 @@ impl Architecture {
         self.steps
     }
 
+    /// Replaces the stimuli of every field named in `stimuli` by those given for it: a field
+    /// the architecture lacks, or a position outside a field (which the periodic field would
+    /// wrap elsewhere), is refused before any is set.
+    pub fn place_stimuli(
+        &mut self,
+        stimuli: &[crate::FieldStimulus],
+    ) -> Result<(), ControllerError> {
+        let extent = self.settings().period();
+        let mut per_field: std::collections::BTreeMap<usize, Vec<Stimulus>> = Default::default();
+        for s in stimuli {
+            let position = s.stimulus.position;
+            if !(0.0..=extent).contains(&position) {
+                return Err(ControllerError::StimulusOutside {
+                    field: s.field,
+                    position,
+                    extent,
+                    wraps_to: position.rem_euclid(extent),
+                });
+            }
+            let index = self
+                .field_index(s.field)
+                .map_err(|_| ControllerError::StimulusField {
+                    field: s.field,
+                    position,
+                    fields: self.ids.clone(),
+                })?;
+            per_field.entry(index).or_default().push(s.stimulus);
+        }
+        for (index, stimuli) in &per_field {
+            self.set_stimuli(*index, stimuli)?;
+        }
+        Ok(())
+    }
+
     /// Replaces the stimuli of field `index` (positions in 1-based coordinates).
     pub fn set_stimuli(
         &mut self,

@@ -41,6 +41,28 @@ pub enum ControllerError {
     /// A stimulus or read-out names a field id the architecture does not have.
     #[error("no field with id {0}")]
     UnknownField(u32),
+    /// A stimulus names a field the architecture does not have, among those it has.
+    #[error("stimulus {field}:{position}: the genome has fields {fields:?}")]
+    StimulusField {
+        /// The field named.
+        field: u32,
+        /// The stimulus's position.
+        position: f64,
+        /// The architecture's field ids.
+        fields: Vec<u32>,
+    },
+    /// A stimulus lies outside its field; the field is periodic, so it would act elsewhere.
+    #[error("stimulus {field}:{position}: the position is outside the field (0 to {extent}); the field is periodic, so it would act at {wraps_to}")]
+    StimulusOutside {
+        /// The field.
+        field: u32,
+        /// The position given.
+        position: f64,
+        /// The field's extent.
+        extent: f64,
+        /// Where the position wraps to.
+        wraps_to: f64,
+    },
     /// A stimulus parameter is unusable.
     #[error("stimulus on field {field}: `{name}` = {value} {why}")]
     StimulusParameter {

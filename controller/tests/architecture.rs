@@ -138,3 +138,27 @@ fn bad_parameters_are_errors() {
         .is_err());
     assert!(arch.set_stimuli(5, &[]).is_err());
 }
+
+#[test]
+fn stimuli_placed_by_field_id_are_refused_whole_outside_a_field_or_on_a_missing_one() {
+    let mut arch =
+        Architecture::new(&two_fields(), DnfSettings::default(), 0).expect("architecture");
+    let ids = arch.field_ids().to_vec();
+    let at = |field: u32, position: f64| controller::FieldStimulus {
+        field,
+        stimulus: Stimulus::at(position),
+    };
+    arch.place_stimuli(&[at(ids[0], 10.0), at(ids[0], 40.0), at(ids[1], 20.0)])
+        .expect("placed");
+    assert_eq!(arch.stimuli(0).len(), 2);
+    assert_eq!(arch.stimuli(1).len(), 1);
+    let extent = arch.settings().period();
+    for bad in [at(ids[1], extent + 5.0), at(999, 10.0)] {
+        let e = arch
+            .place_stimuli(&[at(ids[0], 30.0), bad])
+            .expect_err("refused");
+        assert!(e.to_string().contains("stimulus"), "{e}");
+        // Nothing was replaced: the first field keeps its two stimuli.
+        assert_eq!(arch.stimuli(0).len(), 2, "{e}");
+    }
+}

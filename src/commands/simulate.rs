@@ -1,10 +1,9 @@
 //! `neatfield simulate`: an architecture from rest under fixed stimuli.
 
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use controller::{Architecture, FieldStimulus, Stimulus};
+use controller::{Architecture, FieldStimulus};
 
 use super::options::SimulationOptions;
 use jobs::genome_source::load_genome;
@@ -40,31 +39,7 @@ pub fn run(args: Args) -> Result<()> {
     let genome = load_genome(&args.genome)?;
     let settings = args.simulation.settings()?;
     let mut arch = Architecture::new(&genome.architecture(), settings, args.seed)?;
-    let mut per_field: BTreeMap<usize, Vec<Stimulus>> = BTreeMap::new();
-    let extent = settings.period();
-    for s in &args.stimuli {
-        let position = s.stimulus.position;
-        // The field is periodic: a position past its end would silently land elsewhere.
-        if !(0.0..=extent).contains(&position) {
-            bail!(
-                "--stimulus {}:{position}: the position is outside the field (0 to {extent}); the field is periodic, so it would act at {}",
-                s.field,
-                position.rem_euclid(extent)
-            );
-        }
-        let index = arch.field_index(s.field).with_context(|| {
-            format!(
-                "--stimulus {}:{}: the genome has fields {:?}",
-                s.field,
-                s.stimulus.position,
-                arch.field_ids()
-            )
-        })?;
-        per_field.entry(index).or_default().push(s.stimulus);
-    }
-    for (index, stimuli) in &per_field {
-        arch.set_stimuli(*index, stimuli)?;
-    }
+    arch.place_stimuli(&args.stimuli)?;
     if args.steps > 100_000_000 {
         bail!("--steps {} is more than 100000000", args.steps);
     }
