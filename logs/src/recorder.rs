@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 use foxglove::messages::log::Level;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
 use nalgebra::Point3;
-use robot::{Pose, RobotModel};
+use robot::Pose;
 use serde_json::json;
 use sim::closed_loop::{Episode, EpisodeObserver};
 use sim::fitness::ScenarioResult;
@@ -108,11 +108,8 @@ impl std::fmt::Display for RecordingStats {
 pub struct Recorder {
     path: PathBuf,
     writer: Writer,
-    model: RobotModel,
-    /// The robot's URDF as written, for `/robot_description`.
-    urdf: String,
-    /// The robot's name (its profile's), for the metadata.
-    robot_name: String,
+    /// The robot recorded (its model moves `/tf`, its URDF is `/robot_description`).
+    robot: std::sync::Arc<robot::LoadedRobot>,
     layout: scenarios::Layout,
     task: &'static dyn sim::Task,
     control: sim::closed_loop::LoopSettings,
@@ -168,7 +165,6 @@ impl Recorder {
                 message: e.to_string(),
             }
         })?;
-        let (model, urdf) = (robot.model.clone(), robot.urdf_text.clone());
         let urdf_name = robot.profile.urdf.file_name().map_or_else(
             || attachments::URDF.to_string(),
             |n| n.to_string_lossy().into_owned(),
@@ -187,9 +183,7 @@ impl Recorder {
         let mut recorder = Self {
             path,
             writer,
-            model,
-            urdf,
-            robot_name: robot.name().to_string(),
+            robot: robot.clone(),
             layout: inputs.scenario.layout.clone(),
             task: inputs.task,
             control: inputs.settings.control.clone(),
@@ -227,7 +221,11 @@ impl Recorder {
                 "application/json",
                 pretty(&inputs.settings_json()),
             ),
-            (&urdf_name, "application/xml", recorder.urdf.clone()),
+            (
+                &urdf_name,
+                "application/xml",
+                recorder.robot.urdf_text.clone(),
+            ),
         ];
         for (name, media_type, text) in files {
             recorder.attach(name, media_type, text.into_bytes());
@@ -274,7 +272,7 @@ impl Recorder {
     fn log_robot(&mut self, scene: &Scene, ns: u64) {
         let stamp = timestamp(ns);
         let joints = joint_values(scene.robot(), scene.world());
-        let transforms = robot_transforms(&self.model, scene.robot().base(), &joints, stamp);
+        let transforms = robot_transforms(&self.robot.model, scene.robot().base(), &joints, stamp);
         self.send(Outgoing::Tf(ns, FrameTransforms { transforms }));
         let states = JointStates {
             timestamp: Some(stamp),
@@ -300,7 +298,7 @@ impl Recorder {
     fn begin(&mut self, episode: &Episode, ns: u64) {
         let scene = episode.scene();
         let description = RobotDescription {
-            data: self.urdf.clone(),
+            data: self.robot.urdf_text.clone(),
         };
         self.send(Outgoing::Description(ns, description));
         let ids = episode.architecture().field_ids().to_vec();
@@ -542,7 +540,7 @@ impl Recorder {
                     format!("episode ended with an error: {e}"),
                 ),
             }
-            let metadata = metadata(inputs, result, ns, &self.robot_name);
+            let metadata = metadata(inputs, result, ns, self.robot.name());
             self.writer.send(Outgoing::Metadata(
                 topics::METADATA_EPISODE.to_string(),
                 metadata,

@@ -56,7 +56,9 @@ pub(super) fn finger_pair(robot: &LoadedRobot) -> Result<FingerPair, RobotError>
             robot.profile.gripper.finger_links
         )));
     }
-    let [left, right] = [links[0].clone(), links[1].clone()];
+    let [left, right]: [String; 2] = links
+        .try_into()
+        .map_err(|_| unsupported("its fingers are not two links".to_string()))?;
     Ok(FingerPair {
         joints: [driver.name.clone(), follower.name.clone()],
         links: [left, right],
