@@ -155,10 +155,13 @@ const [url, out, waitS = "45", w = "1600", h = "900"] = process.argv.slice(2);
   });
   const page = await browser.newPage();
   const log = fs.createWriteStream(out.replace(/\.png$/, ".console.log"));
-  page.on("console", (m) => log.write(`[${m.type()}] ${m.text()}\n`));
-  page.on("pageerror", (e) => log.write(`[pageerror] ${e.stack || e}\n`));
-  page.on("response", (r) => { if (r.status() >= 400) log.write(`[http ${r.status()}] ${r.url()}\n`); });
-  page.on("requestfailed", (r) => log.write(`[requestfailed] ${r.url()} ${r.failure()?.errorText}\n`));
+  // Pages keep logging while the browser closes: nothing is written once the log is ended.
+  let ended = false;
+  const note = (text) => { if (!ended) log.write(text); };
+  page.on("console", (m) => note(`[${m.type()}] ${m.text().slice(0, 2000)}\n`));
+  page.on("pageerror", (e) => note(`[pageerror] ${e.stack || e}\n`));
+  page.on("response", (r) => { if (r.status() >= 400) note(`[http ${r.status()}] ${r.url().slice(0, 200)}\n`); });
+  page.on("requestfailed", (r) => note(`[requestfailed] ${r.url().slice(0, 200)} ${r.failure()?.errorText}\n`));
   await page.goto(url, { waitUntil: "load", timeout: 120000 });
   const t0 = Date.now();
   // wait for a canvas (3D panel) then for the given time
@@ -181,7 +184,8 @@ const [url, out, waitS = "45", w = "1600", h = "900"] = process.argv.slice(2);
     return best && { x: best.x, y: Math.max(0, best.y - 28), width: best.width, height: best.height + Math.min(28, best.y) };
   });
   if (box) await page.screenshot({ path: out.replace(/\.png$/, "-3d.png"), clip: box });
-  log.write(`[shoot] screenshot ${out}\n`);
+  note(`[shoot] screenshot ${out}\n`);
+  ended = true;
   log.end();
   await browser.close();
 })().catch((e) => { console.error(e); process.exit(1); });

@@ -25,7 +25,7 @@ pub struct JointValue {
 pub fn joint_values(robot: &robot::Robot, world: &PhysicsWorld) -> Vec<JointValue> {
     let sim = robot.sim();
     let arm = sim.arm_positions(world);
-    let fingers = sim.finger_positions(world);
+    let fingers = sim.gripper_joint_positions(world);
     let positions = arm.iter().chain(fingers.iter());
     sim.arm
         .iter()

@@ -108,8 +108,10 @@ impl std::fmt::Display for RecordingStats {
 pub struct Recorder {
     path: PathBuf,
     writer: Writer,
-    /// The robot recorded (its model moves `/tf`, its URDF is `/robot_description`).
+    /// The robot recorded (its model moves `/tf`; its URDF is attached as written).
     robot: std::sync::Arc<robot::LoadedRobot>,
+    /// The URDF `/robot_description` carries: its visual meshes embedded as `data:` URIs.
+    display_urdf: std::sync::Arc<str>,
     layout: scenarios::Layout,
     task: &'static dyn sim::Task,
     control: sim::closed_loop::LoopSettings,
@@ -165,6 +167,11 @@ impl Recorder {
                 message: e.to_string(),
             }
         })?;
+        // What `/robot_description` shows: the URDF with its visual meshes embedded.
+        let display_urdf = robot.display_urdf().map_err(|e| RecordError::Inputs {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
         let urdf_name = robot.profile.urdf.file_name().map_or_else(
             || attachments::URDF.to_string(),
             |n| n.to_string_lossy().into_owned(),
@@ -184,6 +191,7 @@ impl Recorder {
             path,
             writer,
             robot: robot.clone(),
+            display_urdf,
             layout: inputs.scenario.layout.clone(),
             task: inputs.task,
             control: inputs.settings.control.clone(),
@@ -298,7 +306,7 @@ impl Recorder {
     fn begin(&mut self, episode: &Episode, ns: u64) {
         let scene = episode.scene();
         let description = RobotDescription {
-            data: self.robot.urdf_text.clone(),
+            data: self.display_urdf.to_string(),
         };
         self.send(Outgoing::Description(ns, description));
         let ids = episode.architecture().field_ids().to_vec();

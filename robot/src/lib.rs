@@ -18,6 +18,9 @@
 //! - [`loader`]: a robot loaded through its profile (URDF parsed, meshes resolved, model checked);
 //! - [`mesh_file`], [`convex_parts`] and [`collision_cache`]: collision meshes (STL, OBJ) made
 //!   convex (hull or VHACD decomposition) once, and cached on disk keyed by mesh bytes and settings;
+//! - [`mesh_colliders`]: those parts as the colliders physics gives the links;
+//! - [`display_urdf`]: the URDF a viewer draws, its visual meshes embedded as `data:` URIs;
+//! - [`linkage`]: a gripper of one driver and `<mimic>` followers, and its opening table;
 //! - [`physics`]: the robot inserted into a rapier3d world, as a multibody with effort-limited
 //!   motors or as kinematic links with dynamic fingers.
 
@@ -27,9 +30,12 @@ pub mod chain;
 pub mod collision_cache;
 pub mod convex_parts;
 pub mod description;
+pub mod display_urdf;
 pub mod error;
 pub mod ik;
+pub mod linkage;
 pub mod loader;
+pub mod mesh_colliders;
 pub mod mesh_file;
 pub mod model;
 pub mod motion;

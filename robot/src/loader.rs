@@ -46,6 +46,9 @@ pub enum LoadError {
     /// A mesh URI does not lead to a readable file.
     #[error(transparent)]
     Mesh(#[from] MeshError),
+    /// A collision mesh cannot be made convex.
+    #[error(transparent)]
+    Collision(#[from] crate::mesh_colliders::MeshColliderError),
 }
 
 /// A robot read through its profile.
@@ -59,6 +62,12 @@ pub struct LoadedRobot {
     pub urdf: urdf_rs::Robot,
     /// The URDF as written (recordings carry it).
     pub urdf_text: String,
+    /// The colliders standing in for its convex-made meshes ([`LoadedRobot::prepare_mesh_colliders`]).
+    pub(crate) mesh_colliders: Vec<crate::mesh_colliders::MeshCollider>,
+    /// The gripper's linkage, found on first use ([`LoadedRobot::linkage`]).
+    pub(crate) linkage: std::sync::OnceLock<std::sync::Arc<crate::linkage::Linkage>>,
+    /// The URDF a viewer draws, made on first use ([`LoadedRobot::display_urdf`]).
+    pub(crate) display_urdf: std::sync::OnceLock<std::sync::Arc<str>>,
 }
 
 /// Reads the profile at `profile_path`, then its URDF, resolving every mesh (see the module).
@@ -114,6 +123,9 @@ fn assemble(
         model,
         urdf,
         urdf_text: xml.to_string(),
+        mesh_colliders: Vec::new(),
+        linkage: std::sync::OnceLock::new(),
+        display_urdf: std::sync::OnceLock::new(),
     })
 }
 
@@ -210,6 +222,15 @@ pub struct GripperJoint {
 }
 
 impl LoadedRobot {
+    /// The gripper as a linkage (see [`crate::linkage`]), found once and then shared.
+    pub fn linkage(&self) -> Result<std::sync::Arc<crate::linkage::Linkage>, RobotError> {
+        if let Some(linkage) = self.linkage.get() {
+            return Ok(linkage.clone());
+        }
+        let linkage = std::sync::Arc::new(crate::linkage::Linkage::of(self)?);
+        Ok(self.linkage.get_or_init(|| linkage).clone())
+    }
+
     /// The robot's name, as `--robot` and recordings give it.
     pub fn name(&self) -> &str {
         &self.profile.name

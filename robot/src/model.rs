@@ -518,7 +518,7 @@ fn read_joint(joint: &urdf_rs::Joint) -> Result<Joint, (String, String)> {
 /// A URDF `<origin>` as a pose: translation `xyz`, rotation from fixed-axis roll, pitch, yaw
 /// (R = Rz(yaw) Ry(pitch) Rx(roll), which is nalgebra's `from_euler_angles`); `None` when a
 /// number is not finite ([`POSE_NOT_FINITE`]).
-fn read_pose(pose: &urdf_rs::Pose) -> Option<Pose> {
+pub(crate) fn read_pose(pose: &urdf_rs::Pose) -> Option<Pose> {
     let [x, y, z] = pose.xyz.0;
     let [roll, pitch, yaw] = pose.rpy.0;
     if ![x, y, z, roll, pitch, yaw].iter().all(|v| v.is_finite()) {

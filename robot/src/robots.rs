@@ -1,11 +1,13 @@
 //! The robots neatfield ships, by name, and any robot given by its profile file: what
 //! `--robot NAME|FILE` and `scene.robot.model` name. A robot is loaded once per process and
-//! shared, so that episodes do not parse URDFs or read collision caches again.
+//! shared, so that episodes do not parse URDFs or read collision caches again: its mesh colliders
+//! are made (through the disk cache) as it is loaded.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex, OnceLock};
 
+use crate::collision_cache::CollisionCache;
 use crate::description::{IIWA14_RG2_PROFILE, IIWA14_RG2_PROFILE_PATH, IIWA14_RG2_URDF};
 use crate::loader::{load, load_text, LoadError, LoadedRobot};
 
@@ -49,7 +51,7 @@ pub fn resolve(name_or_file: &str) -> Result<Arc<LoadedRobot>, LoadError> {
     {
         return Ok(robot.clone());
     }
-    let robot = Arc::new(match name_or_file {
+    let mut robot = match name_or_file {
         PRIMITIVE => load_text(
             IIWA14_RG2_PROFILE,
             IIWA14_RG2_PROFILE_PATH,
@@ -58,7 +60,9 @@ pub fn resolve(name_or_file: &str) -> Result<Arc<LoadedRobot>, LoadError> {
         )?,
         PUBLISHED => load(Path::new(PUBLISHED_PROFILE))?,
         file => load(Path::new(file))?,
-    });
+    };
+    robot.prepare_mesh_colliders(&CollisionCache::from_env())?;
+    let robot = Arc::new(robot);
     loaded
         .lock()
         .unwrap_or_else(|e| e.into_inner())

@@ -188,10 +188,12 @@ impl Robot {
             .map(|(l, a)| AxisLimits::new(l, a))
             .collect();
         let mut sim = insert_robot_as(robot, world, pose_to_rapier(&base), gains, dynamics)?;
-        // The opening changes at the URDF's driver velocity, else at the profile's finger speed.
+        // The opening changes at a prismatic driver's URDF velocity, else (no limit, or a
+        // revolute driver whose limit is in rad/s) at the profile's finger speed.
         let opening_rate = robot
             .model
             .joint(&profile.gripper.driver)
+            .filter(|j| j.kind == crate::model::JointKind::Prismatic)
             .and_then(|j| j.limits)
             .map_or(profile.gripper.finger_speed_m_s, |l| l.velocity);
         sim.set_posture(world, &home, settings.open_width_m);

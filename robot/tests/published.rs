@@ -346,7 +346,8 @@ fn the_tcp_is_midway_between_the_pads_and_the_fingers_close() {
         "{}",
         opening(range.upper)
     );
-    assert!(opening(range.lower) <= robot.profile.gripper.max_opening_m);
+    // The profile keeps the opening this linkage reaches (OnRobot gives 110 mm).
+    assert!((opening(range.lower) - robot.profile.gripper.max_opening_m).abs() < 1e-3);
 }
 
 /// The robot with every convex link made a hull: fast enough for every test but one.

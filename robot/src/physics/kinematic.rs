@@ -5,10 +5,10 @@ use std::path::Path;
 use rapier3d::prelude::*;
 use rapier3d_urdf::UrdfRobot;
 
-use super::fingers::FingerPair;
+use super::gripper::{FingerPair, Mechanism};
 use super::{
-    link_colliders, loader_options, pose_from_rapier, pose_to_rapier, take_joints, JointHandle,
-    MotorGains, SimJoint, SimRobot,
+    add_mesh_colliders, link_colliders, loader_options, pose_from_rapier, pose_to_rapier,
+    take_joints, JointHandle, MotorGains, SimJoint, SimRobot,
 };
 use crate::chain::Chain;
 use crate::error::RobotError;
@@ -33,17 +33,35 @@ const KINEMATIC_CENTRING_STIFFNESS: f32 = 1e5;
 /// See [`KINEMATIC_CENTRING_STIFFNESS`].
 const KINEMATIC_CENTRING_DAMPING: f32 = 1e3;
 
+/// The kinematic fidelity's robot colliders: they meet everything but each other, and also
+/// report contacts with other kinematic bodies (the hand).
+pub(super) fn kinematic_colliders() -> ColliderBuilder {
+    link_colliders()
+        .collision_groups(InteractionGroups::new(
+            KINEMATIC_ROBOT_GROUP,
+            Group::ALL.difference(KINEMATIC_ROBOT_GROUP),
+            InteractionTestMode::And,
+        ))
+        .active_collision_types(
+            ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_KINEMATIC,
+        )
+}
+
 /// The kinematic fidelity: where the links go for given joint positions, and the commanded motion.
 #[derive(Debug, Clone)]
 pub(super) struct KinematicArm {
     /// The base link's pose in the world.
-    base: crate::Pose,
+    pub(super) base: crate::Pose,
     /// Each kinematic body with the chain from the base link to its link.
-    links: Vec<(RigidBodyHandle, Chain)>,
+    pub(super) links: Vec<(RigidBodyHandle, Chain)>,
     /// The palm (the body the fingers are jointed to).
     pub(super) palm: RigidBodyHandle,
-    /// The finger bodies, driver's then follower's (the children of the finger joints).
+    /// The finger bodies, driver's then follower's (the children of the finger joints); a
+    /// linkage's pads.
     pub(super) finger_bodies: [RigidBodyHandle; 2],
+    /// A linkage's palm, a dynamic multibody root: its chain from the base link, to place it
+    /// at a posture. `None` for a finger pair, whose palm is kinematic.
+    pub(super) palm_chain: Option<Chain>,
     /// The commanded joint positions (the arm's, in order): where the links are after the next step.
     pub(super) q: Vec<f64>,
     /// The commanded joint velocities, rad/s.
@@ -83,20 +101,11 @@ pub(super) fn insert(
     let finger_links = &fingers.links;
     let finger_names = &fingers.joints;
     let arm_joints = &robot.profile.arm.joints;
-    let options = loader_options(
-        base,
-        link_colliders()
-            .collision_groups(InteractionGroups::new(
-                KINEMATIC_ROBOT_GROUP,
-                Group::ALL.difference(KINEMATIC_ROBOT_GROUP),
-                InteractionTestMode::And,
-            ))
-            .active_collision_types(
-                ActiveCollisionTypes::default() | ActiveCollisionTypes::KINEMATIC_KINEMATIC,
-            ),
-    );
-    let mut urdf_robot = UrdfRobot::from_robot(model.urdf(), options, Path::new("."));
-    let urdf = model.urdf();
+    let blueprint = kinematic_colliders();
+    let options = loader_options(base, blueprint.clone());
+    let urdf = robot.urdf_without_meshes()?;
+    let mut urdf_robot = UrdfRobot::from_robot(&urdf, options, Path::new("."));
+    add_mesh_colliders(robot, &mut urdf_robot, &blueprint);
     let unknown_link = |name: &str| RobotError::UnknownLink {
         file: model.source().to_string(),
         link: name.to_string(),
@@ -259,12 +268,13 @@ pub(super) fn insert(
         arm: take_joints(model, arm_joints, &inserted)?,
         fingers: finger_sim,
         links,
-        travel: fingers.travel,
+        mechanism: Mechanism::Pair(fingers.clone()),
         kinematic: Some(KinematicArm {
             base,
             links: chains,
             palm,
             finger_bodies,
+            palm_chain: None,
             q: vec![0.0; arm_joints.len()],
             v: vec![0.0; arm_joints.len()],
         }),
@@ -332,7 +342,11 @@ impl SimRobot {
                 body.set_next_kinematic_position(pose);
             }
         }
-        let each = (0.5 * opening).clamp(0.0, self.travel) as f32;
+        let travel = self.travel();
+        let Some(k) = self.kinematic.as_mut() else {
+            return;
+        };
+        let each = (0.5 * opening).clamp(0.0, travel) as f32;
         // The left finger `each` out from the palm, the right `2 each` out from the left.
         let mut parent = *world.bodies[k.palm].position();
         for ((joint, &finger), slide) in self

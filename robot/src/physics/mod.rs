@@ -10,8 +10,9 @@
 //!   jointed to the palm by prismatic impulse joints with the same force-capped motors, so the
 //!   pads still close on a bar with the grip force and contacts decide what they hold.
 
-mod fingers;
+mod gripper;
 mod kinematic;
+mod kinematic_linkage;
 mod multibody;
 
 use rapier3d::prelude::*;
@@ -118,12 +119,12 @@ pub struct SimJoint {
 pub struct SimRobot {
     /// Arm joints in the profile's order, base to flange.
     pub arm: Vec<SimJoint>,
-    /// Finger joints: the driver, then the one following it.
+    /// Gripper joints: the driver, then those following it.
     pub fingers: Vec<SimJoint>,
     /// Link bodies by URDF link name (empty frames such as the flange and TCP are merged away).
     pub links: Vec<(String, RigidBodyHandle)>,
-    /// Each finger's travel from closed, m (half the largest opening).
-    travel: f64,
+    /// How the gripper is driven.
+    mechanism: gripper::Mechanism,
     /// The kinematic fidelity's state; `None` for the multibody.
     kinematic: Option<kinematic::KinematicArm>,
 }
@@ -149,10 +150,16 @@ pub fn insert_robot_as(
     gains: MotorGains,
     dynamics: ArmDynamics,
 ) -> Result<SimRobot, RobotError> {
-    let fingers = fingers::finger_pair(robot)?;
-    match dynamics {
-        ArmDynamics::Multibody => multibody::insert(robot, &fingers, world, base, gains),
-        ArmDynamics::Kinematic => kinematic::insert(robot, &fingers, world, base, gains),
+    let mechanism = gripper::mechanism(robot)?;
+    match (dynamics, &mechanism) {
+        (ArmDynamics::Multibody, _) => multibody::insert(robot, mechanism, world, base, gains),
+        (ArmDynamics::Kinematic, gripper::Mechanism::Pair(pair)) => {
+            kinematic::insert(robot, pair, world, base, gains)
+        }
+        (ArmDynamics::Kinematic, gripper::Mechanism::Linkage(linkage)) => {
+            let linkage = linkage.clone();
+            kinematic_linkage::insert_linkage(robot, linkage, world, base, gains)
+        }
     }
 }
 
@@ -161,6 +168,31 @@ pub(super) fn link_colliders() -> ColliderBuilder {
     ColliderBuilder::default()
         .density(0.0)
         .friction(LINK_FRICTION)
+}
+
+/// Gives each link the robot's colliders for its meshes (taken out of the URDF the loader
+/// read), built like the loader's from `blueprint`.
+pub(super) fn add_mesh_colliders(
+    robot: &LoadedRobot,
+    urdf_robot: &mut rapier3d_urdf::UrdfRobot,
+    blueprint: &ColliderBuilder,
+) {
+    for link in &mut urdf_robot.links {
+        let name = &robot.urdf.links[link.urdf_link_index].name;
+        for mesh in robot.mesh_colliders().iter().filter(|m| &m.link == name) {
+            // Massless as the blueprint's, but given as such: rapier would otherwise integrate
+            // the mass of every convex part at each mass update (half an episode's time).
+            let mut builder = blueprint
+                .clone()
+                .position(pose_to_rapier(&mesh.origin))
+                .mass_properties(MassProperties::default());
+            builder.shape = mesh.shape.clone();
+            link.colliders.push(rapier3d_urdf::UrdfCollider {
+                collider: builder.build(),
+                visual: None,
+            });
+        }
+    }
 }
 
 /// How the URDF is loaded in either fidelity: fixed root at `base`, bodies that never sleep (a
@@ -230,19 +262,48 @@ impl SimRobot {
 
     /// Sets the gripper opening target (m between the pads, up to the largest opening), half on each finger.
     pub fn set_opening_target(&self, world: &mut PhysicsWorld, opening: f64) {
+        if let gripper::Mechanism::Linkage(linkage) = &self.mechanism {
+            let driver = linkage.position_for(opening);
+            set_target(world, &self.fingers[0], driver as f32);
+            return;
+        }
         if let Some(k) = &self.kinematic {
             // The grip joint closes to the opening; the centring joint keeps the left finger
             // at half the opening there is.
             let [left, right] = k.finger_states(world, &self.fingers);
-            let half = (0.5 * (left.0 + right.0)).clamp(0.0, self.travel);
-            let full = opening.clamp(0.0, 2.0 * self.travel);
+            let half = (0.5 * (left.0 + right.0)).clamp(0.0, self.travel());
+            let full = opening.clamp(0.0, 2.0 * self.travel());
             set_target(world, &self.fingers[0], half as f32);
             set_target(world, &self.fingers[1], full as f32);
             return;
         }
-        let each = (0.5 * opening).clamp(0.0, self.travel) as f32;
+        let each = (0.5 * opening).clamp(0.0, self.travel()) as f32;
         for joint in &self.fingers {
             set_target(world, joint, each);
+        }
+    }
+
+    /// Each finger's travel from closed, m: half the largest opening.
+    fn travel(&self) -> f64 {
+        match &self.mechanism {
+            gripper::Mechanism::Pair(pair) => pair.travel,
+            gripper::Mechanism::Linkage(linkage) => 0.5 * linkage.largest_opening(),
+        }
+    }
+
+    /// The driver's position as simulated (rad or m; a linkage is a multibody's).
+    fn driver_position(&self, world: &PhysicsWorld) -> f64 {
+        position(world, &self.fingers[0])
+    }
+
+    /// Every gripper joint's position as simulated (rad or m), in the order of
+    /// [`SimRobot::fingers`]: what the joint states of a recording show.
+    pub fn gripper_joint_positions(&self, world: &PhysicsWorld) -> Vec<f64> {
+        match &self.mechanism {
+            gripper::Mechanism::Pair(_) => self.finger_positions(world).to_vec(),
+            gripper::Mechanism::Linkage(_) => {
+                self.fingers.iter().map(|j| position(world, j)).collect()
+            }
         }
     }
 
@@ -274,6 +335,10 @@ impl SimRobot {
 
     /// The finger positions (m, left and right) as simulated; their sum is the opening.
     pub fn finger_positions(&self, world: &PhysicsWorld) -> [f64; 2] {
+        if let gripper::Mechanism::Linkage(linkage) = &self.mechanism {
+            let half = 0.5 * linkage.opening_at(self.driver_position(world));
+            return [half, half];
+        }
         if let Some(k) = &self.kinematic {
             let [left, right] = k.finger_states(world, &self.fingers);
             return [left.0, right.0];
@@ -357,52 +422,85 @@ pub(super) fn position(world: &PhysicsWorld, joint: &SimJoint) -> f64 {
         .map_or(f64::NAN, |link| link.joint().coords()[index] as f64)
 }
 
+/// Moves the multibody of `root` so that each joint of `goals` is at its goal, at once, and
+/// its bodies with it (forward kinematics from the root's body pose).
+fn displace(world: &mut PhysicsWorld, root: MultibodyJointHandle, goals: &[(&SimJoint, f64)]) {
+    let Some((multibody, _)) = world.multibody_joints.get_mut(root) else {
+        return;
+    };
+    multibody.forward_kinematics(&world.bodies, true);
+    let mut displacement = vec![0.0; multibody.ndofs()];
+    for &(joint, goal) in goals {
+        let Some(link) = joint
+            .multibody()
+            .and_then(|h| world.multibody_joints.get(h))
+            .and_then(|(m, id)| m.link(id))
+        else {
+            continue;
+        };
+        let index = match joint.axis {
+            JointAxis::AngX => REVOLUTE_COORDINATE,
+            _ => PRISMATIC_COORDINATE,
+        };
+        let now = link.joint().coords()[index] as f64;
+        let dof = link.assembly_id();
+        if let Some(slot) = displacement.get_mut(dof) {
+            *slot = (goal - now) as f32;
+        }
+    }
+    if let Some((multibody, _)) = world.multibody_joints.get_mut(root) {
+        multibody.apply_displacements(&displacement);
+        multibody.forward_kinematics(&world.bodies, true);
+        multibody.update_rigid_bodies(&mut world.bodies, true);
+    }
+}
+
 impl SimRobot {
     /// Puts the arm at `q` (rad) and the gripper at `opening` (m) at once, motors targeting
     /// them: the start of an episode (docs/method.md, Robot 3.4: settle the multibody, then
     /// displace it).
     pub fn set_posture(&mut self, world: &mut PhysicsWorld, q: &[f64], opening: f64) {
+        let gripper_goals: Vec<f64> = match &self.mechanism {
+            gripper::Mechanism::Pair(pair) => {
+                vec![(0.5 * opening).clamp(0.0, pair.travel); self.fingers.len()]
+            }
+            gripper::Mechanism::Linkage(linkage) => linkage
+                .joint_values(linkage.position_for(opening))
+                .into_iter()
+                .map(|(_, v)| v)
+                .collect(),
+        };
         if self.kinematic.is_some() {
             self.set_kinematic_posture(world, q, opening);
+            // A linkage's palm roots the gripper's own multibody: put it where the arm holds
+            // it, and the linkage at the opening.
+            let palm = self.kinematic.as_ref().and_then(|k| {
+                let chain = k.palm_chain.as_ref()?;
+                let local = chain.forward(q).ok()?;
+                Some((k.palm, pose_to_rapier(&(k.base * local))))
+            });
+            if let (Some((handle, pose)), Some(root)) = (palm, self.fingers[0].multibody()) {
+                if let Some(body) = world.bodies.get_mut(handle) {
+                    body.set_position(pose, true);
+                    body.set_linvel(Vector::ZERO, true);
+                    body.set_angvel(Vector::ZERO, true);
+                }
+                let goals: Vec<(&SimJoint, f64)> = self.fingers.iter().zip(gripper_goals).collect();
+                displace(world, root, &goals);
+                self.set_opening_target(world, opening);
+            }
             return;
         }
         let Some(root) = self.arm[0].multibody() else {
             return;
         };
-        let Some((multibody, _)) = world.multibody_joints.get_mut(root) else {
-            return;
-        };
-        multibody.forward_kinematics(&world.bodies, true);
-        let mut displacement = vec![0.0; multibody.ndofs()];
-        let each = (0.5 * opening).clamp(0.0, self.travel);
-        let goals = self
+        let goals: Vec<(&SimJoint, f64)> = self
             .arm
             .iter()
             .zip(q.iter().copied())
-            .chain(self.fingers.iter().map(|f| (f, each)));
-        for (joint, goal) in goals {
-            let Some(link) = joint
-                .multibody()
-                .and_then(|h| world.multibody_joints.get(h))
-                .and_then(|(m, id)| m.link(id))
-            else {
-                continue;
-            };
-            let index = match joint.axis {
-                JointAxis::AngX => REVOLUTE_COORDINATE,
-                _ => PRISMATIC_COORDINATE,
-            };
-            let now = link.joint().coords()[index] as f64;
-            let dof = link.assembly_id();
-            if let Some(slot) = displacement.get_mut(dof) {
-                *slot = (goal - now) as f32;
-            }
-        }
-        if let Some((multibody, _)) = world.multibody_joints.get_mut(root) {
-            multibody.apply_displacements(&displacement);
-            multibody.forward_kinematics(&world.bodies, true);
-            multibody.update_rigid_bodies(&mut world.bodies, true);
-        }
+            .chain(self.fingers.iter().zip(gripper_goals))
+            .collect();
+        displace(world, root, &goals);
         let targets: Vec<f64> = q.to_vec();
         self.set_arm_motion(world, &targets, &vec![0.0; targets.len()]);
         self.set_opening_target(world, opening);
@@ -449,10 +547,20 @@ impl SimRobot {
 
     /// Caps the finger motors' force: the grip force once the pads are on an object.
     pub fn set_grip_force(&self, world: &mut PhysicsWorld, force: f64) {
-        // In the kinematic fidelity the grip is the second finger joint's alone.
-        let skip = usize::from(self.kinematic.is_some());
-        for joint in self.fingers.iter().skip(skip) {
-            let cap = force.min(joint.effort as f64) as f32;
+        // A linkage's driver presses both pads: its torque is the force times the lever
+        // (virtual work over the opening); the followers only follow.
+        let (joints, lever) = match &self.mechanism {
+            gripper::Mechanism::Linkage(linkage) => (
+                &self.fingers[..1],
+                linkage.opening_rate(self.driver_position(world)),
+            ),
+            // In the kinematic fidelity the grip is the second finger joint's alone.
+            gripper::Mechanism::Pair(_) => {
+                (&self.fingers[usize::from(self.kinematic.is_some())..], 1.0)
+            }
+        };
+        for joint in joints {
+            let cap = (force * lever).min(joint.effort as f64) as f32;
             match joint.handle {
                 JointHandle::Multibody(handle) => {
                     if let Some((multibody, link)) = world.multibody_joints.get_mut(handle) {
@@ -473,6 +581,12 @@ impl SimRobot {
 
     /// The finger speeds (m/s, left and right) as simulated.
     pub fn finger_speeds(&self, world: &PhysicsWorld) -> [f64; 2] {
+        if let gripper::Mechanism::Linkage(linkage) = &self.mechanism {
+            let driver = self.driver_position(world);
+            let rate = self.joint_speed(world, &self.fingers[0]);
+            let half = 0.5 * linkage.opening_slope(driver) * rate;
+            return [half, half];
+        }
         [
             self.joint_speed(world, &self.fingers[0]),
             self.joint_speed(world, &self.fingers[1]),

@@ -1,10 +1,55 @@
-//! The gripper as the physics simulates it: two prismatic fingers, the second following the
-//! first one for one, each travelling half the largest opening (the RG2 of the primitive
-//! robot, or any parallel gripper a profile describes that way).
+//! The gripper as the physics simulates it, one of two mechanisms:
+//! - a finger pair: two prismatic fingers, the second following the first one for one, each
+//!   travelling half the largest opening (the RG2 of the primitive robot, or any parallel
+//!   gripper a profile describes that way);
+//! - a linkage ([`crate::linkage`]): one driver and followers by `<mimic>`, the opening a
+//!   function of the driver (the published RG2).
+
+use std::sync::Arc;
 
 use crate::error::RobotError;
+use crate::linkage::Linkage;
 use crate::loader::LoadedRobot;
 use crate::model::JointKind;
+
+/// How the gripper is driven.
+#[derive(Debug, Clone)]
+pub(super) enum Mechanism {
+    /// Two prismatic fingers.
+    Pair(FingerPair),
+    /// A driver and its followers.
+    Linkage(Arc<Linkage>),
+}
+
+impl Mechanism {
+    /// The gripper's joints, the driver first.
+    pub(super) fn joints(&self) -> Vec<String> {
+        match self {
+            Mechanism::Pair(pair) => pair.joints.to_vec(),
+            Mechanism::Linkage(linkage) => std::iter::once(linkage.driver.clone())
+                .chain(linkage.followers.iter().map(|f| f.name.clone()))
+                .collect(),
+        }
+    }
+}
+
+/// The mechanism of `robot`'s gripper: a finger pair when it is two prismatic fingers one
+/// following the other one for one, else a linkage.
+pub(super) fn mechanism(robot: &LoadedRobot) -> Result<Mechanism, RobotError> {
+    let joints = robot.gripper_joints();
+    let prismatic = |name: &str| {
+        robot
+            .model
+            .joint(name)
+            .is_some_and(|j| j.kind == JointKind::Prismatic)
+    };
+    let pair = matches!(joints.as_slice(), [d, f] if prismatic(&d.name) && prismatic(&f.name)
+        && f.follows.as_ref().is_some_and(|(_, m, o)| *m == 1.0 && *o == 0.0));
+    if pair {
+        return finger_pair(robot).map(Mechanism::Pair);
+    }
+    robot.linkage().map(Mechanism::Linkage)
+}
 
 /// The two fingers: their joints (driver, follower) and links, and each one's travel.
 #[derive(Debug, Clone)]
@@ -18,7 +63,7 @@ pub(super) struct FingerPair {
 }
 
 /// The finger pair of `robot`, or why its gripper is not one.
-pub(super) fn finger_pair(robot: &LoadedRobot) -> Result<FingerPair, RobotError> {
+fn finger_pair(robot: &LoadedRobot) -> Result<FingerPair, RobotError> {
     let unsupported = |problem: String| RobotError::Invalid {
         file: robot.model.source().to_string(),
         element: format!("gripper `{}`", robot.profile.gripper.driver),
