@@ -3,7 +3,7 @@
 
 use nalgebra::{Translation3, UnitQuaternion};
 use rapier3d::prelude::PhysicsWorld;
-use robot::{JointKind, Pose, RobotModel};
+use robot::{JointKind, Pose, UrdfModel};
 
 use foxglove::messages::{FrameTransform, JointState, Quaternion, Timestamp, Vector3};
 
@@ -80,7 +80,7 @@ pub fn frame_transform(parent: &str, child: &str, pose: &Pose, stamp: Timestamp)
 /// Every frame of the robot: world -> base link, then one per URDF joint (joints that are not
 /// simulated, such as fixed ones, at position 0).
 pub fn robot_transforms(
-    model: &RobotModel,
+    model: &UrdfModel,
     base: &Pose,
     joints: &[JointValue],
     stamp: Timestamp,

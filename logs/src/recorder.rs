@@ -109,7 +109,7 @@ pub struct Recorder {
     path: PathBuf,
     writer: Writer,
     /// The robot recorded (its model moves `/tf`; its URDF is attached as written).
-    robot: std::sync::Arc<robot::LoadedRobot>,
+    robot: std::sync::Arc<robot::Description>,
     /// The URDF `/robot_description` carries: its visual meshes embedded as `data:` URIs.
     display_urdf: std::sync::Arc<str>,
     layout: scenarios::Layout,

@@ -3,13 +3,13 @@
 
 use logs::kinematics::{joint_transform, joint_values};
 use robot::physics::pose_from_rapier;
-use robot::{Pose, RobotModel, Skill};
+use robot::{Pose, Skill, UrdfModel};
 use scenarios::Scenario;
 use sim::packing::Packing;
 use sim::SceneSettings;
 
 /// The pose of `link` in the world from the base pose and the joint positions.
-fn chain_pose(model: &RobotModel, base: &Pose, q: &[(String, f64)], link: &str) -> Pose {
+fn chain_pose(model: &UrdfModel, base: &Pose, q: &[(String, f64)], link: &str) -> Pose {
     let mut pose = Pose::identity();
     let mut current = link.to_string();
     while let Some(joint) = model.joints().iter().find(|j| j.child == current) {
@@ -29,7 +29,7 @@ fn tf_chain_matches_the_simulated_links() {
     let mut scene =
         Packing::scene(&scenario.layout, scenario.script, SceneSettings::default()).expect("scene");
     scene.command(Skill::Pick(0));
-    let model = RobotModel::iiwa14_rg2().expect("model");
+    let model = UrdfModel::iiwa14_rg2().expect("model");
     let start = joint_values(scene.robot(), scene.world());
     let mut moved = 0.0f64;
     for step in 0..400 {

@@ -107,7 +107,7 @@ fn every_field_message_has_sixty_values() {
 #[test]
 fn every_tf_child_frame_is_a_urdf_link() {
     let (_, r, _) = recorded();
-    let model = robot::RobotModel::iiwa14_rg2().expect("model");
+    let model = robot::UrdfModel::iiwa14_rg2().expect("model");
     let links: BTreeSet<&str> = model.links().iter().map(|l| l.name.as_str()).collect();
     let tf: Vec<(u64, FrameTransforms)> = r.decode_topic(topics::TF).expect("decodes");
     assert!(!tf.is_empty());

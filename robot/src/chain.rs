@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::RobotError;
-use crate::model::{JointKind, JointLimits, RobotModel};
+use crate::model::{JointKind, JointLimits, UrdfModel};
 use crate::Pose;
 
 /// How one step of a chain moves.
@@ -34,7 +34,7 @@ pub struct Chain {
     moving: Vec<usize>,
 }
 
-impl RobotModel {
+impl UrdfModel {
     /// The chain from `base` down to `tip` (both link names).
     pub fn chain(&self, base: &str, tip: &str) -> Result<Chain, RobotError> {
         let unknown = |link: &str| RobotError::UnknownLink {

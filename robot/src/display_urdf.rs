@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use base64::Engine;
 
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 use crate::package::{MeshError, MeshResolver};
 
 /// The GLB container's magic, version and chunk types (glTF 2.0, section 4.4).
@@ -42,7 +42,7 @@ pub enum DisplayUrdfError {
     },
 }
 
-impl LoadedRobot {
+impl Description {
     /// The robot's URDF as a viewer draws it (see the module), made once and then shared.
     pub fn display_urdf(&self) -> Result<std::sync::Arc<str>, DisplayUrdfError> {
         if let Some(text) = self.display_urdf.get() {
@@ -53,7 +53,7 @@ impl LoadedRobot {
     }
 }
 
-fn embed_visual_meshes(robot: &LoadedRobot) -> Result<String, DisplayUrdfError> {
+fn embed_visual_meshes(robot: &Description) -> Result<String, DisplayUrdfError> {
     let text = &robot.urdf_text;
     if !text.contains("<mesh") {
         return Ok(text.clone());

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-/// What can go wrong reading a URDF into a [`crate::RobotModel`] or using its chains.
+/// What can go wrong reading a URDF into a [`crate::UrdfModel`] or using its chains.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
     /// Skill or motion settings are unusable.

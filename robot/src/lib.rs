@@ -5,7 +5,7 @@
 //! - [`robots`]: the shipped robots by name, and any profile file, loaded once per process;
 //! - [`description`]: the default (primitive) robot's profile and URDF as compiled in, and the
 //!   names in its URDF (for tests and tools; running code reads names from a profile);
-//! - [`model`]: the URDF read into a validated [`RobotModel`] (joints, limits, links, masses);
+//! - [`model`]: the URDF read into a validated [`UrdfModel`] (joints, limits, links, masses);
 //! - [`chain`]: serial [`Chain`]s of the model, forward kinematics and Jacobians;
 //! - [`ik`]: damped-least-squares inverse kinematics within the joint limits;
 //! - [`motion`]: joint targets moved toward a goal within the velocity limits;
@@ -50,8 +50,8 @@ pub mod trajectory;
 pub use chain::Chain;
 pub use error::{IkError, RobotError, SkillError};
 pub use ik::{IkOptions, IkSolution};
-pub use loader::{load, GripperJoint, LoadError, LoadedRobot};
-pub use model::{Inertial, Joint, JointKind, JointLimits, Link, RobotModel};
+pub use loader::{load, Description, GripperJoint, LoadError};
+pub use model::{Inertial, Joint, JointKind, JointLimits, Link, UrdfModel};
 pub use profile::{ProfileError, RobotProfile};
 pub use skill_runtime::Robot;
 pub use skills::{ObjectView, Skill, SkillContext, SkillSettings, SkillStatus};

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use nalgebra::{Point3, Vector3};
 
 use crate::error::RobotError;
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 use crate::model::JointKind;
 use crate::urdf_rs;
 
@@ -36,7 +36,7 @@ pub struct Linkage {
     pub driver: String,
     /// Whether the driver is revolute (else prismatic).
     pub revolute: bool,
-    /// Every follower, in the order of [`LoadedRobot::gripper_joints`].
+    /// Every follower, in the order of [`Description::gripper_joints`].
     pub followers: Vec<Follower>,
     /// The driver's effort limit (N m or N).
     pub effort: f64,
@@ -50,7 +50,7 @@ impl Linkage {
     /// The linkage of `robot`'s gripper, or why it has none: a follower whose chain is not the
     /// gripper's, finger links without collision geometry, or an opening that does not change
     /// one way over the driver's range.
-    pub fn of(robot: &LoadedRobot) -> Result<Self, RobotError> {
+    pub fn of(robot: &Description) -> Result<Self, RobotError> {
         let model = &robot.model;
         let gripper = &robot.profile.gripper;
         let invalid = |problem: String| RobotError::Invalid {
@@ -258,7 +258,7 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 
 /// The points of `link`'s collision geometry in the link frame: its mesh colliders' vertices
 /// and its boxes' corners.
-fn pad_points(robot: &LoadedRobot, link: &str) -> Result<Vec<Point3<f64>>, RobotError> {
+fn pad_points(robot: &Description, link: &str) -> Result<Vec<Point3<f64>>, RobotError> {
     let mut points: Vec<Point3<f64>> = robot
         .mesh_colliders()
         .iter()

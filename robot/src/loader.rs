@@ -9,7 +9,7 @@ use crate::chain::Chain;
 use crate::collision_cache::{CacheOutcome, CollisionCache, CollisionCacheError};
 use crate::convex_parts::{Approximation, ConvexParts};
 use crate::error::RobotError;
-use crate::model::RobotModel;
+use crate::model::UrdfModel;
 use crate::package::{MeshError, MeshResolver};
 use crate::profile::{CollisionShape, ProfileError, RobotProfile};
 use crate::urdf_rs;
@@ -53,25 +53,25 @@ pub enum LoadError {
 
 /// A robot read through its profile.
 #[derive(Debug, Clone)]
-pub struct LoadedRobot {
+pub struct Description {
     /// The profile, its paths made relative to the working directory.
     pub profile: RobotProfile,
     /// The model, checked against the profile; its URDF holds the resolved mesh paths.
-    pub model: RobotModel,
+    pub model: UrdfModel,
     /// The URDF with every mesh filename replaced by the absolute path of its file.
     pub urdf: urdf_rs::Robot,
     /// The URDF as written (recordings carry it).
     pub urdf_text: String,
-    /// The colliders standing in for its convex-made meshes ([`LoadedRobot::prepare_mesh_colliders`]).
+    /// The colliders standing in for its convex-made meshes ([`Description::prepare_mesh_colliders`]).
     pub(crate) mesh_colliders: Vec<crate::mesh_colliders::MeshCollider>,
-    /// The gripper's linkage, found on first use ([`LoadedRobot::linkage`]).
+    /// The gripper's linkage, found on first use ([`Description::linkage`]).
     pub(crate) linkage: std::sync::OnceLock<std::sync::Arc<crate::linkage::Linkage>>,
-    /// The URDF a viewer draws, made on first use ([`LoadedRobot::display_urdf`]).
+    /// The URDF a viewer draws, made on first use ([`Description::display_urdf`]).
     pub(crate) display_urdf: std::sync::OnceLock<std::sync::Arc<str>>,
 }
 
 /// Reads the profile at `profile_path`, then its URDF, resolving every mesh (see the module).
-pub fn load(profile_path: &Path) -> Result<LoadedRobot, LoadError> {
+pub fn load(profile_path: &Path) -> Result<Description, LoadError> {
     let profile = RobotProfile::load(profile_path)?;
     let path = &profile.urdf;
     let read = |source| LoadError::ReadUrdf {
@@ -98,7 +98,7 @@ pub fn load_text(
     origin: &str,
     urdf_text: &str,
     urdf_dir: &Path,
-) -> Result<LoadedRobot, LoadError> {
+) -> Result<Description, LoadError> {
     let profile = RobotProfile::from_toml(profile_text, origin)?;
     assemble(profile, origin, urdf_text, urdf_dir)
 }
@@ -109,16 +109,16 @@ fn assemble(
     origin: &str,
     xml: &str,
     urdf_dir: &Path,
-) -> Result<LoadedRobot, LoadError> {
+) -> Result<Description, LoadError> {
     let source = profile.urdf.display().to_string();
     let mut urdf = urdf_rs::read_from_string(xml).map_err(|e| RobotError::Parse {
         file: source.clone(),
         source: e,
     })?;
     MeshResolver::new(urdf_dir, profile.packages.clone()).resolve_robot(&mut urdf)?;
-    let model = RobotModel::from_urdf(&urdf, &source)?;
+    let model = UrdfModel::from_urdf(&urdf, &source)?;
     profile.check_model(&model, origin)?;
-    Ok(LoadedRobot {
+    Ok(Description {
         profile,
         model,
         urdf,
@@ -167,7 +167,7 @@ impl ConvexCollision {
     }
 }
 
-impl LoadedRobot {
+impl Description {
     /// The approximation the profile gives `link`'s meshes, if any.
     pub fn approximation(&self, link: &str) -> Option<Approximation> {
         match self.profile.collision.of(link) {
@@ -221,7 +221,7 @@ pub struct GripperJoint {
     pub follows: Option<(String, f64, f64)>,
 }
 
-impl LoadedRobot {
+impl Description {
     /// The gripper as a linkage (see [`crate::linkage`]), found once and then shared.
     pub fn linkage(&self) -> Result<std::sync::Arc<crate::linkage::Linkage>, RobotError> {
         if let Some(linkage) = self.linkage.get() {
@@ -242,7 +242,7 @@ impl LoadedRobot {
         self.arm_chain(&self.profile.arm.tcp_link)
     }
 
-    /// The arm from its base link to the flange, checked like [`LoadedRobot::tool_chain`].
+    /// The arm from its base link to the flange, checked like [`Description::tool_chain`].
     pub fn flange_chain(&self) -> Result<Chain, RobotError> {
         self.arm_chain(&self.profile.arm.flange_link)
     }

@@ -6,7 +6,7 @@ use rapier3d::prelude::SharedShape;
 
 use crate::collision_cache::{CollisionCache, CollisionCacheError};
 use crate::error::RobotError;
-use crate::loader::{ConvexCollision, LoadedRobot};
+use crate::loader::{ConvexCollision, Description};
 use crate::model::read_pose;
 use crate::urdf_rs;
 use crate::Pose;
@@ -40,7 +40,7 @@ pub enum MeshColliderError {
 
 /// The colliders of every mesh in `convex`.
 pub fn mesh_colliders(
-    robot: &LoadedRobot,
+    robot: &Description,
     convex: &ConvexCollision,
 ) -> Result<Vec<MeshCollider>, RobotError> {
     let invalid = |link: &str, index: usize, problem: &str| RobotError::Invalid {
@@ -85,9 +85,9 @@ pub fn mesh_colliders(
     Ok(colliders)
 }
 
-impl LoadedRobot {
+impl Description {
     /// Makes the colliders of every mesh the profile makes convex, through `cache`, and keeps
-    /// them with the robot (see [`LoadedRobot::mesh_colliders`]).
+    /// them with the robot (see [`Description::mesh_colliders`]).
     pub fn prepare_mesh_colliders(
         &mut self,
         cache: &CollisionCache,
@@ -99,13 +99,13 @@ impl LoadedRobot {
         Ok(())
     }
 
-    /// The mesh colliders made by [`LoadedRobot::prepare_mesh_colliders`] (empty before).
+    /// The mesh colliders made by [`Description::prepare_mesh_colliders`] (empty before).
     pub fn mesh_colliders(&self) -> &[MeshCollider] {
         &self.mesh_colliders
     }
 
     /// The URDF physics loads: every mesh `<collision>` taken out (rapier3d-urdf reads no
-    /// meshes), and whether each was; [`LoadedRobot::mesh_colliders`] stand in for them.
+    /// meshes), and whether each was; [`Description::mesh_colliders`] stand in for them.
     pub(crate) fn urdf_without_meshes(&self) -> Result<urdf_rs::Robot, RobotError> {
         let mut urdf = self.urdf.clone();
         for link in &mut urdf.links {

@@ -106,7 +106,7 @@ pub struct Link {
 /// A robot read from a URDF and checked: unique names, one root, a tree, finite numbers, and
 /// limits on every moving joint.
 #[derive(Debug, Clone)]
-pub struct RobotModel {
+pub struct UrdfModel {
     name: String,
     source: String,
     links: Vec<Link>,
@@ -115,7 +115,7 @@ pub struct RobotModel {
     urdf: urdf_rs::Robot,
 }
 
-impl RobotModel {
+impl UrdfModel {
     /// The primitive iiwa 14 R820 with the RG2's model (the embedded
     /// `robot/robots/iiwa14-rg2-primitive/iiwa14_rg2.urdf`), for tests and tools.
     pub fn iiwa14_rg2() -> Result<Self, RobotError> {

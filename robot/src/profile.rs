@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::convex_parts::VhacdSettings;
-use crate::model::{JointKind, RobotModel};
+use crate::model::{JointKind, UrdfModel};
 
 /// Largest profile file read, bytes: a profile is a page of names and numbers.
 pub const MAX_PROFILE_BYTES: u64 = 1 << 20;
@@ -311,7 +311,7 @@ impl RobotProfile {
 
     /// Every way the profile does not fit `model`: names that are not there, joints of the
     /// wrong kind, a home pose outside the limits, a driver that cannot move.
-    pub fn model_problems(&self, model: &RobotModel) -> Vec<String> {
+    pub fn model_problems(&self, model: &UrdfModel) -> Vec<String> {
         let mut problems = Vec::new();
         for (what, link) in [
             ("arm.base_link", &self.arm.base_link),
@@ -375,7 +375,7 @@ impl RobotProfile {
     }
 
     /// [`RobotProfile::model_problems`] as an error naming `origin`.
-    pub fn check_model(&self, model: &RobotModel, origin: &str) -> Result<(), ProfileError> {
+    pub fn check_model(&self, model: &UrdfModel, origin: &str) -> Result<(), ProfileError> {
         let problems = self.model_problems(model);
         if problems.is_empty() {
             Ok(())

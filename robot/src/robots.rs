@@ -9,7 +9,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::collision_cache::CollisionCache;
 use crate::description::{IIWA14_RG2_PROFILE, IIWA14_RG2_PROFILE_PATH, IIWA14_RG2_URDF};
-use crate::loader::{load, load_text, LoadError, LoadedRobot};
+use crate::loader::{load, load_text, Description, LoadError};
 
 /// neatfield's own model of the iiwa 14 with the RG2 (primitive shapes), compiled in.
 pub const PRIMITIVE: &str = "iiwa14-rg2-primitive";
@@ -40,8 +40,8 @@ const PUBLISHED_PROFILE: &str = concat!(
 
 /// The robot `name_or_file` names: a shipped robot's name, else a profile file. Loaded once per
 /// process; a failed load is not kept, so a fixed file is read again.
-pub fn resolve(name_or_file: &str) -> Result<Arc<LoadedRobot>, LoadError> {
-    static LOADED: OnceLock<Mutex<BTreeMap<String, Arc<LoadedRobot>>>> = OnceLock::new();
+pub fn resolve(name_or_file: &str) -> Result<Arc<Description>, LoadError> {
+    static LOADED: OnceLock<Mutex<BTreeMap<String, Arc<Description>>>> = OnceLock::new();
     let loaded = LOADED.get_or_init(Default::default);
     // A poisoned lock only means another thread panicked while inserting; the map is intact.
     if let Some(robot) = loaded

@@ -2,7 +2,7 @@
 
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use robot::ik::{self, IkOptions};
-use robot::{Pose, RobotModel};
+use robot::{Pose, UrdfModel};
 
 /// docs/method.md, Robot 1.1: heights of A1..A7 above the mounting face at q = 0.
 const JOINT_HEIGHTS: [f64; 7] = [0.1475, 0.360, 0.588, 0.780, 0.9875, 1.180, 1.271];
@@ -16,7 +16,7 @@ const READY: [f64; 7] = [0.0, 0.5, 0.0, -1.3, 0.0, 1.3416, 0.0];
 
 #[test]
 fn at_q_zero_every_joint_and_the_flange_are_at_the_tabled_heights() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let flange = model
         .chain(
             robot::description::BASE_LINK,
@@ -63,7 +63,7 @@ fn at_q_zero_every_joint_and_the_flange_are_at_the_tabled_heights() {
 fn reach_from_the_shoulder_is_the_r820_plus_the_flange() {
     // A2 at 90 deg lays the arm out horizontally: the flange is 0.42 + 0.40 + 0.126 = 0.946 m from
     // the A2 axis, at the shoulder height.
-    let chain = RobotModel::iiwa14_rg2()
+    let chain = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(
             robot::description::BASE_LINK,
@@ -80,7 +80,7 @@ fn reach_from_the_shoulder_is_the_r820_plus_the_flange() {
 
 #[test]
 fn the_jacobian_matches_finite_differences_of_forward_kinematics() {
-    let chain = RobotModel::iiwa14_rg2()
+    let chain = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();
@@ -122,7 +122,7 @@ fn downward(x: f64, y: f64, z: f64, yaw: f64) -> Pose {
 /// front of the base, y from -0.3 to +0.3 m; the scene will fix the real placement.
 #[test]
 fn ik_reaches_pick_poses_over_the_whole_60_cm_section_within_the_limits() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let chain = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();
@@ -170,7 +170,7 @@ fn ik_reaches_pick_poses_over_the_whole_60_cm_section_within_the_limits() {
 
 #[test]
 fn ik_stays_within_the_limits_when_the_target_is_out_of_reach() {
-    let chain = RobotModel::iiwa14_rg2()
+    let chain = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();
@@ -189,7 +189,7 @@ fn ik_stays_within_the_limits_when_the_target_is_out_of_reach() {
 
 #[test]
 fn ik_rejects_a_bad_seed_or_target() {
-    let chain = RobotModel::iiwa14_rg2()
+    let chain = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();

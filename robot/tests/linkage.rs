@@ -3,7 +3,7 @@
 //! stays at its mimic of `finger_joint`, open, closing and at rest.
 
 use rapier3d::prelude::*;
-use robot::physics::{insert_robot_as, ArmDynamics, MotorGains, SimRobot};
+use robot::physics::{insert_robot_as, ArmDynamics, Articulation, MotorGains};
 use robot::robots::{resolve, PUBLISHED};
 
 const DT: f32 = 1.0 / 240.0;
@@ -48,7 +48,7 @@ fn world() -> PhysicsWorld {
 
 /// Every follower's simulated position against its mimic of the driver's.
 fn worst_mimic_error(
-    robot: &SimRobot,
+    robot: &Articulation,
     world: &PhysicsWorld,
     linkage: &robot::linkage::Linkage,
 ) -> f64 {

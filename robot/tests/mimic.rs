@@ -2,7 +2,7 @@
 //! export writes its `left_outer_proximal_finger_joint`) is accepted and moves as its mimic says,
 //! over its leader's range; one with no leader to lend limits, or without a mimic, is refused.
 
-use robot::RobotModel;
+use robot::UrdfModel;
 
 /// A driver with OnRobot's limits and one follower, written as `follower` says.
 fn gripper(follower: &str) -> String {
@@ -36,7 +36,7 @@ fn a_follower_with_limits_0_0_takes_its_leaders_range_through_the_mimic() {
         let xml = gripper(&format!(
             r#"{LIMITS_0_0}<mimic joint="finger_joint" multiplier="{multiplier}" offset="{offset}"/>"#
         ));
-        let model = RobotModel::from_urdf_str(&xml, "g.urdf").expect("accepted");
+        let model = UrdfModel::from_urdf_str(&xml, "g.urdf").expect("accepted");
         let joint = model.joint("follower").expect("joint");
         let mimic = joint.mimic.as_ref().expect("follows");
         assert_eq!(mimic.joint, "finger_joint");
@@ -56,7 +56,7 @@ fn a_follower_with_limits_of_its_own_keeps_them() {
     let xml = gripper(
         r#"<limit lower="-0.5" upper="0.5" effort="10" velocity="1"/><mimic joint="finger_joint"/>"#,
     );
-    let model = RobotModel::from_urdf_str(&xml, "g.urdf").expect("accepted");
+    let model = UrdfModel::from_urdf_str(&xml, "g.urdf").expect("accepted");
     let joint = model.joint("follower").expect("joint");
     assert!(!joint.mimic.as_ref().expect("follows").limits_from_leader);
     let l = joint.limits.expect("limits");
@@ -67,7 +67,7 @@ fn a_follower_with_limits_of_its_own_keeps_them() {
 }
 
 fn error_of(xml: &str) -> String {
-    match RobotModel::from_urdf_str(xml, "g.urdf") {
+    match UrdfModel::from_urdf_str(xml, "g.urdf") {
         Err(e) => e.to_string(),
         Ok(_) => panic!("expected an error for {xml}"),
     }

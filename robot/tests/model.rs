@@ -3,7 +3,7 @@
 use robot::description::{
     ARM_JOINTS, ARM_LINKS, FINGER_JOINTS, IIWA14_RG2_URDF, IIWA14_RG2_URDF_FILE,
 };
-use robot::{JointKind, RobotError, RobotModel};
+use robot::{JointKind, RobotError, UrdfModel};
 
 /// docs/method.md, Robot 1.1: (limit deg, velocity deg/s, velocity rad/s as tabled, effort Nm)
 /// for A1..A7.
@@ -24,7 +24,7 @@ const MASSES: [f64; 8] = [
 
 #[test]
 fn every_arm_joint_has_the_tabled_position_velocity_and_effort_limits() {
-    let model = RobotModel::iiwa14_rg2().expect("shipped URDF loads");
+    let model = UrdfModel::iiwa14_rg2().expect("shipped URDF loads");
     for (name, &(limit_deg, vel_deg, vel_rad, effort)) in ARM_JOINTS.iter().zip(&LIMITS) {
         let joint = model
             .joint(name)
@@ -59,7 +59,7 @@ fn every_arm_joint_has_the_tabled_position_velocity_and_effort_limits() {
 
 #[test]
 fn the_arm_chain_lists_a1_to_a7_with_their_limits() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let chain = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();
@@ -79,7 +79,7 @@ fn the_arm_chain_lists_a1_to_a7_with_their_limits() {
 
 #[test]
 fn arm_mass_is_the_kuka_29_9_kg_and_each_link_matches_the_table() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     for (name, &mass) in ARM_LINKS.iter().zip(&MASSES) {
         let got = model
             .link(name)
@@ -99,7 +99,7 @@ fn arm_mass_is_the_kuka_29_9_kg_and_each_link_matches_the_table() {
 
 #[test]
 fn gripper_fingers_open_0_to_55_mm_each_at_40_n_and_the_right_mimics_the_left() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     for name in FINGER_JOINTS {
         let joint = model.joint(name).unwrap();
         assert_eq!(joint.kind, JointKind::Prismatic);
@@ -154,10 +154,10 @@ fn the_urdf_parses_with_rapier3d_urdf_and_its_urdf_rs() {
 
 #[test]
 fn the_file_on_disk_is_the_embedded_one() {
-    let from_file = RobotModel::from_urdf_file(IIWA14_RG2_URDF_FILE).unwrap();
+    let from_file = UrdfModel::from_urdf_file(IIWA14_RG2_URDF_FILE).unwrap();
     assert_eq!(
         from_file.joints().len(),
-        RobotModel::iiwa14_rg2().unwrap().joints().len()
+        UrdfModel::iiwa14_rg2().unwrap().joints().len()
     );
     assert_eq!(
         std::fs::read_to_string(IIWA14_RG2_URDF_FILE).unwrap(),
@@ -172,7 +172,7 @@ fn edited(from: &str, to: &str) -> String {
 }
 
 fn error_of(xml: &str) -> String {
-    match RobotModel::from_urdf_str(xml, "bad.urdf") {
+    match UrdfModel::from_urdf_str(xml, "bad.urdf") {
         Ok(_) => panic!("accepted a bad URDF"),
         Err(e) => e.to_string(),
     }
@@ -256,7 +256,7 @@ fn malformed_urdfs_give_errors_naming_the_file_and_element() {
 
 #[test]
 fn a_missing_file_names_the_path() {
-    match RobotModel::from_urdf_file("/nonexistent/robot.urdf") {
+    match UrdfModel::from_urdf_file("/nonexistent/robot.urdf") {
         Err(e @ RobotError::Read { .. }) => {
             assert!(e.to_string().contains("/nonexistent/robot.urdf"))
         }
@@ -266,7 +266,7 @@ fn a_missing_file_names_the_path() {
 
 #[test]
 fn unknown_links_and_inverted_chains_are_errors() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     assert!(matches!(
         model.chain("iiwa_link_0", "nope"),
         Err(RobotError::UnknownLink { .. })

@@ -1,11 +1,11 @@
 //! Rate-limited joint targets.
 
 use robot::motion::step_toward;
-use robot::RobotModel;
+use robot::UrdfModel;
 
 #[test]
 fn targets_move_no_faster_than_the_velocity_limits_and_arrive_together() {
-    let limits = RobotModel::iiwa14_rg2()
+    let limits = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()
@@ -44,7 +44,7 @@ fn targets_move_no_faster_than_the_velocity_limits_and_arrive_together() {
 
 #[test]
 fn a_goal_beyond_the_limits_stops_at_the_limits() {
-    let limits = RobotModel::iiwa14_rg2()
+    let limits = UrdfModel::iiwa14_rg2()
         .unwrap()
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()

@@ -4,13 +4,13 @@
 use rapier3d::prelude::*;
 use robot::description::{ARM_JOINTS, TCP_LINK};
 use robot::ik::{self, IkOptions};
-use robot::physics::{insert_robot, MotorGains, SimRobot};
-use robot::{motion, Pose as RobotPose, RobotModel};
+use robot::physics::{insert_robot, Articulation, MotorGains};
+use robot::{motion, Pose as RobotPose, UrdfModel};
 
 const DT: f64 = 1.0 / 240.0;
 const READY: [f64; 7] = [0.0, 0.5, 0.0, -1.3, 0.0, 1.3416, 0.0];
 
-fn world_with_robot() -> (PhysicsWorld, SimRobot) {
+fn world_with_robot() -> (PhysicsWorld, Articulation) {
     let primitive = robot::robots::resolve(robot::robots::PRIMITIVE).expect("primitive robot");
     let mut world = PhysicsWorld::new();
     // PhysicsWorld's default gravity is -Y; URDF is Z-up.
@@ -89,7 +89,7 @@ fn the_multibody_has_every_link_and_joint_and_holds_still_under_gravity() {
 
 #[test]
 fn rate_limited_motion_to_a_pick_pose_respects_velocity_limits_and_reaches_the_ik_target() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let chain = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();

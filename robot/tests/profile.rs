@@ -11,7 +11,7 @@ use robot::description::{
 };
 use robot::package::{MeshError, MeshResolver};
 use robot::profile::CollisionShape;
-use robot::{ProfileError, RobotModel, RobotProfile, SkillSettings};
+use robot::{ProfileError, RobotProfile, SkillSettings, UrdfModel};
 
 fn shipped_profile_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -37,7 +37,7 @@ fn the_shipped_profile_fits_its_urdf_and_the_codes_constants() {
     let profile = shipped();
     assert_eq!(profile.name, "iiwa14-rg2-primitive");
     assert_eq!(profile.urdf, Path::new(IIWA14_RG2_URDF_FILE));
-    let model = RobotModel::from_urdf_file(&profile.urdf).expect("the URDF beside it");
+    let model = UrdfModel::from_urdf_file(&profile.urdf).expect("the URDF beside it");
     profile
         .check_model(&model, "shipped")
         .expect("the profile fits its URDF");
@@ -115,7 +115,7 @@ fn counts_and_numbers_that_do_not_fit_are_named() {
 
 #[test]
 fn a_profile_that_does_not_fit_its_urdf_names_each_mismatch() {
-    let model = RobotModel::iiwa14_rg2().expect("model");
+    let model = UrdfModel::iiwa14_rg2().expect("model");
     let mut profile = shipped();
     profile.arm.joints[2] = "elbow".to_string();
     profile.arm.home[3] = 3.0;

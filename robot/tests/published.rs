@@ -13,7 +13,7 @@ use robot::convex_parts::{Approximation, VhacdSettings};
 use robot::package::MeshError;
 use robot::profile::CollisionShape;
 use robot::urdf_rs::Geometry;
-use robot::{LoadError, LoadedRobot, RobotModel};
+use robot::{Description, LoadError, UrdfModel};
 
 const FOLDER: &str = "robots/iiwa14-rg2-published";
 const PROFILE: &str = "iiwa14-rg2-published.toml";
@@ -22,7 +22,7 @@ fn folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(FOLDER)
 }
 
-fn load() -> LoadedRobot {
+fn load() -> Description {
     robot::load(&folder().join(PROFILE)).expect("the published robot loads")
 }
 
@@ -157,7 +157,7 @@ fn the_rg2_joints_follow_finger_joint_within_their_limits() {
 }
 
 /// Every mesh filename of the URDF, visual and collision.
-fn mesh_files(robot: &LoadedRobot) -> Vec<PathBuf> {
+fn mesh_files(robot: &Description) -> Vec<PathBuf> {
     robot
         .urdf
         .links
@@ -234,7 +234,7 @@ fn every_mesh_is_a_vendored_file_and_every_vendored_file_is_used() {
 #[test]
 fn drakes_flange_is_the_primitive_models_flange_and_the_tcp_is_2_mm_further() {
     let published = load().model;
-    let primitive = RobotModel::iiwa14_rg2().expect("primitive");
+    let primitive = UrdfModel::iiwa14_rg2().expect("primitive");
     let flange = published
         .chain("iiwa_link_0", "iiwa_link_ee_kuka")
         .expect("chain");
@@ -272,7 +272,7 @@ fn drakes_flange_is_the_primitive_models_flange_and_the_tcp_is_2_mm_further() {
 
 /// The centre of a finger's pad in its link frame: the mesh's face farthest along +y (toward the
 /// other finger), midway along its extent in x and z.
-fn pad_centre(robot: &LoadedRobot) -> nalgebra::Point3<f64> {
+fn pad_centre(robot: &Description) -> nalgebra::Point3<f64> {
     let link = robot
         .urdf
         .links
@@ -351,7 +351,7 @@ fn the_tcp_is_midway_between_the_pads_and_the_fingers_close() {
 }
 
 /// The robot with every convex link made a hull: fast enough for every test but one.
-fn hulls_only(mut robot: LoadedRobot) -> LoadedRobot {
+fn hulls_only(mut robot: Description) -> Description {
     robot.profile.collision.default = CollisionShape::ConvexHull;
     robot.profile.collision.links.clear();
     robot

@@ -57,7 +57,7 @@ pub enum SceneError {
     /// The robot named by `scene.robot.model` cannot be loaded (boxed: the load's error is
     /// large, and every episode returns this type).
     #[error("scene.robot.model: {0}")]
-    RobotModel(#[source] Box<robot::LoadError>),
+    UrdfModel(#[source] Box<robot::LoadError>),
     /// An episode failed on another machine (a cluster worker): its message as the worker
     /// reported it, the cause having stayed there.
     #[error("{0}")]

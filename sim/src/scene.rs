@@ -114,7 +114,7 @@ impl Scene {
         }
         let furniture = insert_furniture(&mut world, &settings, &furnishing);
         let description = robot::robots::resolve(&settings.robot.model)
-            .map_err(|e| SceneError::RobotModel(Box::new(e)))?;
+            .map_err(|e| SceneError::UrdfModel(Box::new(e)))?;
         let base = robot::Pose::from_parts(
             Translation3::from(settings.robot_base()),
             UnitQuaternion::identity(),

@@ -5,7 +5,7 @@
 
 use robot::description::BASE_LINK;
 use robot::physics::pose_from_rapier;
-use robot::{RobotModel, Skill};
+use robot::{Skill, UrdfModel};
 use scenarios::Scenario;
 use sim::fitness::EmbodiedSettings;
 use sim::packing::Packing;
@@ -60,7 +60,7 @@ fn the_kinematic_arm_links_sit_at_the_forward_kinematics_of_the_commanded_joints
     let mut scene = Packing::scene(&scenario.layout, scenario.script, kinematic()).expect("scene");
     assert_eq!(scene.robot().sim().dynamics(), ArmDynamics::Kinematic);
     scene.command(Skill::Pick(0));
-    let model = RobotModel::iiwa14_rg2().expect("model");
+    let model = UrdfModel::iiwa14_rg2().expect("model");
     let base = *scene.robot().base();
     // Every body but the fixed base link and the two dynamic fingers is kinematic.
     let kinematic: Vec<(String, _)> = scene

@@ -3,7 +3,7 @@
 //! bad requests and blow-ups fail with reasons, and episodes repeat exactly.
 
 use human_model::{Action, Script};
-use robot::{ik, IkOptions, RobotModel, Skill, SkillStatus};
+use robot::{ik, IkOptions, Skill, SkillStatus, UrdfModel};
 use scenarios::{Layout, LayoutRules};
 use sim::packing::Packing;
 use sim::{run_scripted, FrameState, RobotScript, Scene, SceneSettings, ScriptedOptions};
@@ -129,7 +129,7 @@ fn a_large_frame_rises_only_when_the_hand_holds_it_too() {
 
 #[test]
 fn motion_stays_within_every_joint_position_and_velocity_limit() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let limits = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()
@@ -174,7 +174,7 @@ fn motion_stays_within_every_joint_position_and_velocity_limit() {
 
 #[test]
 fn every_pick_pose_along_the_section_is_reachable_within_5_mm() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let chain = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap();
@@ -298,7 +298,7 @@ fn the_same_layout_script_and_seed_give_the_same_episode() {
 
 #[test]
 fn a_skill_can_be_replaced_at_any_step_without_breaking_the_limits() {
-    let model = RobotModel::iiwa14_rg2().unwrap();
+    let model = UrdfModel::iiwa14_rg2().unwrap();
     let limits = model
         .chain(robot::description::BASE_LINK, robot::description::TCP_LINK)
         .unwrap()

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use crate::error::RobotError;
 use crate::linkage::Linkage;
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 use crate::model::JointKind;
 
 /// How the gripper is driven.
@@ -35,7 +35,7 @@ impl Mechanism {
 
 /// The mechanism of `robot`'s gripper: a finger pair when it is two prismatic fingers one
 /// following the other one for one, else a linkage.
-pub(super) fn mechanism(robot: &LoadedRobot) -> Result<Mechanism, RobotError> {
+pub(super) fn mechanism(robot: &Description) -> Result<Mechanism, RobotError> {
     let joints = robot.gripper_joints();
     let prismatic = |name: &str| {
         robot
@@ -63,7 +63,7 @@ pub(super) struct FingerPair {
 }
 
 /// The finger pair of `robot`, or why its gripper is not one.
-fn finger_pair(robot: &LoadedRobot) -> Result<FingerPair, RobotError> {
+fn finger_pair(robot: &Description) -> Result<FingerPair, RobotError> {
     let unsupported = |problem: String| RobotError::Invalid {
         file: robot.model.source().to_string(),
         element: format!("gripper `{}`", robot.profile.gripper.driver),

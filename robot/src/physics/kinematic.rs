@@ -8,11 +8,11 @@ use rapier3d_urdf::UrdfRobot;
 use super::gripper::{FingerPair, Mechanism};
 use super::{
     add_mesh_colliders, link_colliders, loader_options, pose_from_rapier, pose_to_rapier,
-    take_joints, JointHandle, MotorGains, SimJoint, SimRobot,
+    take_joints, Articulation, JointHandle, MotorGains, SimJoint,
 };
 use crate::chain::Chain;
 use crate::error::RobotError;
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 
 /// The collision group of the robot's colliders in the kinematic fidelity: they meet everything
 /// but each other (the multibody disables its self-contacts; separate bodies need a group).
@@ -32,6 +32,27 @@ const KINEMATIC_CENTRING_STIFFNESS: f32 = 1e5;
 
 /// See [`KINEMATIC_CENTRING_STIFFNESS`].
 const KINEMATIC_CENTRING_DAMPING: f32 = 1e3;
+
+/// Multiplies the mass the URDF gives `handle`'s body by `factor` (its colliders have no
+/// density: the URDF's inertial is the body's additional mass; the total is only computed at
+/// the next step).
+pub(super) fn scale_urdf_mass(world: &mut PhysicsWorld, handle: RigidBodyHandle, factor: f32) {
+    let Some(body) = world.bodies.get_mut(handle) else {
+        return;
+    };
+    let urdf_props = body
+        .mass_properties()
+        .additional_local_mprops
+        .as_deref()
+        .and_then(|p| match p {
+            RigidBodyAdditionalMassProps::MassProps(props) => Some(*props),
+            _ => None,
+        });
+    if let Some(mut props) = urdf_props {
+        props.set_mass(props.mass() * factor, true);
+        body.set_additional_mass_properties(props, true);
+    }
+}
 
 /// The kinematic fidelity's robot colliders: they meet everything but each other, and also
 /// report contacts with other kinematic bodies (the hand).
@@ -91,12 +112,12 @@ impl KinematicArm {
 /// also report contacts with other kinematic bodies (the hand), which the multibody's dynamic
 /// links did by themselves; two kinematic bodies exert no force on each other.
 pub(super) fn insert(
-    robot: &LoadedRobot,
+    robot: &Description,
     fingers: &FingerPair,
     world: &mut PhysicsWorld,
     base: Pose,
     gains: MotorGains,
-) -> Result<SimRobot, RobotError> {
+) -> Result<Articulation, RobotError> {
     let model = &robot.model;
     let finger_links = &fingers.links;
     let finger_names = &fingers.joints;
@@ -235,23 +256,7 @@ pub(super) fn insert(
     let finger_sim = take_joints(model, finger_names, &inserted)?;
     let finger_bodies = [left, right].map(|id| handles.links[id].body);
     for &finger in &finger_bodies {
-        // The URDF's inertial is the body's additional mass (its colliders have no density);
-        // the total is only computed at the next step.
-        let Some(body) = world.bodies.get_mut(finger) else {
-            continue;
-        };
-        let urdf_props = body
-            .mass_properties()
-            .additional_local_mprops
-            .as_deref()
-            .and_then(|p| match p {
-                RigidBodyAdditionalMassProps::MassProps(props) => Some(*props),
-                _ => None,
-            });
-        if let Some(mut props) = urdf_props {
-            props.set_mass(props.mass() * KINEMATIC_FINGER_MASS_FACTOR, true);
-            body.set_additional_mass_properties(props, true);
-        }
+        scale_urdf_mass(world, finger, KINEMATIC_FINGER_MASS_FACTOR);
     }
     let palm = palm.ok_or_else(|| RobotError::UnknownJoint {
         file: model.source().to_string(),
@@ -264,7 +269,7 @@ pub(super) fn insert(
         }
     }
     let base = pose_from_rapier(&base);
-    Ok(SimRobot {
+    Ok(Articulation {
         arm: take_joints(model, arm_joints, &inserted)?,
         fingers: finger_sim,
         links,
@@ -320,7 +325,7 @@ impl KinematicArm {
     }
 }
 
-impl SimRobot {
+impl Articulation {
     /// The kinematic fidelity's posture: every link moved to `q` at rest, each finger put
     /// `opening / 2` out along its joint from the palm, at rest.
     pub(super) fn set_kinematic_posture(

@@ -12,23 +12,26 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfMultibodyOptions, UrdfRobot};
 
 use super::gripper::Mechanism;
-use super::kinematic::{kinematic_colliders, KinematicArm};
+use super::kinematic::{
+    kinematic_colliders, scale_urdf_mass, KinematicArm, KINEMATIC_FINGER_MASS_FACTOR,
+};
 use super::multibody::{couple_fingers, set_motors};
 use super::{
-    add_mesh_colliders, loader_options, take_joints, JointHandle, MotorGains, SimJoint, SimRobot,
+    add_mesh_colliders, loader_options, take_joints, Articulation, JointHandle, MotorGains,
+    SimJoint,
 };
 use crate::error::RobotError;
 use crate::linkage::Linkage;
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 
 /// Inserts `robot` with a linkage gripper in the kinematic fidelity (see the module).
 pub(super) fn insert_linkage(
-    robot: &LoadedRobot,
+    robot: &Description,
     linkage: Arc<Linkage>,
     world: &mut PhysicsWorld,
     base: Pose,
     gains: MotorGains,
-) -> Result<SimRobot, RobotError> {
+) -> Result<Articulation, RobotError> {
     let model = &robot.model;
     let profile = &robot.profile;
     let blueprint = kinematic_colliders();
@@ -100,6 +103,11 @@ pub(super) fn insert_linkage(
         .zip(handles.links.iter().map(|h| h.body))
         .collect();
     let palm = handles.links[palm_id].body;
+    // As for a finger pair: heavier moving links keep rapier's contacts stiff on the bar, and
+    // the RG2's gram-light knuckles steady.
+    for &id in gripper_ids.iter().filter(|&&id| id != palm_id) {
+        scale_urdf_mass(world, handles.links[id].body, KINEMATIC_FINGER_MASS_FACTOR);
+    }
     world
         .impulse_joints
         .insert(handles.links[mount.link1].body, palm, mount.joint, true);
@@ -136,7 +144,7 @@ pub(super) fn insert_linkage(
         }
     }
     let dof = profile.arm.joints.len();
-    let sim = SimRobot {
+    let sim = Articulation {
         arm: take_joints(model, &profile.arm.joints, &inserted)?,
         fingers: take_joints(model, &gripper_joints, &inserted)?,
         links,

@@ -20,8 +20,8 @@ use rapier3d_urdf::UrdfLoaderOptions;
 use serde::{Deserialize, Serialize};
 
 use crate::error::RobotError;
-use crate::loader::LoadedRobot;
-use crate::model::RobotModel;
+use crate::loader::Description;
+use crate::model::UrdfModel;
 pub use kinematic::KINEMATIC_FINGER_MASS_FACTOR;
 
 /// How the arm is simulated: the fidelity of the robot in episodes.
@@ -116,7 +116,7 @@ pub struct SimJoint {
 
 /// The robot's handles in a world, by URDF name (rapier's handle order is not the URDF order).
 #[derive(Debug, Clone)]
-pub struct SimRobot {
+pub struct Articulation {
     /// Arm joints in the profile's order, base to flange.
     pub arm: Vec<SimJoint>,
     /// Gripper joints: the driver, then those following it.
@@ -133,23 +133,23 @@ pub struct SimRobot {
 /// self-contacts off, bodies that never sleep (a sleeping multibody ignores new motor targets),
 /// motors on every moving joint and each following finger coupled to its leader.
 pub fn insert_robot(
-    robot: &LoadedRobot,
+    robot: &Description,
     world: &mut PhysicsWorld,
     base: Pose,
     gains: MotorGains,
-) -> Result<SimRobot, RobotError> {
+) -> Result<Articulation, RobotError> {
     insert_robot_as(robot, world, base, gains, ArmDynamics::Multibody)
 }
 
 /// Inserts the model into `world` with its base at `base` in the fidelity `dynamics`: the
 /// multibody of [`insert_robot`], or kinematic links with dynamic fingers on a kinematic palm.
 pub fn insert_robot_as(
-    robot: &LoadedRobot,
+    robot: &Description,
     world: &mut PhysicsWorld,
     base: Pose,
     gains: MotorGains,
     dynamics: ArmDynamics,
-) -> Result<SimRobot, RobotError> {
+) -> Result<Articulation, RobotError> {
     let mechanism = gripper::mechanism(robot)?;
     match (dynamics, &mechanism) {
         (ArmDynamics::Multibody, _) => multibody::insert(robot, mechanism, world, base, gains),
@@ -173,7 +173,7 @@ pub(super) fn link_colliders() -> ColliderBuilder {
 /// Gives each link the robot's colliders for its meshes (taken out of the URDF the loader
 /// read), built like the loader's from `blueprint`.
 pub(super) fn add_mesh_colliders(
-    robot: &LoadedRobot,
+    robot: &Description,
     urdf_robot: &mut rapier3d_urdf::UrdfRobot,
     blueprint: &ColliderBuilder,
 ) {
@@ -209,7 +209,7 @@ pub(super) fn loader_options(base: Pose, colliders: ColliderBuilder) -> UrdfLoad
 
 /// The joints named `names`, in that order, from those inserted.
 pub(super) fn take_joints(
-    model: &RobotModel,
+    model: &UrdfModel,
     names: &[String],
     inserted: &[SimJoint],
 ) -> Result<Vec<SimJoint>, RobotError> {
@@ -238,7 +238,7 @@ impl SimJoint {
     }
 }
 
-impl SimRobot {
+impl Articulation {
     /// The fidelity the robot was inserted in.
     pub fn dynamics(&self) -> ArmDynamics {
         match self.kinematic {
@@ -297,7 +297,7 @@ impl SimRobot {
     }
 
     /// Every gripper joint's position as simulated (rad or m), in the order of
-    /// [`SimRobot::fingers`]: what the joint states of a recording show.
+    /// [`Articulation::fingers`]: what the joint states of a recording show.
     pub fn gripper_joint_positions(&self, world: &PhysicsWorld) -> Vec<f64> {
         match &self.mechanism {
             gripper::Mechanism::Pair(_) => self.finger_positions(world).to_vec(),
@@ -315,7 +315,7 @@ impl SimRobot {
         q
     }
 
-    /// [`SimRobot::arm_positions`] written into `out` without allocating (every control step
+    /// [`Articulation::arm_positions`] written into `out` without allocating (every control step
     /// reads them); returns how many joints were written (the arm's, at most `out.len()`).
     pub fn read_arm_positions(&self, world: &PhysicsWorld, out: &mut [f64]) -> usize {
         match &self.kinematic {
@@ -455,7 +455,7 @@ fn displace(world: &mut PhysicsWorld, root: MultibodyJointHandle, goals: &[(&Sim
     }
 }
 
-impl SimRobot {
+impl Articulation {
     /// Puts the arm at `q` (rad) and the gripper at `opening` (m) at once, motors targeting
     /// them: the start of an episode (docs/method.md, Robot 3.4: settle the multibody, then
     /// displace it).

@@ -7,21 +7,21 @@ use rapier3d_urdf::{UrdfJointHandle, UrdfMultibodyOptions, UrdfRobot};
 
 use super::gripper::Mechanism;
 use super::{
-    add_mesh_colliders, link_colliders, loader_options, take_joints, JointHandle, MotorGains,
-    SimJoint, SimRobot, PRISMATIC_COORDINATE, REVOLUTE_COORDINATE,
+    add_mesh_colliders, link_colliders, loader_options, take_joints, Articulation, JointHandle,
+    MotorGains, SimJoint, PRISMATIC_COORDINATE, REVOLUTE_COORDINATE,
 };
 use crate::error::RobotError;
-use crate::loader::LoadedRobot;
+use crate::loader::Description;
 use crate::model::JointKind;
 
 /// The multibody fidelity.
 pub(super) fn insert(
-    robot: &LoadedRobot,
+    robot: &Description,
     mechanism: Mechanism,
     world: &mut PhysicsWorld,
     base: Pose,
     gains: MotorGains,
-) -> Result<SimRobot, RobotError> {
+) -> Result<Articulation, RobotError> {
     let model = &robot.model;
     let blueprint = link_colliders();
     let options = loader_options(base, blueprint.clone());
@@ -55,7 +55,7 @@ pub(super) fn insert(
         &handles.joints,
         gains,
     )?;
-    let robot = SimRobot {
+    let robot = Articulation {
         arm: take_joints(model, &robot.profile.arm.joints, &inserted)?,
         fingers: take_joints(model, &gripper_joints, &inserted)?,
         links,
@@ -95,7 +95,7 @@ pub(super) fn gripper_gains(mechanism: &Mechanism, gains: MotorGains) -> (f32, f
 /// joint of `handles` (from the URDF joints `sources`) but a linkage's followers, and returns
 /// them: arm joints with the arm gains, gripper joints with [`gripper_gains`].
 pub(super) fn set_motors(
-    robot: &LoadedRobot,
+    robot: &Description,
     world: &mut PhysicsWorld,
     mechanism: &Mechanism,
     sources: &[usize],
@@ -148,7 +148,7 @@ pub(super) fn set_motors(
 /// Makes every follower follow the driver (rapier3d-urdf ignores `<mimic>`): the finger pair's
 /// second finger one for one (without it one finger pushes a gripped object against the
 /// other), a linkage's followers as their mimics say.
-pub(super) fn couple_fingers(world: &mut PhysicsWorld, robot: &SimRobot) {
+pub(super) fn couple_fingers(world: &mut PhysicsWorld, robot: &Articulation) {
     let couplings: Vec<(usize, f64, f64)> = match &robot.mechanism {
         Mechanism::Pair(_) => vec![(1, 1.0, 0.0)],
         Mechanism::Linkage(linkage) => linkage
