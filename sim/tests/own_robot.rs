@@ -7,10 +7,13 @@ use std::path::PathBuf;
 
 use human_model::Script;
 use robot::physics::ArmDynamics;
-use robot::{Skill, SkillStatus};
+use robot::Skill;
 use scenarios::{Layout, LayoutRules};
 use sim::packing::Packing;
-use sim::{FrameState, Scene, SceneSettings};
+use sim::{FrameState, SceneSettings};
+
+mod common;
+use common::until_done;
 
 /// Tool length from the flange to the tool centre between the jaws, m (the RG2's is 0.200).
 const TOOL_M: f64 = 0.16;
@@ -214,22 +217,6 @@ fn write_robot(tag: &str) -> PathBuf {
     let profile = dir.join("six-joint-test-arm.toml");
     std::fs::write(&profile, PROFILE).expect("profile");
     profile
-}
-
-/// Steps until the robot's skill is done, failing the test on a failure or after `seconds`.
-fn until_done(scene: &mut Scene, seconds: f64, what: &str) {
-    let until = scene.time() + seconds;
-    while scene.robot().status() != &SkillStatus::Done {
-        if let SkillStatus::Failed(reason) = scene.robot().status() {
-            panic!("{what} failed at {:.2} s: {reason}", scene.time());
-        }
-        assert!(
-            scene.time() < until,
-            "{what} not done within {seconds} s: {:?}",
-            scene.robot().status()
-        );
-        scene.step();
-    }
 }
 
 #[test]

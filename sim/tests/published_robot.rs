@@ -5,26 +5,13 @@
 use human_model::Script;
 use robot::physics::ArmDynamics;
 use robot::robots::PUBLISHED;
-use robot::{Skill, SkillStatus};
+use robot::Skill;
 use scenarios::{Layout, LayoutRules};
 use sim::packing::Packing;
-use sim::{FrameState, Scene, SceneSettings};
+use sim::{FrameState, SceneSettings};
 
-/// Steps until the robot's skill is done, failing the test on a failure or after `seconds`.
-fn until_done(scene: &mut Scene, seconds: f64, what: &str) {
-    let until = scene.time() + seconds;
-    while scene.robot().status() != &SkillStatus::Done {
-        if let SkillStatus::Failed(reason) = scene.robot().status() {
-            panic!("{what} failed at {:.2} s: {reason}", scene.time());
-        }
-        assert!(
-            scene.time() < until,
-            "{what} not done within {seconds} s: {:?}",
-            scene.robot().status()
-        );
-        scene.step();
-    }
-}
+mod common;
+use common::until_done;
 
 #[test]
 fn the_published_robot_collides_by_its_meshes_and_picks_and_places_in_both_fidelities() {
