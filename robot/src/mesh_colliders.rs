@@ -105,9 +105,22 @@ impl Description {
     }
 
     /// The URDF physics loads: every mesh `<collision>` taken out (rapier3d-urdf reads no
-    /// meshes), and whether each was; [`Description::mesh_colliders`] stand in for them.
+    /// meshes; [`Description::mesh_colliders`] stand in for them), and every follower written
+    /// with limits 0..0 given the limits it takes from its leader, so that rapier does not lock
+    /// what the mimic moves.
     pub(crate) fn urdf_without_meshes(&self) -> Result<urdf_rs::Robot, RobotError> {
         let mut urdf = self.urdf.clone();
+        for joint in &mut urdf.joints {
+            let Some(model) = self.model.joint(&joint.name) else {
+                continue;
+            };
+            if let (Some(mimic), Some(limits)) = (&model.mimic, model.limits) {
+                if mimic.limits_from_leader {
+                    joint.limit.lower = limits.lower;
+                    joint.limit.upper = limits.upper;
+                }
+            }
+        }
         for link in &mut urdf.links {
             for (index, collision) in link.collision.iter().enumerate() {
                 let is_mesh = matches!(collision.geometry, urdf_rs::Geometry::Mesh { .. });

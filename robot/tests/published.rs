@@ -2,8 +2,9 @@
 //! Drake's limits and OnRobot's masses, its RG2 joints follow `finger_joint`, every mesh is a
 //! vendored file and every vendored file is used, its kinematics match the primitive model's at
 //! the flange, its TCP sits between the pads; the convex parts of its meshes are cached on disk
-//! (a second load computes nothing, a damaged entry is recomputed), and a missing mesh fails
-//! with its URI.
+//! (a second load computes nothing, a damaged entry is recomputed), a missing mesh fails
+//! with its URI, and a follower written with limits 0..0 moves as its mimic says in the
+//! multibody.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -498,4 +499,55 @@ fn a_vendored_mesh_removed_fails_the_load_with_its_uri() {
         other => panic!("expected a missing mesh, got {other:?}"),
     }
     assert!(err.to_string().contains(uri), "{err}");
+}
+
+#[test]
+fn a_follower_written_with_limits_0_0_moves_as_its_mimic_says_in_the_multibody() {
+    use rapier3d::prelude::{PhysicsWorld, Pose, Vector};
+    use robot::physics::{insert_robot, MotorGains};
+    let copy = scratch("limits-0-0");
+    copy_folder(&folder(), &copy);
+    // As OnRobot's CAD export writes a joint that only follows.
+    let urdf_path = copy.join("iiwa14_rg2_published.urdf");
+    let xml = std::fs::read_to_string(&urdf_path).expect("read");
+    let at = xml
+        .find("<joint name=\"left_inner_finger_joint\"")
+        .expect("the joint");
+    let limit = at + xml[at..].find("<limit").expect("its limit");
+    let end = limit + xml[limit..].find("/>").expect("closed") + 2;
+    let xml = format!(
+        "{}<limit effort=\"0\" lower=\"0\" upper=\"0\" velocity=\"0\"/>{}",
+        &xml[..limit],
+        &xml[end..]
+    );
+    std::fs::write(&urdf_path, xml).expect("write");
+    let mut robot = robot::load(&copy.join(PROFILE)).expect("loads");
+    let follower = robot.model.joint("left_inner_finger_joint").expect("joint");
+    assert!(follower.mimic.as_ref().expect("mimic").limits_from_leader);
+    robot
+        .prepare_mesh_colliders(&CollisionCache::from_env())
+        .expect("colliders");
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 1.0 / 240.0;
+    let mut sim =
+        insert_robot(&robot, &mut world, Pose::IDENTITY, MotorGains::default()).expect("inserts");
+    let home = robot.profile.arm.home.clone();
+    sim.set_posture(&mut world, &home, 0.09);
+    for _ in 0..240 {
+        sim.set_arm_targets(&mut world, &home);
+        sim.set_opening_target(&mut world, 0.02);
+        world.step();
+    }
+    let names: Vec<&str> = sim.fingers.iter().map(|j| j.name.as_str()).collect();
+    let positions = sim.gripper_joint_positions(&world);
+    let at = |name: &str| positions[names.iter().position(|n| *n == name).expect("joint")];
+    let (driver, follower) = (at("finger_joint"), at("left_inner_finger_joint"));
+    assert!(driver > 0.3, "the driver closed to {driver} rad");
+    assert!(
+        (follower - driver).abs() < 0.02,
+        "the follower is at {follower} rad, its mimic at {driver}"
+    );
+    let opening: f64 = sim.finger_positions(&world).iter().sum();
+    assert!((opening - 0.02).abs() < 2e-3, "opening {opening}");
 }
