@@ -9,7 +9,6 @@ use nalgebra::{Point3, Vector3};
 
 use crate::error::RobotError;
 use crate::loader::Description;
-use crate::model::JointKind;
 use crate::urdf_rs;
 
 /// Driver positions sampled over its range for the opening table.
@@ -34,16 +33,14 @@ pub struct Follower {
 pub struct Linkage {
     /// The driver joint.
     pub driver: String,
-    /// Whether the driver is revolute (else prismatic).
-    pub revolute: bool,
     /// Every follower, in the order of [`Description::gripper_joints`].
     pub followers: Vec<Follower>,
-    /// The driver's effort limit (N m or N).
-    pub effort: f64,
     /// Driver positions, ascending, over its limits.
     positions: Vec<f64>,
     /// The opening at each, m.
     openings: Vec<f64>,
+    /// The same table ascending in the opening (openings, then positions), for the inverse.
+    by_opening: (Vec<f64>, Vec<f64>),
 }
 
 impl Linkage {
@@ -92,11 +89,10 @@ impl Linkage {
         }
         let mut linkage = Self {
             driver: driver.name.clone(),
-            revolute: driver.kind == JointKind::Revolute,
             followers,
-            effort: limits.effort,
             positions: Vec::new(),
             openings: Vec::new(),
+            by_opening: (Vec::new(), Vec::new()),
         };
         let (mut positions, mut openings) = (Vec::new(), Vec::new());
         let pads = gripper
@@ -169,6 +165,14 @@ impl Linkage {
             positions.push(position);
             openings.push(inner_right - inner_left);
         }
+        linkage.by_opening = if openings[0] <= openings[openings.len() - 1] {
+            (openings.clone(), positions.clone())
+        } else {
+            (
+                openings.iter().rev().copied().collect(),
+                positions.iter().rev().copied().collect(),
+            )
+        };
         linkage.positions = positions;
         linkage.openings = openings;
         let rising = linkage.openings.windows(2).all(|w| w[1] > w[0]);
@@ -208,13 +212,8 @@ impl Linkage {
 
     /// The driver position that opens the pads by `opening` (clamped to the openings there are).
     pub fn position_for(&self, opening: f64) -> f64 {
-        if self.openings[0] <= self.openings[self.openings.len() - 1] {
-            interpolate(&self.openings, &self.positions, opening)
-        } else {
-            let openings: Vec<f64> = self.openings.iter().rev().copied().collect();
-            let positions: Vec<f64> = self.positions.iter().rev().copied().collect();
-            interpolate(&openings, &positions, opening)
-        }
+        let (openings, positions) = &self.by_opening;
+        interpolate(openings, positions, opening)
     }
 
     /// How the opening changes with the driver at `position`, m per rad (or per m).

@@ -108,7 +108,23 @@ impl Description {
     /// meshes; [`Description::mesh_colliders`] stand in for them), and every follower written
     /// with limits 0..0 given the limits it takes from its leader, so that rapier does not lock
     /// what the mimic moves.
-    pub(crate) fn urdf_without_meshes(&self) -> Result<urdf_rs::Robot, RobotError> {
+    pub(crate) fn urdf_without_meshes(
+        &self,
+    ) -> Result<std::borrow::Cow<'_, urdf_rs::Robot>, RobotError> {
+        let lends_limits = self
+            .model
+            .joints()
+            .iter()
+            .any(|j| j.mimic.as_ref().is_some_and(|m| m.limits_from_leader));
+        let has_mesh = self.urdf.links.iter().any(|l| {
+            l.collision
+                .iter()
+                .any(|c| matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }))
+        });
+        // Every episode inserts the robot: one with nothing to change is not copied.
+        if !lends_limits && !has_mesh {
+            return Ok(std::borrow::Cow::Borrowed(&self.urdf));
+        }
         let mut urdf = self.urdf.clone();
         for joint in &mut urdf.joints {
             let Some(model) = self.model.joint(&joint.name) else {
@@ -144,6 +160,6 @@ impl Description {
             link.collision
                 .retain(|c| !matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }));
         }
-        Ok(urdf)
+        Ok(std::borrow::Cow::Owned(urdf))
     }
 }
