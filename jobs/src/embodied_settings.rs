@@ -26,7 +26,7 @@ struct NewestKey {
 }
 
 /// The newest keys, in the order they came.
-const NEWEST_KEYS: [NewestKey; 3] = [
+const NEWEST_KEYS: [NewestKey; 4] = [
     NewestKey {
         section: "scene",
         sub: Some("skills"),
@@ -47,6 +47,13 @@ const NEWEST_KEYS: [NewestKey; 3] = [
         key: "staged_prefilter",
         name: "episodes.staged_prefilter",
         without: "its pre-filter evaluated every genome whole",
+    },
+    NewestKey {
+        section: "episodes",
+        sub: None,
+        key: "stage_batch",
+        name: "episodes.stage_batch",
+        without: "every genome ran its named scenarios as one stage, its random layouts in stages of `stage_size`",
     },
 ];
 

@@ -278,13 +278,13 @@ impl<'a> EmbodiedEvaluator<'a> {
             && self.task.task_complete(&r.judgement, &r.outcome.record)
     }
 
-    /// Runs the episodes of `genomes` (spec, seed) in stages: the named scenarios, then the
-    /// random layouts (fixed or drawn from each seed) in stages of `episodes.stage_size`, a
-    /// genome going on to the next stage only if every episode before it was right: a genome
-    /// already wrong needs no more evidence. Each stage of every genome still going is one
-    /// batch for the runner. Episode seeds are the genome's seed plus the episode's index,
-    /// whatever the stage size. Per genome: its results, or None if an episode could not be
-    /// set up.
+    /// Runs the episodes of `genomes` (spec, seed) in stages: each genome's sequence is the
+    /// named scenarios, then its random layouts (fixed or drawn from its seed), and a genome goes
+    /// on to its next stage only if every episode before it was right: a genome already wrong
+    /// needs no more evidence. Each stage of every genome still going is one batch for the
+    /// runner, of [`stage_length`] episodes a genome. Episode seeds are the genome's seed plus
+    /// the episode's index, whatever the stages. Per genome: its results, or None if an episode
+    /// could not be set up.
     fn episodes(
         &self,
         genomes: &[(&controller::ArchitectureSpec, u64)],
@@ -324,32 +324,26 @@ impl<'a> EmbodiedEvaluator<'a> {
             });
         }
         let named = self.named.len();
-        let random = self.settings.episodes.random;
-        let stage_size = match self.settings.episodes.stage_size {
-            0 => random.max(1),
-            n => n,
-        };
-        // Stage 0 is the named scenarios, stage k > 0 the random layouts from (k-1) * size.
-        let stages = 1 + random.div_ceil(stage_size);
-        for stage in 0..stages {
-            let (offset, range) = if stage == 0 {
-                (0, 0..named)
-            } else {
-                let from = (stage - 1) * stage_size;
-                (named + from, from..(from + stage_size).min(random))
-            };
-            if range.is_empty() {
-                continue;
+        let set = &self.settings.episodes;
+        loop {
+            let going = plans
+                .iter()
+                .filter(|p| p.going && p.results.len() < named + p.rest.len())
+                .count();
+            if going == 0 {
+                break;
             }
+            let length = stage_length(set.stage_size, set.stage_batch, going);
             let mut owners = Vec::new();
             let mut jobs = Vec::new();
             for (p, plan) in plans.iter().enumerate().filter(|(_, p)| p.going) {
-                let scenarios = if stage == 0 {
-                    &self.named[..]
-                } else {
-                    &plan.rest[range.clone()]
-                };
-                for (i, scenario) in scenarios.iter().enumerate() {
+                let from = plan.results.len();
+                let to = (from + length).min(named + plan.rest.len());
+                for index in from..to {
+                    let scenario = match index.checked_sub(named) {
+                        None => &self.named[index],
+                        Some(r) => &plan.rest[r],
+                    };
                     owners.push(p);
                     jobs.push(EpisodeJob {
                         task: self.task,
@@ -357,12 +351,9 @@ impl<'a> EmbodiedEvaluator<'a> {
                         dnf: &self.dnf,
                         scenario,
                         settings,
-                        seed: plan.seed.wrapping_add((offset + i) as u64),
+                        seed: plan.seed.wrapping_add(index as u64),
                     });
                 }
-            }
-            if jobs.is_empty() {
-                break;
             }
             let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
             if outcomes.len() != jobs.len() {
@@ -494,6 +485,19 @@ impl<'a> EmbodiedEvaluator<'a> {
             pareto,
         }
     }
+}
+
+/// How many of its next episodes each of `going` genomes runs in a stage: enough that the stage
+/// hands the runner at least `batch` episodes, at least 1 and at most `size` a genome (`size` 0:
+/// every episode in one stage; `batch` 0: always `size`).
+pub fn stage_length(size: usize, batch: usize, going: usize) -> usize {
+    if size == 0 {
+        return usize::MAX;
+    }
+    if batch == 0 {
+        return size;
+    }
+    batch.div_ceil(going.max(1)).clamp(1, size)
 }
 
 /// The Pareto tier of genomes ranked by their abstract pre-filter objectives.
@@ -660,5 +664,21 @@ impl EmbodiedEvaluator<'_> {
                 first => self.without_episodes(first),
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stage_length;
+
+    #[test]
+    fn a_stage_fills_its_batch_within_the_size() {
+        // A lone genome runs the batch, a crowd one episode each, never past the size.
+        assert_eq!(stage_length(8, 4, 1), 4);
+        assert_eq!(stage_length(8, 4, 3), 2);
+        assert_eq!(stage_length(8, 4, 100), 1);
+        assert_eq!(stage_length(2, 4, 1), 2);
+        assert_eq!(stage_length(8, 0, 100), 8);
+        assert_eq!(stage_length(0, 4, 1), usize::MAX);
     }
 }

@@ -235,6 +235,56 @@ fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
 }
 
 #[test]
+fn genomes_in_a_crowd_stop_at_their_first_wrong_episode() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/no-hand-inhibition.json"
+    ))
+    .expect("fixture");
+    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
+    let mut settings = EmbodiedSettings::default();
+    settings.episodes.scenarios = Vec::new();
+    settings.episodes.random = 16;
+    settings.episodes.stage_size = 8;
+    // Two genomes going and a batch of 2: a stage is one episode of each.
+    settings.episodes.stage_batch = 2;
+    let protocol = Protocol::resolve("paper").expect("paper protocol");
+    let evaluator = EmbodiedEvaluator::new(
+        &sim::packing::Packing,
+        protocol,
+        controller::DnfSettings::default(),
+        settings,
+        0.0,
+    )
+    .expect("evaluator");
+    let fitnesses = evaluator.evaluate_all(&[(&wrong, 5), (&wrong, 6)]);
+    let mut stopped_early = 0;
+    for fitness in &fitnesses {
+        let evidence = fitness.evidence.expect("evidence");
+        if evidence.successes < evidence.trials {
+            assert_eq!(
+                evidence.trials - evidence.successes,
+                1,
+                "the record ends at its one wrong episode: {evidence:?}"
+            );
+        }
+        stopped_early += usize::from(evidence.trials < 16);
+    }
+    assert!(
+        stopped_early > 0,
+        "the wrong genome stopped early: {fitnesses:?}"
+    );
+    assert_eq!(
+        evaluator.take_counts().episodes,
+        fitnesses
+            .iter()
+            .map(|f| f.evidence.expect("evidence").trials as usize)
+            .sum::<usize>(),
+        "the counts are the records' episodes"
+    );
+}
+
+#[test]
 fn an_elite_pools_its_episodes_and_runs_them_ahead_of_the_share() {
     let settings = small_set(RandomDraw::PerEvaluation);
     let deployed = builtin("paper-fig5");

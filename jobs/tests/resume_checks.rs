@@ -44,6 +44,7 @@ fn settings_without_a_newest_key_are_refused_naming_it() {
         ("weld_grasp", "scene.skills.weld_grasp"),
         ("dynamics = \"kinematic\"", "episodes.dynamics"),
         ("staged_prefilter", "episodes.staged_prefilter"),
+        ("stage_batch", "episodes.stage_batch"),
     ] {
         let folder = folder(key);
         let path = folder.path(EMBODIED_SETTINGS_FILE);

@@ -109,9 +109,16 @@ pub struct EpisodeSet {
     /// read here only so that the settings kept in older run folders still load.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub confirmations: Option<usize>,
-    /// Evolution: the random layouts run in stages of this many (0: all in one stage); a genome
-    /// wrong in one stage runs no further ones, as it already misses "every episode right".
+    /// Evolution: a genome's episodes (the named scenarios, then the random layouts) run in
+    /// stages of at most this many (0: all in one stage); a genome wrong in one stage runs no
+    /// further ones, as it already misses "every episode right".
     pub stage_size: usize,
+    /// Evolution: the fewest episodes a stage hands the runner. Each genome still going runs
+    /// `ceil(stage_batch / genomes going)` of its next episodes (at least 1, at most
+    /// `stage_size`): with many genomes going each stops at its first wrong episode, while a
+    /// lone genome (a stop candidate's confirmation) still fills the cores. 0: always
+    /// `stage_size`. It depends on the genomes evaluated, never on the threads or workers.
+    pub stage_batch: usize,
     /// Evolution: a genome's abstract pre-filter stops after the first phase with an objective
     /// below the threshold, the objectives never read scoring 0 (a genome that got further
     /// scores more): a genome already below it needs no more of the evaluation.
@@ -149,6 +156,7 @@ impl Default for EpisodeSet {
             random_draw: RandomDraw::PerEvaluation,
             confirmations: None,
             stage_size: 8,
+            stage_batch: 4,
             staged_prefilter: true,
             pool_evidence: true,
             max_failure_rate: 0.005,

@@ -109,6 +109,11 @@ pub struct EvolutionConfig {
     /// the tables.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub protocol: Option<String>,
+    /// Whether the protocol's settles may stop early once the fields have converged, unless the
+    /// command line asks for it (unset: no). The embodied preset sets it: there the abstract
+    /// evaluation is a pre-filter, and stopping settles early halves its cost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settle_early: Option<bool>,
     /// Population size and generation limit.
     pub population: PopulationConfig,
     /// Compatibility distance and species threshold.

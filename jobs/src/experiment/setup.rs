@@ -241,7 +241,9 @@ pub fn resolve(
             .or_else(|| stored.as_ref().map(|s| s.protocol.clone()))
             .or_else(|| config.protocol.clone())
             .unwrap_or_else(|| default_protocol(task, fitness).to_string()),
-        settle_early: options.settle_early || stored.as_ref().is_some_and(|s| s.settle_early),
+        settle_early: options.settle_early
+            || config.settle_early == Some(true)
+            || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
         embodied_share,
         settings,
