@@ -402,22 +402,53 @@ fn later_candidates_are_confirmed_when_the_champion_fails() {
     assert!(!one.succeeded(&config), "one candidate: the champion alone");
     assert_eq!(one.evaluations, population.evaluations + 1);
 
-    let mut several = population.clone();
     let mut wide = config.clone();
     wide.stop.candidates = 4;
-    several.confirm_champion(&Split, &wide);
-    assert!(several.succeeded(&wide), "a later candidate is confirmed");
-    let champion = several.champion.as_ref().expect("champion");
-    assert!(champion.genome == second && champion.genome != failing);
-    let e = champion.fitness.evidence.expect("evidence");
-    assert_eq!((e.evaluations, e.trials, e.successes), (3, 12, 12));
-    // The failed champion's copy in the generation keeps its failure.
-    for m in several.members.iter().filter(|m| m.genome == failing) {
-        let f = m.fitness.as_ref().expect("evaluated");
-        assert!(!f.meets(&wide), "a failed confirmation was forgotten");
+    // Split settles on the stop rule alone, Demanding only on a record of 12 episodes: a
+    // candidate's confirmations stop as soon as its record is evidence enough.
+    for (evaluator, record, confirmations) in [
+        (&Split as &dyn Evaluator, (2, 8, 8), 1),
+        (&Demanding, (3, 12, 12), 2),
+    ] {
+        let mut several = population.clone();
+        several.confirm_champion(evaluator, &wide);
+        assert!(several.succeeded(&wide), "a later candidate is confirmed");
+        let champion = several.champion.as_ref().expect("champion");
+        assert!(champion.genome == second && champion.genome != failing);
+        let e = champion.fitness.evidence.expect("evidence");
+        assert_eq!((e.evaluations, e.trials, e.successes), record);
+        // The failed champion's copy in the generation keeps its failure.
+        for m in several.members.iter().filter(|m| m.genome == failing) {
+            let f = m.fitness.as_ref().expect("evaluated");
+            assert!(!f.meets(&wide), "a failed confirmation was forgotten");
+        }
+        // The champion failed its first confirmation; the runner-up passed what it needed.
+        assert_eq!(
+            several.evaluations - population.evaluations,
+            1 + confirmations
+        );
     }
-    // The champion failed its first confirmation; the runner-up passed both.
-    assert_eq!(several.evaluations - population.evaluations, 1 + 2);
+}
+
+/// [`Split`], settling only on a record of at least 12 episodes.
+struct Demanding;
+
+impl Evaluator for Demanding {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        Split.evaluate(genome, seed)
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        Split.evaluate_all_with_priors(jobs, priors)
+    }
+
+    fn settles(&self, fitness: &Fitness) -> bool {
+        fitness.evidence.is_some_and(|e| e.trials >= 12)
+    }
 }
 
 #[test]

@@ -333,7 +333,11 @@ impl<'a> EmbodiedEvaluator<'a> {
             if going == 0 {
                 break;
             }
-            let length = stage_length(set.stage_size, set.stage_batch, going);
+            // A confirmation is staged as if its candidate ran alone, so that confirming
+            // candidates side by side gives each the record it would get on its own.
+            let confirmation = std::ptr::eq(settings, &self.confirm_settings);
+            let crowd = if confirmation { 1 } else { going };
+            let length = stage_length(set.stage_size, set.stage_batch, crowd);
             let mut owners = Vec::new();
             let mut jobs = Vec::new();
             for (p, plan) in plans.iter().enumerate().filter(|(_, p)| p.going) {
@@ -551,6 +555,16 @@ impl Evaluator for EmbodiedEvaluator<'_> {
             .remove(0);
         add_time(&self.confirmations_ns, start);
         fitness
+    }
+
+    /// The candidates' next confirmations in one batch, each staged as if it ran alone.
+    fn confirm_all(&self, jobs: &[(&Genome, u64, Option<&Fitness>)]) -> Vec<Fitness> {
+        let start = Instant::now();
+        let genomes: Vec<(&Genome, u64)> = jobs.iter().map(|&(g, seed, _)| (g, seed)).collect();
+        let priors: Vec<Option<&Fitness>> = jobs.iter().map(|&(_, _, prior)| prior).collect();
+        let fitnesses = self.evaluate_in(&genomes, &priors, &self.confirm_settings);
+        add_time(&self.confirmations_ns, start);
+        fitnesses
     }
 
     fn failure(&self) -> Option<String> {

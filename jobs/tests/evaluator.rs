@@ -444,3 +444,48 @@ fn selection_runs_the_kinematic_arm_and_confirmations_the_multibody() {
     assert_eq!(trials(&selected), Some(1));
     assert_eq!(trials(&confirmed), Some(2));
 }
+
+#[test]
+fn candidates_confirmed_side_by_side_get_the_records_they_get_alone() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/no-hand-inhibition.json"
+    ))
+    .expect("fixture");
+    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
+    let deployed = builtin("paper-fig5");
+    let mut settings = EmbodiedSettings::default();
+    settings.episodes.scenarios = Vec::new();
+    settings.episodes.random = 16;
+    settings.episodes.stage_size = 8;
+    // Alone a candidate runs stages of 4; in a crowd of two it would run stages of 2.
+    settings.episodes.stage_batch = 4;
+    settings.scene.robot.dynamics = sim::ArmDynamics::Kinematic;
+    let protocol = Protocol::resolve("paper").expect("paper protocol");
+    let evaluator = EmbodiedEvaluator::new(
+        &sim::packing::Packing,
+        protocol,
+        controller::DnfSettings::default(),
+        settings,
+        0.0,
+    )
+    .expect("evaluator");
+    let selected = evaluator.evaluate_all(&[(&wrong, 5), (&deployed, 6)]);
+    let together = evaluator.confirm_all(&[
+        (&wrong, 11, Some(&selected[0])),
+        (&deployed, 12, Some(&selected[1])),
+    ]);
+    let alone = [
+        evaluator.confirm(&wrong, 11, Some(&selected[0])),
+        evaluator.confirm(&deployed, 12, Some(&selected[1])),
+    ];
+    assert_eq!(together, alone);
+    let added = |i: usize| {
+        together[i].evidence.expect("record").trials - selected[i].evidence.expect("record").trials
+    };
+    assert!(
+        added(0) % 4 == 0 && added(0) <= 16,
+        "the wrong genome ran whole stages of 4: {}",
+        added(0)
+    );
+}

@@ -121,6 +121,15 @@ pub trait Evaluator: Sync {
         }
     }
 
+    /// Confirms several stop candidates at once, one further evaluation each (`jobs[i]`: the
+    /// genome, its seed and its fitness so far). Each result must be what [`Evaluator::confirm`]
+    /// gives that candidate alone; an evaluator that can run them in one batch overrides it.
+    fn confirm_all(&self, jobs: &[(&Genome, u64, Option<&Fitness>)]) -> Vec<Fitness> {
+        jobs.iter()
+            .map(|&(genome, seed, prior)| self.confirm(genome, seed, prior))
+            .collect()
+    }
+
     /// Why some evaluations could not be done at all (an evaluator whose work runs elsewhere
     /// and was lost): the generation loop then stops with this message before it records or
     /// checkpoints the generation, whose fitnesses are not real. The default never fails.
@@ -178,6 +187,17 @@ pub struct Champion {
     /// Whether it passed the stop rule on its confirmation evaluations too.
     #[serde(default)]
     pub confirmed: bool,
+}
+
+/// A genome put to confirmation, and where its confirmations draw their seeds.
+struct StopCandidate {
+    genome: Genome,
+    /// Its fitness before its confirmations.
+    before: Fitness,
+    /// The seed stream and generation its confirmation seeds derive from.
+    stream: u64,
+    generation: usize,
+    is_champion: bool,
 }
 
 /// The whole state of a run between generations (what a checkpoint holds).
@@ -411,71 +431,184 @@ impl Population {
     ///
     /// Without evidence (abstract runs) every evaluation must pass; otherwise the champion's
     /// fitness becomes the worst of its evaluations (objective by objective), so a lucky genome
-    /// no longer ends the run. With pooled evidence the evaluations run one after another, each
-    /// adding to the record, until one fails the stop rule; a candidate is confirmed when the
-    /// final record meets the stop rule and the evaluator finds it evidence enough
-    /// ([`Evaluator::settles`]). Either way the record, failures included, becomes the
-    /// fitness of the candidate and of its copies in the generation, for an elite to carry on.
-    /// A confirmed candidate other than the champion becomes the champion.
+    /// no longer ends the run. With pooled evidence a candidate's evaluations run one after
+    /// another, each adding to the record, until one fails the stop rule or the record meets it
+    /// and the evaluator finds it evidence enough ([`Evaluator::settles`]): then it is
+    /// confirmed. The candidates of a generation run side by side, one evaluation each a round
+    /// ([`Evaluator::confirm_all`]), and the first in order that is confirmed wins, as if each
+    /// had waited for those before it to fail. Either way the record, failures included,
+    /// becomes the fitness of the candidate and of its copies in the generation, for an elite
+    /// to carry on. A confirmed candidate other than the champion becomes the champion.
     pub fn confirm_champion(&mut self, evaluator: &dyn Evaluator, config: &EvolutionConfig) {
-        if config.stop.confirmation_evaluations == 0 {
+        if config.stop.confirmation_evaluations == 0
+            || self.champion.as_ref().is_some_and(|c| c.confirmed)
+        {
             return;
         }
-        let mut tried: Vec<Genome> = Vec::new();
-        for _ in 0..config.stop.candidates.max(1) {
-            let champion = match &self.champion {
-                Some(c) if c.confirmed => return,
-                Some(c) if c.fitness.meets(config) && !tried.contains(&c.genome) => Some(c),
-                _ => None,
+        let candidates = self.stop_candidates(config);
+        if candidates.iter().all(|c| c.before.evidence.is_some()) {
+            let outcomes = self.confirm_together(evaluator, config, &candidates);
+            for (candidate, (after, confirmed, evaluations)) in candidates.into_iter().zip(outcomes)
+            {
+                self.evaluations += evaluations as u64;
+                self.settle_candidate(candidate, after, confirmed);
+                if confirmed {
+                    return;
+                }
+            }
+        } else {
+            for candidate in candidates {
+                let (after, confirmed) = self.confirm(
+                    evaluator,
+                    config,
+                    &candidate.genome,
+                    &candidate.before,
+                    (candidate.stream, candidate.generation),
+                );
+                self.settle_candidate(candidate, after, confirmed);
+                if confirmed {
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The generation's stop candidates in the order they are tried: the champion if it meets
+    /// the stop rule, then the best other members that do, each genome once, up to
+    /// `stop.candidates` in all.
+    fn stop_candidates(&self, config: &EvolutionConfig) -> Vec<StopCandidate> {
+        let mut candidates: Vec<StopCandidate> = Vec::new();
+        if let Some(c) = self.champion.as_ref().filter(|c| c.fitness.meets(config)) {
+            candidates.push(StopCandidate {
+                genome: c.genome.clone(),
+                before: c.fitness.clone(),
+                stream: self.seed,
+                generation: c.generation,
+                is_champion: true,
+            });
+        }
+        let mut tried: Vec<Genome> = candidates.iter().map(|c| c.genome.clone()).collect();
+        while candidates.len() < config.stop.candidates.max(1) {
+            let Some(i) = self.next_candidate(config, &tried) else {
+                break;
             };
+            let m = &self.members[i];
             // Each candidate other than the champion draws its confirmations from a stream of
             // its own, so that one hard layout does not fail every candidate of a generation.
-            let (genome, before, stream, generation) = match champion {
-                Some(c) => (c.genome.clone(), c.fitness.clone(), self.seed, c.generation),
-                None => match self.next_candidate(config, &tried) {
-                    Some(i) => {
-                        let m = &self.members[i];
-                        let fitness = m.fitness.clone().unwrap_or(Fitness::new(vec![], 0.0));
-                        let stream =
-                            seeds::derive(self.seed, self.generation, i, Purpose::Candidate);
-                        (m.genome.clone(), fitness, stream, self.generation)
-                    }
-                    None => return,
-                },
-            };
-            let is_champion = champion.is_some();
-            tried.push(genome.clone());
-            let (after, confirmed) =
-                self.confirm(evaluator, config, &genome, &before, (stream, generation));
-            if before.evidence.is_some() {
-                for m in &mut self.members {
-                    if m.fitness.as_ref() == Some(&before) && m.genome == genome {
-                        m.fitness = Some(after.clone());
-                    }
+            candidates.push(StopCandidate {
+                genome: m.genome.clone(),
+                before: m.fitness.clone().unwrap_or(Fitness::new(vec![], 0.0)),
+                stream: seeds::derive(self.seed, self.generation, i, Purpose::Candidate),
+                generation: self.generation,
+                is_champion: false,
+            });
+            tried.push(m.genome.clone());
+        }
+        candidates
+    }
+
+    /// Runs the confirmations of candidates with records side by side, a round at a time, until
+    /// the outcome is known: every candidate failed, or one is confirmed and all before it
+    /// failed. Candidates after a confirmed one stop. Per candidate: its fitness after its
+    /// confirmations, whether it was confirmed, and how many evaluations it ran (those after
+    /// the winner are never used).
+    fn confirm_together(
+        &self,
+        evaluator: &dyn Evaluator,
+        config: &EvolutionConfig,
+        candidates: &[StopCandidate],
+    ) -> Vec<(Fitness, bool, usize)> {
+        let extra = config.stop.confirmation_evaluations;
+        let mut trials: Vec<(Fitness, Option<bool>, usize)> = candidates
+            .iter()
+            .map(|c| (c.before.clone(), None, 0))
+            .collect();
+        loop {
+            let winner = trials.iter().position(|t| t.1 == Some(true));
+            let limit = winner.unwrap_or(trials.len());
+            let running: Vec<usize> = (0..limit).filter(|&i| trials[i].1.is_none()).collect();
+            if running.is_empty() {
+                break;
+            }
+            let seeds: Vec<u64> = running
+                .iter()
+                .map(|&i| {
+                    let c = &candidates[i];
+                    // A genome whose record grew since a failed confirmation meets fresh seeds.
+                    let pooled = c.before.evidence.map_or(1, |e| e.evaluations as usize);
+                    let first = pooled.saturating_sub(1) * extra;
+                    seeds::derive(
+                        c.stream,
+                        c.generation,
+                        first + trials[i].2,
+                        Purpose::Confirmation,
+                    )
+                })
+                .collect();
+            let jobs: Vec<(&Genome, u64, Option<&Fitness>)> = running
+                .iter()
+                .zip(&seeds)
+                .map(|(&i, &seed)| (&candidates[i].genome, seed, Some(&trials[i].0)))
+                .collect();
+            let results = evaluator.confirm_all(&jobs);
+            for (&i, mut next) in running.iter().zip(results) {
+                let (current, done, evaluations) = &mut trials[i];
+                // An evaluation that could not run keeps the record it was given.
+                if next.evidence.is_none() {
+                    next.evidence = current.evidence;
+                }
+                *current = next;
+                *evaluations += 1;
+                if !current.meets(config) {
+                    *done = Some(false);
+                } else if evaluator.settles(current) {
+                    *done = Some(true);
+                } else if *evaluations >= extra {
+                    *done = Some(false);
                 }
             }
-            // Without evidence a confirmed genome keeps the fitness it was picked on.
-            let fitness = if confirmed && before.evidence.is_none() {
-                before
-            } else {
-                after
-            };
-            if is_champion {
-                if let Some(c) = self.champion.as_mut() {
-                    c.confirmed = confirmed;
-                    c.fitness = fitness;
+        }
+        trials
+            .into_iter()
+            .map(|(fitness, done, evaluations)| (fitness, done == Some(true), evaluations))
+            .collect()
+    }
+
+    /// Keeps what a candidate's confirmations showed: its record for its copies in the
+    /// generation, and the champion's state.
+    fn settle_candidate(&mut self, candidate: StopCandidate, after: Fitness, confirmed: bool) {
+        let StopCandidate {
+            genome,
+            before,
+            generation,
+            is_champion,
+            ..
+        } = candidate;
+        if before.evidence.is_some() {
+            for m in &mut self.members {
+                if m.fitness.as_ref() == Some(&before) && m.genome == genome {
+                    m.fitness = Some(after.clone());
                 }
-            } else if confirmed {
-                self.champion = Some(Champion {
-                    genome,
-                    fitness,
-                    generation,
-                    confirmed: true,
-                });
             }
-            if confirmed {
-                return;
+        }
+        // Without evidence a confirmed genome keeps the fitness it was picked on.
+        let fitness = if confirmed && before.evidence.is_none() {
+            before
+        } else {
+            after
+        };
+        if is_champion {
+            if let Some(c) = self.champion.as_mut() {
+                c.confirmed = confirmed;
+                c.fitness = fitness;
             }
+        } else if confirmed {
+            self.champion = Some(Champion {
+                genome,
+                fitness,
+                generation,
+                confirmed: true,
+            });
         }
     }
 
@@ -490,10 +623,10 @@ impl Population {
         })
     }
 
-    /// Runs the confirmation evaluations of `genome`, whose fitness so far is `before`, their
-    /// seeds drawn from `(stream, generation)` (the run's seed and the generation the champion
-    /// was first evaluated in, or a candidate's own): the fitness they leave it with and
-    /// whether it is confirmed.
+    /// Runs the confirmation evaluations of `genome` without evidence, all at once, their seeds
+    /// drawn from `(stream, generation)` (the run's seed and the generation the champion was
+    /// first evaluated in, or a candidate's own): the worst of them and `before`, objective by
+    /// objective, and whether every one met the stop rule.
     fn confirm(
         &mut self,
         evaluator: &dyn Evaluator,
@@ -503,41 +636,20 @@ impl Population {
         (seed, generation): (u64, usize),
     ) -> (Fitness, bool) {
         let extra = config.stop.confirmation_evaluations;
-        // A genome whose record grew since a failed confirmation meets fresh seeds.
-        let pooled = before.evidence.map_or(1, |e| e.evaluations as usize);
-        let first = pooled.saturating_sub(1) * extra;
-        let seed_of = |i: usize| seeds::derive(seed, generation, first + i, Purpose::Confirmation);
-        if before.evidence.is_some() {
-            let mut current = before.clone();
-            for i in 0..extra {
-                let mut next = evaluator.confirm(genome, seed_of(i), Some(&current));
-                self.evaluations += 1;
-                // An evaluation that could not run keeps the record it was given.
-                if next.evidence.is_none() {
-                    next.evidence = current.evidence;
-                }
-                current = next;
-                if !current.meets(config) {
-                    break;
-                }
+        let seed_of = |i: usize| seeds::derive(seed, generation, i, Purpose::Confirmation);
+        let results: Vec<Fitness> = (0..extra)
+            .into_par_iter()
+            .map(|i| evaluator.confirm(genome, seed_of(i), None))
+            .collect();
+        self.evaluations += extra as u64;
+        let mut worst = before.clone();
+        for f in &results {
+            for (w, &o) in worst.objectives.iter_mut().zip(&f.objectives) {
+                *w = w.min(o);
             }
-            let confirmed = current.meets(config) && evaluator.settles(&current);
-            (current, confirmed)
-        } else {
-            let results: Vec<Fitness> = (0..extra)
-                .into_par_iter()
-                .map(|i| evaluator.confirm(genome, seed_of(i), None))
-                .collect();
-            self.evaluations += extra as u64;
-            let mut worst = before.clone();
-            for f in &results {
-                for (w, &o) in worst.objectives.iter_mut().zip(&f.objectives) {
-                    *w = w.min(o);
-                }
-                worst.total = worst.total.min(f.total);
-            }
-            (worst, results.iter().all(|f| f.meets(config)))
+            worst.total = worst.total.min(f.total);
         }
+        (worst, results.iter().all(|f| f.meets(config)))
     }
 
     /// Breeds the next generation from the speciated current one, as the configured selection
