@@ -102,6 +102,8 @@ pub struct Coordinator {
     inner: Mutex<Inner>,
     workers: Arc<Mutex<HashMap<String, Instant>>>,
     local: Option<(watch::Sender<bool>, tokio::task::JoinHandle<()>)>,
+    /// The threads of `local`.
+    local_threads: usize,
 }
 
 /// Results fetched at once: a fetch holds them all, so a peer's largest messages make the
@@ -221,6 +223,7 @@ impl Coordinator {
             inner: Mutex::new(inner),
             workers,
             local,
+            local_threads: options.local_threads,
         })
     }
 
@@ -505,6 +508,11 @@ impl EpisodeRunner for Coordinator {
                 other => Err(format!("a worker answered an episode with {other:?}").into()),
             })
             .collect()
+    }
+
+    /// The workers heard from lately and the coordinator's own threads.
+    fn parallelism(&self) -> usize {
+        (self.connected_workers() + self.local_threads).max(1)
     }
 }
 

@@ -428,6 +428,33 @@ fn later_candidates_are_confirmed_when_the_champion_fails() {
             1 + confirmations
         );
     }
+    // Candidates confirmed four at a time end in the same population as one at a time.
+    let mut one_by_one = population.clone();
+    one_by_one.confirm_champion(&Split, &wide);
+    let mut four_at_once = population.clone();
+    four_at_once.confirm_champion(&Wide, &wide);
+    assert_eq!(one_by_one, four_at_once);
+}
+
+/// [`Split`], taking four candidates at a time.
+struct Wide;
+
+impl Evaluator for Wide {
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
+        Split.evaluate(genome, seed)
+    }
+
+    fn evaluate_all_with_priors(
+        &self,
+        jobs: &[(&Genome, u64)],
+        priors: &[Option<&Fitness>],
+    ) -> Vec<Fitness> {
+        Split.evaluate_all_with_priors(jobs, priors)
+    }
+
+    fn confirmation_width(&self) -> usize {
+        4
+    }
 }
 
 /// [`Split`], settling only on a record of at least 12 episodes.

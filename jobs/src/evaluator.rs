@@ -557,6 +557,15 @@ impl Evaluator for EmbodiedEvaluator<'_> {
         fitness
     }
 
+    /// As many candidates as fill the runner with one confirmation stage each.
+    fn confirmation_width(&self) -> usize {
+        let set = &self.settings.episodes;
+        let alone = stage_length(set.stage_size, set.stage_batch, 1)
+            .min(self.episodes_per_genome())
+            .max(1);
+        self.runner.parallelism().div_ceil(alone).max(1)
+    }
+
     /// The candidates' next confirmations in one batch, each staged as if it ran alone.
     fn confirm_all(&self, jobs: &[(&Genome, u64, Option<&Fitness>)]) -> Vec<Fitness> {
         let start = Instant::now();

@@ -39,6 +39,12 @@ pub trait EpisodeRunner: Sync {
         &self,
         jobs: &[EpisodeJob<'_>],
     ) -> Result<Vec<Result<ScenarioResult, SceneError>>, RunnerError>;
+
+    /// About how many episodes it runs at once: a hint for how much work to hand it in one
+    /// batch, never something a result may depend on.
+    fn parallelism(&self) -> usize {
+        1
+    }
 }
 
 /// Runs episodes in this process, in parallel on the current rayon pool.
@@ -54,5 +60,9 @@ impl EpisodeRunner for LocalRunner {
             .par_iter()
             .map(|j| run_scenario(j.task, j.spec, j.dnf, j.scenario, j.settings, j.seed))
             .collect())
+    }
+
+    fn parallelism(&self) -> usize {
+        rayon::current_num_threads()
     }
 }

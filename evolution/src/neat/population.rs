@@ -130,6 +130,12 @@ pub trait Evaluator: Sync {
             .collect()
     }
 
+    /// How many stop candidates [`Evaluator::confirm_all`] is best given at once: a hint from
+    /// the cores or workers at hand. Confirmation results never depend on it.
+    fn confirmation_width(&self) -> usize {
+        1
+    }
+
     /// Why some evaluations could not be done at all (an evaluator whose work runs elsewhere
     /// and was lost): the generation loop then stops with this message before it records or
     /// checkpoints the generation, whose fitnesses are not real. The default never fails.
@@ -507,9 +513,10 @@ impl Population {
         candidates
     }
 
-    /// Runs the confirmations of candidates with records side by side, a round at a time, until
-    /// the outcome is known: every candidate failed, or one is confirmed and all before it
-    /// failed. Candidates after a confirmed one stop. Per candidate: its fitness after its
+    /// Runs the confirmations of candidates with records side by side (the first
+    /// [`Evaluator::confirmation_width`] unresolved ones), a round at a time, until the outcome is
+    /// known: every candidate failed, or one is confirmed and all before it failed. Candidates
+    /// after a confirmed one stop. Per candidate: its fitness after its
     /// confirmations, whether it was confirmed, and how many evaluations it ran (those after
     /// the winner are never used).
     fn confirm_together(
@@ -526,7 +533,12 @@ impl Population {
         loop {
             let winner = trials.iter().position(|t| t.1 == Some(true));
             let limit = winner.unwrap_or(trials.len());
-            let running: Vec<usize> = (0..limit).filter(|&i| trials[i].1.is_none()).collect();
+            // The first unresolved candidates, as many as the evaluator takes at once: those
+            // after them are needed only if these fail.
+            let running: Vec<usize> = (0..limit)
+                .filter(|&i| trials[i].1.is_none())
+                .take(evaluator.confirmation_width().max(1))
+                .collect();
             if running.is_empty() {
                 break;
             }
