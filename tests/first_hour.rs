@@ -265,3 +265,36 @@ fn episode_and_regress_explain_their_lines() {
         "{first}"
     );
 }
+
+#[test]
+fn a_run_ends_with_the_command_that_records_its_champion() {
+    let dir = scratch("record-command");
+    let out = dir.join("run");
+    let mut args = vec![
+        "evolve",
+        "--out",
+        out.to_str().unwrap(),
+        "--generations",
+        "2",
+    ];
+    args.extend_from_slice(SMALL);
+    let o = neatfield(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let command = text
+        .lines()
+        .find_map(|l| l.strip_prefix("record its episode for Foxglove: "))
+        .unwrap_or_else(|| panic!("no record command in:\n{text}"));
+    let words: Vec<&str> = command.split_whitespace().collect();
+    assert_eq!(words[0], "neatfield", "{command}");
+    // The command as printed records the champion's episode.
+    let o = neatfield(&words[1..]);
+    assert!(o.status.success(), "{command}: {}", stderr(&o));
+    let recording = out.join("champion.mcap");
+    assert!(
+        std::fs::metadata(&recording).is_ok_and(|m| m.len() > 0),
+        "{command} wrote no {}",
+        recording.display()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

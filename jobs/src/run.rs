@@ -37,6 +37,8 @@ pub struct RunEnd {
     pub elapsed_s: f64,
     /// Whether genomes were scored by episodes.
     pub embodied: bool,
+    /// The scenario the run's task shows a genome in (its recordings).
+    pub shown_scenario: &'static str,
 }
 
 /// Runs (or continues) the run of `setup` to its end on `threads` worker threads (0: all cores),
@@ -179,5 +181,6 @@ pub fn run_in_folder(
         population,
         elapsed_s: start.elapsed().as_secs_f64(),
         embodied: embodied.is_some(),
+        shown_scenario: task.shown_scenario(),
     })
 }

@@ -37,6 +37,7 @@ impl RunEnd {
             population,
             elapsed_s,
             embodied,
+            shown_scenario,
         } = self;
         let elapsed_s = *elapsed_s;
         let success = population.succeeded(config);
@@ -74,8 +75,44 @@ impl RunEnd {
             "champion: {}\n",
             folder.path(CHAMPION_FILE).display()
         ));
+        out.push_str(&format!(
+            "record its episode for Foxglove: {}\n",
+            record_command(folder, *embodied, shown_scenario)
+        ));
         Ok(out)
     }
+}
+
+/// The command that records the champion's episode on `scenario` next to it, in the settings
+/// of an embodied run's episodes.
+fn record_command(
+    folder: &evolution::run::folder::RunFolder,
+    embodied: bool,
+    scenario: &str,
+) -> String {
+    let quoted = |path: std::path::PathBuf| {
+        let text = path.display().to_string();
+        if text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "/._-+:".contains(c))
+        {
+            text
+        } else {
+            format!("'{}'", text.replace('\'', "'\\''"))
+        }
+    };
+    let mut command = format!(
+        "neatfield episode --genome {} --scenario {scenario} --record {}",
+        quoted(folder.path(CHAMPION_FILE)),
+        quoted(folder.path("champion.mcap")),
+    );
+    if embodied {
+        command.push_str(&format!(
+            " --embodied {}",
+            quoted(folder.path(crate::embodied_settings::EMBODIED_SETTINGS_FILE))
+        ));
+    }
+    command
 }
 
 #[cfg(test)]
