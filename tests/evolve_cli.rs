@@ -587,3 +587,38 @@ fn an_embodied_run_records_its_champions_in_its_own_episode_settings() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn a_configuration_file_can_let_settles_stop_early() {
+    let dir = scratch("settle-config");
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let config = dir.join("early.toml");
+    std::fs::write(&config, "settle_early = true\n").expect("config");
+    let run = |name: &str, with_config: bool| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "evolve",
+            "--seed",
+            "3",
+            "--population",
+            "20",
+            "--generations",
+            "1",
+            "--quiet",
+            "--out",
+            out.to_str().expect("path"),
+        ];
+        if with_config {
+            args.extend(["--config", config.to_str().expect("path")]);
+        }
+        let o = neatfield(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let info: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).expect("run.json"))
+                .expect("JSON");
+        info["settle_early"].clone()
+    };
+    assert_eq!(run("given", true), serde_json::Value::Bool(true));
+    assert_eq!(run("default", false), serde_json::Value::Bool(false));
+    let _ = std::fs::remove_dir_all(&dir);
+}

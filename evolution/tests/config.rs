@@ -116,11 +116,8 @@ fn the_embodied_preset_is_the_paper_with_the_rules_of_embodied_runs() {
         ),
         (8, 14)
     );
-    // The pre-filter's settles stop once the fields have converged.
-    assert_eq!(embodied.settle_early, Some(true));
     // Everything else is the paper's.
     let mut back = embodied.clone();
-    back.settle_early = paper.settle_early;
     back.speciation = paper.speciation.clone();
     back.reproduction = paper.reproduction.clone();
     back.stop = paper.stop.clone();

@@ -109,9 +109,9 @@ pub struct EvolutionConfig {
     /// the tables.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub protocol: Option<String>,
-    /// Whether the protocol's settles may stop early once the fields have converged, unless the
-    /// command line asks for it (unset: no). The embodied preset sets it: there the abstract
-    /// evaluation is a pre-filter, and stopping settles early halves its cost.
+    /// Whether the protocol's settles may stop early once the fields have converged (unset: no,
+    /// unless the command line asks for it). No preset sets it: in embodied runs it halved the
+    /// pre-filter's cost but delayed the first genome past it (docs/embodied-evolution.md).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub settle_early: Option<bool>,
     /// Population size and generation limit.
