@@ -27,6 +27,10 @@ pub struct EmbodiedRecord {
     pub episodes: usize,
     /// Of them, the episodes of stop candidates' confirmations.
     pub confirmation_episodes: usize,
+    /// Batches of episodes handed to the runner in selection (its stages).
+    pub episode_batches: usize,
+    /// ... in confirmations.
+    pub confirmation_batches: usize,
     /// Wall time in the abstract stage of selection, s.
     pub abstract_s: f64,
     /// Wall time in the episodes of selection, s.
@@ -61,6 +65,8 @@ impl EmbodiedRecord {
             beyond_share: counts.beyond_share,
             episodes: counts.episodes,
             confirmation_episodes: counts.confirmation_episodes,
+            episode_batches: counts.episode_batches,
+            confirmation_batches: counts.confirmation_batches,
             abstract_s: counts.abstract_s,
             episodes_s: counts.episodes_s,
             confirmations_s: counts.confirmations_s,
@@ -84,6 +90,8 @@ pub fn embodied_totals(path: &Path) -> EmbodiedCounts {
             totals.beyond_share += r.beyond_share;
             totals.episodes += r.episodes;
             totals.confirmation_episodes += r.confirmation_episodes;
+            totals.episode_batches += r.episode_batches;
+            totals.confirmation_batches += r.confirmation_batches;
             totals
         })
 }

@@ -50,6 +50,12 @@ pub struct EmbodiedCounts {
     /// Of them, the episodes of stop candidates' confirmations (in `scene.robot.dynamics`; the
     /// others in `episodes.dynamics`).
     pub confirmation_episodes: usize,
+    /// Batches of episodes handed to the runner in selection (its stages), and in
+    /// confirmations: each waits for its slowest episode, so on many workers their number, not
+    /// the episodes, bounds the wall time (docs/cluster.md).
+    pub episode_batches: usize,
+    /// ... in confirmations.
+    pub confirmation_batches: usize,
     /// Wall time in the abstract stage of selection, s.
     pub abstract_s: f64,
     /// Wall time in the episodes of selection, s.
@@ -109,6 +115,8 @@ pub struct EmbodiedEvaluator<'a> {
     beyond_share: AtomicUsize,
     episodes: AtomicUsize,
     confirmation_episodes: AtomicUsize,
+    episode_batches: AtomicUsize,
+    confirmation_batches: AtomicUsize,
     /// Nanoseconds in the abstract stage and the episodes of selection, and in confirmations.
     abstract_ns: AtomicU64,
     episodes_ns: AtomicU64,
@@ -192,6 +200,8 @@ impl<'a> EmbodiedEvaluator<'a> {
             beyond_share: AtomicUsize::new(0),
             episodes: AtomicUsize::new(0),
             confirmation_episodes: AtomicUsize::new(0),
+            episode_batches: AtomicUsize::new(0),
+            confirmation_batches: AtomicUsize::new(0),
             abstract_ns: AtomicU64::new(0),
             episodes_ns: AtomicU64::new(0),
             confirmations_ns: AtomicU64::new(0),
@@ -251,6 +261,8 @@ impl<'a> EmbodiedEvaluator<'a> {
             beyond_share: self.beyond_share.swap(0, Ordering::Relaxed),
             episodes: self.episodes.swap(0, Ordering::Relaxed),
             confirmation_episodes: self.confirmation_episodes.swap(0, Ordering::Relaxed),
+            episode_batches: self.episode_batches.swap(0, Ordering::Relaxed),
+            confirmation_batches: self.confirmation_batches.swap(0, Ordering::Relaxed),
             abstract_s: seconds(&self.abstract_ns),
             episodes_s: seconds(&self.episodes_ns),
             confirmations_s: seconds(&self.confirmations_ns),
@@ -359,6 +371,12 @@ impl<'a> EmbodiedEvaluator<'a> {
                     });
                 }
             }
+            let batches = if confirmation {
+                &self.confirmation_batches
+            } else {
+                &self.episode_batches
+            };
+            batches.fetch_add(1, Ordering::Relaxed);
             let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
             if outcomes.len() != jobs.len() {
                 return Err(format!(

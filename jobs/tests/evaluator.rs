@@ -274,14 +274,27 @@ fn genomes_in_a_crowd_stop_at_their_first_wrong_episode() {
         stopped_early > 0,
         "the wrong genome stopped early: {fitnesses:?}"
     );
+    let counts = evaluator.take_counts();
     assert_eq!(
-        evaluator.take_counts().episodes,
+        counts.episodes,
         fitnesses
             .iter()
             .map(|f| f.evidence.expect("evidence").trials as usize)
             .sum::<usize>(),
         "the counts are the records' episodes"
     );
+    // One batch a stage: one episode of each genome while both go on.
+    let longest = fitnesses
+        .iter()
+        .map(|f| f.evidence.expect("evidence").trials as usize)
+        .max()
+        .unwrap_or(0);
+    assert!(
+        counts.episode_batches >= longest.div_ceil(2) && counts.episode_batches <= longest,
+        "{} batches for records of up to {longest}",
+        counts.episode_batches
+    );
+    assert_eq!(counts.confirmation_batches, 0);
 }
 
 #[test]
