@@ -1,6 +1,6 @@
-//! embodied.jsonl: each generation's line keeps the keys, their order and their absence for a
-//! champion without a record exactly as runs have always written them, and the totals read back
-//! leniently.
+//! embodied.jsonl: each generation's line keeps its keys in order (the batch counts, added
+//! 2026-12-24, after the episodes) and leaves out the champion's record when it has none, and the
+//! totals read back leniently.
 
 use jobs::embodied_record::{embodied_totals, EmbodiedRecord};
 
@@ -13,6 +13,8 @@ fn record(champion: Option<(u64, u64, bool)>) -> EmbodiedRecord {
         beyond_share: 5,
         episodes: 16,
         confirmation_episodes: 8,
+        episode_batches: 4,
+        confirmation_batches: 2,
         abstract_s: 2.5,
         episodes_s: 0.0,
         confirmations_s: 1.25,
@@ -26,7 +28,8 @@ fn record(champion: Option<(u64, u64, bool)>) -> EmbodiedRecord {
 fn a_line_has_the_keys_in_the_order_runs_wrote_them() {
     let counts = concat!(
         r#"{"generation":3,"genomes":20,"embodied":2,"saved":18,"beyond_share":5,"#,
-        r#""episodes":16,"confirmation_episodes":8,"abstract_s":2.5,"episodes_s":0.0,"#,
+        r#""episodes":16,"confirmation_episodes":8,"episode_batches":4,"#,
+        r#""confirmation_batches":2,"abstract_s":2.5,"episodes_s":0.0,"#,
         r#""confirmations_s":1.25"#
     );
     let without = serde_json::to_string(&record(None)).expect("json");
