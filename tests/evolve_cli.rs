@@ -392,8 +392,15 @@ fn an_embodied_run_counts_what_the_prefilter_spared_and_confirms_by_default() {
             (multibody.as_str(), "no episodes.dynamics"),
         ] {
             std::fs::write(dir.join("embodied.toml"), copy).expect("write");
+            // Asked to go on: a finished run is only reported, whatever build made it.
             let out = Command::new(env!("CARGO_BIN_EXE_neatfield"))
-                .args(["evolve", "--resume", dir.to_str().expect("path")])
+                .args([
+                    "evolve",
+                    "--resume",
+                    dir.to_str().expect("path"),
+                    "--generations",
+                    "50",
+                ])
                 .output()
                 .expect("run");
             assert!(!out.status.success());
@@ -444,8 +451,8 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // Each generation logs its champion's pooled record: at least the 8 Table 1 episodes (the
-    // 2 random ones run only after those are all right).
+    // Each generation logs its champion's pooled record: at least one episode (a genome stops
+    // at its first wrong one; the 2 random ones run only after the 8 Table 1 ones are right).
     let text = std::fs::read_to_string(dir.join("embodied.jsonl")).expect("embodied.jsonl");
     for line in text.lines() {
         let line: serde_json::Value = serde_json::from_str(line).expect("JSON line");
@@ -453,7 +460,7 @@ fn an_embodied_run_takes_its_episode_settings_from_a_file() {
             line["champion_episodes"].as_u64(),
             line["champion_right"].as_u64(),
         );
-        assert!(episodes.is_some_and(|n| n >= 8), "{line}");
+        assert!(episodes.is_some_and(|n| n >= 1), "{line}");
         assert!(right.zip(episodes).is_some_and(|(r, n)| r <= n), "{line}");
         assert!(line["champion_confirmed"].is_boolean(), "{line}");
     }

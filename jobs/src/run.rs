@@ -82,7 +82,12 @@ pub fn run_in_folder(
     let settings = info.settings;
     let episode_settings = match info.fitness {
         FitnessKind::Abstract => None,
-        FitnessKind::Embodied => Some(embodied_settings(task, &folder, resumed)?),
+        // A finished run only reports its result, whatever build made it.
+        FitnessKind::Embodied => Some(embodied_settings(
+            task,
+            &folder,
+            resumed && !population.finished(&config),
+        )?),
     };
     // Before 2026-12-24 an embodied Pareto run ranked the abstract objectives and two embodied
     // ones; its evaluated members carry no Pareto point, and it would continue another run.
