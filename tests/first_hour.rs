@@ -41,6 +41,21 @@ fn generations_less_wall_times(dir: &Path) -> Vec<serde_json::Value> {
 
 const SMALL: &[&str] = &["--seed", "3", "--population", "60", "--quiet"];
 
+/// A small abstract run of `generations` into `out`, which must succeed.
+fn small_run(out: &Path, generations: &str) -> Output {
+    let mut args = vec![
+        "evolve",
+        "--out",
+        out.to_str().unwrap(),
+        "--generations",
+        generations,
+    ];
+    args.extend_from_slice(SMALL);
+    let o = neatfield(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    o
+}
+
 #[test]
 fn resume_with_more_generations_extends_a_run_to_exactly_the_longer_run() {
     let dir = scratch("extend");
@@ -108,16 +123,7 @@ fn resume_with_more_generations_extends_a_run_to_exactly_the_longer_run() {
 fn evaluate_reproduces_the_total_a_run_reports_for_its_champion() {
     let dir = scratch("reproduce");
     let out = dir.join("run");
-    let mut args = vec![
-        "evolve",
-        "--out",
-        out.to_str().unwrap(),
-        "--generations",
-        "3",
-    ];
-    args.extend_from_slice(SMALL);
-    let o = neatfield(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
+    small_run(&out, "3");
     let champion: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("champion.json")).unwrap()).unwrap();
     let scored_by = &champion["scored_by"];
@@ -270,16 +276,7 @@ fn episode_and_regress_explain_their_lines() {
 fn a_run_ends_with_the_command_that_records_its_champion() {
     let dir = scratch("record-command");
     let out = dir.join("run");
-    let mut args = vec![
-        "evolve",
-        "--out",
-        out.to_str().unwrap(),
-        "--generations",
-        "2",
-    ];
-    args.extend_from_slice(SMALL);
-    let o = neatfield(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = small_run(&out, "2");
     let text = stdout(&o);
     let command = text
         .lines()
@@ -334,10 +331,6 @@ fn the_shipped_embodied_run_reports_its_result_on_resume() {
         "300",
     ]);
     assert!(!o.status.success());
-    assert!(
-        stderr(&o).contains("nothing to extend"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("nothing to extend"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -404,11 +404,11 @@ fn later_candidates_are_confirmed_when_the_champion_fails() {
 
     let mut wide = config.clone();
     wide.stop.candidates = 4;
-    // Split settles on the stop rule alone, Demanding only on a record of 12 episodes: a
+    // Split settles on the stop rule alone, DEMANDING only on a record of 12 episodes: a
     // candidate's confirmations stop as soon as its record is evidence enough.
     for (evaluator, record, confirmations) in [
         (&Split as &dyn Evaluator, (2, 8, 8), 1),
-        (&Demanding, (3, 12, 12), 2),
+        (&DEMANDING, (3, 12, 12), 2),
     ] {
         let mut several = population.clone();
         several.confirm_champion(evaluator, &wide);
@@ -432,14 +432,30 @@ fn later_candidates_are_confirmed_when_the_champion_fails() {
     let mut one_by_one = population.clone();
     one_by_one.confirm_champion(&Split, &wide);
     let mut four_at_once = population.clone();
-    four_at_once.confirm_champion(&Wide, &wide);
+    four_at_once.confirm_champion(&WIDE, &wide);
     assert_eq!(one_by_one, four_at_once);
 }
 
-/// [`Split`], taking four candidates at a time.
-struct Wide;
+/// [`Split`], taking `width` candidates at a time and settling only on a record of at least
+/// `settle_trials` episodes.
+struct Variant {
+    width: usize,
+    settle_trials: u64,
+}
 
-impl Evaluator for Wide {
+/// Settles on a record of 12 episodes.
+const DEMANDING: Variant = Variant {
+    width: 1,
+    settle_trials: 12,
+};
+
+/// Takes four candidates at a time.
+const WIDE: Variant = Variant {
+    width: 4,
+    settle_trials: 0,
+};
+
+impl Evaluator for Variant {
     fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
         Split.evaluate(genome, seed)
     }
@@ -453,28 +469,13 @@ impl Evaluator for Wide {
     }
 
     fn confirmation_width(&self) -> usize {
-        4
-    }
-}
-
-/// [`Split`], settling only on a record of at least 12 episodes.
-struct Demanding;
-
-impl Evaluator for Demanding {
-    fn evaluate(&self, genome: &Genome, seed: u64) -> Fitness {
-        Split.evaluate(genome, seed)
-    }
-
-    fn evaluate_all_with_priors(
-        &self,
-        jobs: &[(&Genome, u64)],
-        priors: &[Option<&Fitness>],
-    ) -> Vec<Fitness> {
-        Split.evaluate_all_with_priors(jobs, priors)
+        self.width
     }
 
     fn settles(&self, fitness: &Fitness) -> bool {
-        fitness.evidence.is_some_and(|e| e.trials >= 12)
+        fitness
+            .evidence
+            .is_some_and(|e| e.trials >= self.settle_trials)
     }
 }
 

@@ -34,6 +34,37 @@ fn evaluator(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
     .expect("evaluator")
 }
 
+/// The genome without the hand's inhibition: wrong in some random layouts.
+fn no_hand_inhibition() -> Genome {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/no-hand-inhibition.json"
+    ))
+    .expect("fixture");
+    Genome::from_json_str(&text, "no-hand-inhibition").expect("genome")
+}
+
+/// `random` random layouts and no named scenario.
+fn random_only(random: usize) -> EmbodiedSettings {
+    let mut settings = EmbodiedSettings::default();
+    settings.episodes.scenarios = Vec::new();
+    settings.episodes.random = random;
+    settings
+}
+
+/// An evaluator without a pre-filter (the wrong genome fails the abstract inhibition test too).
+fn unfiltered(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
+    let protocol = Protocol::resolve("paper").expect("paper protocol");
+    EmbodiedEvaluator::new(
+        &sim::packing::Packing,
+        protocol,
+        controller::DnfSettings::default(),
+        settings,
+        0.0,
+    )
+    .expect("evaluator")
+}
+
 #[test]
 fn random_layouts_are_fixed_or_drawn_from_the_evaluation_seed() {
     let scene = EmbodiedSettings::default().scene;
@@ -189,28 +220,12 @@ fn with_a_share_only_the_best_of_a_generation_run_episodes() {
 
 #[test]
 fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/fixtures/no-hand-inhibition.json"
-    ))
-    .expect("fixture");
-    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
-    let mut settings = EmbodiedSettings::default();
-    settings.episodes.scenarios = Vec::new();
-    settings.episodes.random = 16;
+    let wrong = no_hand_inhibition();
+    let settings = random_only(16);
     let run = |stage_size| {
         let mut settings = settings.clone();
         settings.episodes.stage_size = stage_size;
-        let protocol = Protocol::resolve("paper").expect("paper protocol");
-        // No pre-filter: this genome fails the abstract inhibition test too.
-        let evaluator = EmbodiedEvaluator::new(
-            &sim::packing::Packing,
-            protocol,
-            controller::DnfSettings::default(),
-            settings,
-            0.0,
-        )
-        .expect("evaluator");
+        let evaluator = unfiltered(settings);
         let fitness = evaluator.evaluate(&wrong, 5);
         (fitness, evaluator.take_counts().episodes)
     };
@@ -236,27 +251,12 @@ fn a_genome_wrong_in_a_stage_runs_no_further_stage() {
 
 #[test]
 fn genomes_in_a_crowd_stop_at_their_first_wrong_episode() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/fixtures/no-hand-inhibition.json"
-    ))
-    .expect("fixture");
-    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
-    let mut settings = EmbodiedSettings::default();
-    settings.episodes.scenarios = Vec::new();
-    settings.episodes.random = 16;
+    let wrong = no_hand_inhibition();
+    let mut settings = random_only(16);
     settings.episodes.stage_size = 8;
     // Two genomes going and a batch of 2: a stage is one episode of each.
     settings.episodes.stage_batch = 2;
-    let protocol = Protocol::resolve("paper").expect("paper protocol");
-    let evaluator = EmbodiedEvaluator::new(
-        &sim::packing::Packing,
-        protocol,
-        controller::DnfSettings::default(),
-        settings,
-        0.0,
-    )
-    .expect("evaluator");
+    let evaluator = unfiltered(settings);
     let fitnesses = evaluator.evaluate_all(&[(&wrong, 5), (&wrong, 6)]);
     let mut stopped_early = 0;
     for fitness in &fitnesses {
@@ -460,29 +460,14 @@ fn selection_runs_the_kinematic_arm_and_confirmations_the_multibody() {
 
 #[test]
 fn candidates_confirmed_side_by_side_get_the_records_they_get_alone() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/fixtures/no-hand-inhibition.json"
-    ))
-    .expect("fixture");
-    let wrong = Genome::from_json_str(&text, "no-hand-inhibition").expect("genome");
+    let wrong = no_hand_inhibition();
     let deployed = builtin("paper-fig5");
-    let mut settings = EmbodiedSettings::default();
-    settings.episodes.scenarios = Vec::new();
-    settings.episodes.random = 16;
+    let mut settings = random_only(16);
     settings.episodes.stage_size = 8;
     // Alone a candidate runs stages of 4; in a crowd of two it would run stages of 2.
     settings.episodes.stage_batch = 4;
     settings.scene.robot.dynamics = sim::ArmDynamics::Kinematic;
-    let protocol = Protocol::resolve("paper").expect("paper protocol");
-    let evaluator = EmbodiedEvaluator::new(
-        &sim::packing::Packing,
-        protocol,
-        controller::DnfSettings::default(),
-        settings,
-        0.0,
-    )
-    .expect("evaluator");
+    let evaluator = unfiltered(settings);
     let selected = evaluator.evaluate_all(&[(&wrong, 5), (&deployed, 6)]);
     let together = evaluator.confirm_all(&[
         (&wrong, 11, Some(&selected[0])),
