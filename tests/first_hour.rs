@@ -60,20 +60,8 @@ fn small_run(out: &Path, generations: &str) -> Output {
 fn resume_with_more_generations_extends_a_run_to_exactly_the_longer_run() {
     let dir = scratch("extend");
     let (short, long) = (dir.join("short"), dir.join("long"));
-    let run = |out: &Path, generations: &str| {
-        let mut args = vec![
-            "evolve",
-            "--out",
-            out.to_str().unwrap(),
-            "--generations",
-            generations,
-        ];
-        args.extend_from_slice(SMALL);
-        let o = neatfield(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-    };
-    run(&short, "2");
-    run(&long, "4");
+    small_run(&short, "2");
+    small_run(&long, "4");
     let o = neatfield(&[
         "evolve",
         "--resume",

@@ -23,13 +23,17 @@ fn small_set(draw: RandomDraw) -> EmbodiedSettings {
 }
 
 fn evaluator(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
+    with_prefilter(settings, 0.75)
+}
+
+fn with_prefilter(settings: EmbodiedSettings, prefilter: f64) -> EmbodiedEvaluator<'static> {
     let protocol = Protocol::resolve("paper").expect("paper protocol");
     EmbodiedEvaluator::new(
         &sim::packing::Packing,
         protocol,
         controller::DnfSettings::default(),
         settings,
-        0.75,
+        prefilter,
     )
     .expect("evaluator")
 }
@@ -54,15 +58,7 @@ fn random_only(random: usize) -> EmbodiedSettings {
 
 /// An evaluator without a pre-filter (the wrong genome fails the abstract inhibition test too).
 fn unfiltered(settings: EmbodiedSettings) -> EmbodiedEvaluator<'static> {
-    let protocol = Protocol::resolve("paper").expect("paper protocol");
-    EmbodiedEvaluator::new(
-        &sim::packing::Packing,
-        protocol,
-        controller::DnfSettings::default(),
-        settings,
-        0.0,
-    )
-    .expect("evaluator")
+    with_prefilter(settings, 0.0)
 }
 
 #[test]
