@@ -337,6 +337,12 @@ impl<'a> EmbodiedEvaluator<'a> {
         }
         let named = self.named.len();
         let set = &self.settings.episodes;
+        let confirmation = std::ptr::eq(settings, &self.confirm_settings);
+        let batches = if confirmation {
+            &self.confirmation_batches
+        } else {
+            &self.episode_batches
+        };
         loop {
             let going = plans
                 .iter()
@@ -347,7 +353,6 @@ impl<'a> EmbodiedEvaluator<'a> {
             }
             // A confirmation is staged as if its candidate ran alone, so that confirming
             // candidates side by side gives each the record it would get on its own.
-            let confirmation = std::ptr::eq(settings, &self.confirm_settings);
             let crowd = if confirmation { 1 } else { going };
             let length = stage_length(set.stage_size, set.stage_batch, crowd);
             let mut owners = Vec::new();
@@ -371,11 +376,6 @@ impl<'a> EmbodiedEvaluator<'a> {
                     });
                 }
             }
-            let batches = if confirmation {
-                &self.confirmation_batches
-            } else {
-                &self.episode_batches
-            };
             batches.fetch_add(1, Ordering::Relaxed);
             let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
             if outcomes.len() != jobs.len() {
@@ -401,7 +401,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                     continue;
                 }
                 self.episodes.fetch_add(results.len(), Ordering::Relaxed);
-                if std::ptr::eq(settings, &self.confirm_settings) {
+                if confirmation {
                     self.confirmation_episodes
                         .fetch_add(results.len(), Ordering::Relaxed);
                 }
@@ -567,12 +567,7 @@ impl Evaluator for EmbodiedEvaluator<'_> {
 
     /// Confirmations run in the reference fidelity (`scene.robot.dynamics` as given).
     fn confirm(&self, genome: &Genome, seed: u64, prior: Option<&Fitness>) -> Fitness {
-        let start = Instant::now();
-        let fitness = self
-            .evaluate_in(&[(genome, seed)], &[prior], &self.confirm_settings)
-            .remove(0);
-        add_time(&self.confirmations_ns, start);
-        fitness
+        self.confirm_all(&[(genome, seed, prior)]).remove(0)
     }
 
     /// As many candidates as fill the runner with one confirmation stage each.

@@ -90,7 +90,7 @@ impl RunSetup {
                 .protocol
                 .or_else(|| config.protocol.clone())
                 .unwrap_or_else(|| default_protocol(new.task, new.fitness).to_string()),
-            settle_early: new.settle_early || config.settle_early == Some(true),
+            settle_early: new.settle_early || config.settle_early,
             settings: new.dnf,
             version: env!("CARGO_PKG_VERSION").to_string(),
             task: task_key(new.task),

@@ -112,8 +112,8 @@ pub struct EvolutionConfig {
     /// Whether the protocol's settles may stop early once the fields have converged (unset: no,
     /// unless the command line asks for it). No preset sets it: in embodied runs it halved the
     /// pre-filter's cost but delayed the first genome past it (docs/embodied-evolution.md).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub settle_early: Option<bool>,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub settle_early: bool,
     /// Population size and generation limit.
     pub population: PopulationConfig,
     /// Compatibility distance and species threshold.

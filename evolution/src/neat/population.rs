@@ -206,6 +206,15 @@ struct StopCandidate {
     is_champion: bool,
 }
 
+/// A candidate's confirmations so far.
+struct Trial {
+    /// Its fitness, the confirmations so far pooled in.
+    fitness: Fitness,
+    /// Confirmed (true) or failed (false), once known.
+    outcome: Option<bool>,
+    evaluations: usize,
+}
+
 /// The whole state of a run between generations (what a checkpoint holds).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Population {
@@ -526,17 +535,21 @@ impl Population {
         candidates: &[StopCandidate],
     ) -> Vec<(Fitness, bool, usize)> {
         let extra = config.stop.confirmation_evaluations;
-        let mut trials: Vec<(Fitness, Option<bool>, usize)> = candidates
+        let mut trials: Vec<Trial> = candidates
             .iter()
-            .map(|c| (c.before.clone(), None, 0))
+            .map(|c| Trial {
+                fitness: c.before.clone(),
+                outcome: None,
+                evaluations: 0,
+            })
             .collect();
         loop {
-            let winner = trials.iter().position(|t| t.1 == Some(true));
+            let winner = trials.iter().position(|t| t.outcome == Some(true));
             let limit = winner.unwrap_or(trials.len());
             // The first unresolved candidates, as many as the evaluator takes at once: those
             // after them are needed only if these fail.
             let running: Vec<usize> = (0..limit)
-                .filter(|&i| trials[i].1.is_none())
+                .filter(|&i| trials[i].outcome.is_none())
                 .take(evaluator.confirmation_width().max(1))
                 .collect();
             if running.is_empty() {
@@ -552,7 +565,7 @@ impl Population {
                     seeds::derive(
                         c.stream,
                         c.generation,
-                        first + trials[i].2,
+                        first + trials[i].evaluations,
                         Purpose::Confirmation,
                     )
                 })
@@ -560,29 +573,29 @@ impl Population {
             let jobs: Vec<(&Genome, u64, Option<&Fitness>)> = running
                 .iter()
                 .zip(&seeds)
-                .map(|(&i, &seed)| (&candidates[i].genome, seed, Some(&trials[i].0)))
+                .map(|(&i, &seed)| (&candidates[i].genome, seed, Some(&trials[i].fitness)))
                 .collect();
             let results = evaluator.confirm_all(&jobs);
             for (&i, mut next) in running.iter().zip(results) {
-                let (current, done, evaluations) = &mut trials[i];
+                let trial = &mut trials[i];
                 // An evaluation that could not run keeps the record it was given.
                 if next.evidence.is_none() {
-                    next.evidence = current.evidence;
+                    next.evidence = trial.fitness.evidence;
                 }
-                *current = next;
-                *evaluations += 1;
-                if !current.meets(config) {
-                    *done = Some(false);
-                } else if evaluator.settles(current) {
-                    *done = Some(true);
-                } else if *evaluations >= extra {
-                    *done = Some(false);
+                trial.fitness = next;
+                trial.evaluations += 1;
+                if !trial.fitness.meets(config) {
+                    trial.outcome = Some(false);
+                } else if evaluator.settles(&trial.fitness) {
+                    trial.outcome = Some(true);
+                } else if trial.evaluations >= extra {
+                    trial.outcome = Some(false);
                 }
             }
         }
         trials
             .into_iter()
-            .map(|(fitness, done, evaluations)| (fitness, done == Some(true), evaluations))
+            .map(|t| (t.fitness, t.outcome == Some(true), t.evaluations))
             .collect()
     }
 

@@ -242,7 +242,7 @@ pub fn resolve(
             .or_else(|| config.protocol.clone())
             .unwrap_or_else(|| default_protocol(task, fitness).to_string()),
         settle_early: options.settle_early
-            || config.settle_early == Some(true)
+            || config.settle_early
             || stored.as_ref().is_some_and(|s| s.settle_early),
         prefilter,
         embodied_share,
