@@ -31,6 +31,10 @@ pub struct EmbodiedRecord {
     pub episode_batches: usize,
     /// ... in confirmations.
     pub confirmation_batches: usize,
+    /// Episodes run ahead of their stage that no record read (only on a runner wider than
+    /// the stages; 0 is not written).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub episodes_ahead_unused: usize,
     /// Wall time in the abstract stage of selection, s.
     pub abstract_s: f64,
     /// Wall time in the episodes of selection, s.
@@ -67,6 +71,7 @@ impl EmbodiedRecord {
             confirmation_episodes: counts.confirmation_episodes,
             episode_batches: counts.episode_batches,
             confirmation_batches: counts.confirmation_batches,
+            episodes_ahead_unused: counts.episodes_ahead_unused,
             abstract_s: counts.abstract_s,
             episodes_s: counts.episodes_s,
             confirmations_s: counts.confirmations_s,
@@ -92,6 +97,11 @@ pub fn embodied_totals(path: &Path) -> EmbodiedCounts {
             totals.confirmation_episodes += r.confirmation_episodes;
             totals.episode_batches += r.episode_batches;
             totals.confirmation_batches += r.confirmation_batches;
+            totals.episodes_ahead_unused += r.episodes_ahead_unused;
             totals
         })
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }

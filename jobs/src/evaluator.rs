@@ -56,6 +56,9 @@ pub struct EmbodiedCounts {
     pub episode_batches: usize,
     /// ... in confirmations.
     pub confirmation_batches: usize,
+    /// Episodes a runner wider than a stage ran ahead of it and no record read, because the
+    /// genome went wrong before them (not in `episodes`).
+    pub episodes_ahead_unused: usize,
     /// Wall time in the abstract stage of selection, s.
     pub abstract_s: f64,
     /// Wall time in the episodes of selection, s.
@@ -117,6 +120,7 @@ pub struct EmbodiedEvaluator<'a> {
     confirmation_episodes: AtomicUsize,
     episode_batches: AtomicUsize,
     confirmation_batches: AtomicUsize,
+    episodes_ahead_unused: AtomicUsize,
     /// Nanoseconds in the abstract stage and the episodes of selection, and in confirmations.
     abstract_ns: AtomicU64,
     episodes_ns: AtomicU64,
@@ -136,6 +140,8 @@ struct EpisodePlan<'s> {
     /// Its random layouts (fixed, or drawn from its seed).
     rest: std::borrow::Cow<'s, [Scenario]>,
     results: Vec<ScenarioResult>,
+    /// Episodes after `results` already run ahead of their stage (None: could not be set up).
+    ahead: std::collections::VecDeque<Option<ScenarioResult>>,
     /// Still right after every stage so far (and none failed to run).
     going: bool,
     /// An episode of it could not be set up.
@@ -202,6 +208,7 @@ impl<'a> EmbodiedEvaluator<'a> {
             confirmation_episodes: AtomicUsize::new(0),
             episode_batches: AtomicUsize::new(0),
             confirmation_batches: AtomicUsize::new(0),
+            episodes_ahead_unused: AtomicUsize::new(0),
             abstract_ns: AtomicU64::new(0),
             episodes_ns: AtomicU64::new(0),
             confirmations_ns: AtomicU64::new(0),
@@ -263,6 +270,7 @@ impl<'a> EmbodiedEvaluator<'a> {
             confirmation_episodes: self.confirmation_episodes.swap(0, Ordering::Relaxed),
             episode_batches: self.episode_batches.swap(0, Ordering::Relaxed),
             confirmation_batches: self.confirmation_batches.swap(0, Ordering::Relaxed),
+            episodes_ahead_unused: self.episodes_ahead_unused.swap(0, Ordering::Relaxed),
             abstract_s: seconds(&self.abstract_ns),
             episodes_s: seconds(&self.episodes_ns),
             confirmations_s: seconds(&self.confirmations_ns),
@@ -319,6 +327,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                                 seed,
                                 rest: std::borrow::Cow::Borrowed(&[][..]),
                                 results: Vec::new(),
+                                ahead: Default::default(),
                                 going: false,
                                 failed: true,
                             });
@@ -331,6 +340,7 @@ impl<'a> EmbodiedEvaluator<'a> {
                 seed,
                 rest,
                 results: Vec::new(),
+                ahead: Default::default(),
                 going: true,
                 failed: false,
             });
@@ -355,51 +365,31 @@ impl<'a> EmbodiedEvaluator<'a> {
             // candidates side by side gives each the record it would get on its own.
             let crowd = if confirmation { 1 } else { going };
             let length = stage_length(set.stage_size, set.stage_batch, crowd);
-            let mut owners = Vec::new();
-            let mut jobs = Vec::new();
-            for (p, plan) in plans.iter().enumerate().filter(|(_, p)| p.going) {
-                let from = plan.results.len();
-                let to = (from + length).min(named + plan.rest.len());
-                for index in from..to {
-                    let scenario = match index.checked_sub(named) {
-                        None => &self.named[index],
-                        Some(r) => &plan.rest[r],
-                    };
-                    owners.push(p);
-                    jobs.push(EpisodeJob {
-                        task: self.task,
-                        spec: plan.spec,
-                        dnf: &self.dnf,
-                        scenario,
-                        settings,
-                        seed: plan.seed.wrapping_add(index as u64),
-                    });
+            let (owners, jobs) = self.stage_jobs(&plans, length, settings);
+            if !jobs.is_empty() {
+                batches.fetch_add(1, Ordering::Relaxed);
+                let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
+                if outcomes.len() != jobs.len() {
+                    return Err(format!(
+                        "the episode runner gave {} results for {} episodes",
+                        outcomes.len(),
+                        jobs.len()
+                    ));
+                }
+                // Jobs are in episode order within each genome, so each lands after the last.
+                for (p, outcome) in owners.into_iter().zip(outcomes) {
+                    plans[p].ahead.push_back(outcome.ok());
                 }
             }
-            batches.fetch_add(1, Ordering::Relaxed);
-            let outcomes = self.runner.run_episodes(&jobs).map_err(|e| e.to_string())?;
-            if outcomes.len() != jobs.len() {
-                return Err(format!(
-                    "the episode runner gave {} results for {} episodes",
-                    outcomes.len(),
-                    jobs.len()
-                ));
-            }
-            let mut stage_results: Vec<Vec<ScenarioResult>> = vec![Vec::new(); plans.len()];
-            for (p, outcome) in owners.into_iter().zip(outcomes) {
-                match outcome {
-                    Ok(result) => stage_results[p].push(result),
-                    Err(_) => plans[p].failed = true,
-                }
-            }
-            for (plan, results) in plans.iter_mut().zip(stage_results) {
-                if !plan.going {
-                    continue;
-                }
-                if plan.failed {
+            for plan in plans.iter_mut().filter(|p| p.going) {
+                let to = (plan.results.len() + length).min(named + plan.rest.len());
+                let stage: Vec<Option<ScenarioResult>> =
+                    plan.ahead.drain(..to - plan.results.len()).collect();
+                let Some(results) = stage.into_iter().collect::<Option<Vec<_>>>() else {
+                    plan.failed = true;
                     plan.going = false;
                     continue;
-                }
+                };
                 self.episodes.fetch_add(results.len(), Ordering::Relaxed);
                 if confirmation {
                     self.confirmation_episodes
@@ -409,10 +399,79 @@ impl<'a> EmbodiedEvaluator<'a> {
                 plan.results.extend(results);
             }
         }
+        let unused: usize = plans.iter().map(|p| p.ahead.len()).sum();
+        self.episodes_ahead_unused
+            .fetch_add(unused, Ordering::Relaxed);
         Ok(plans
             .into_iter()
             .map(|p| (!p.failed).then_some(p.results))
             .collect())
+    }
+
+    /// The episodes a stage still has to run, with the genome (index into `plans`) of each:
+    /// every genome still going runs its next `length` episodes, less those already run
+    /// ahead. A batch narrower than the runner is filled with the going genomes' later
+    /// episodes, in turn, so that a wide runner is not left waiting on a lone genome's stages
+    /// of 4. A stage only ever reads episodes in order and up to its end, so the records are
+    /// the same whatever the runner's width; what runs ahead of a wrong episode is unused.
+    fn stage_jobs<'p>(
+        &'p self,
+        plans: &'p [EpisodePlan<'_>],
+        length: usize,
+        settings: &'p EmbodiedSettings,
+    ) -> (Vec<usize>, Vec<EpisodeJob<'p>>) {
+        let named = self.named.len();
+        let total = |plan: &EpisodePlan<'_>| named + plan.rest.len();
+        let next = |plan: &EpisodePlan<'_>| plan.results.len() + plan.ahead.len();
+        let going: Vec<usize> = (0..plans.len()).filter(|&p| plans[p].going).collect();
+        let mut wanted: Vec<usize> = going
+            .iter()
+            .map(|&p| {
+                let plan = &plans[p];
+                (plan.results.len() + length)
+                    .min(total(plan))
+                    .saturating_sub(next(plan))
+            })
+            .collect();
+        let needed: usize = wanted.iter().sum();
+        if needed == 0 {
+            return (Vec::new(), Vec::new());
+        }
+        let width = self.runner.parallelism();
+        let mut filled = needed;
+        while filled < width {
+            let before = filled;
+            for (g, &p) in going.iter().enumerate() {
+                if filled < width && next(&plans[p]) + wanted[g] < total(&plans[p]) {
+                    wanted[g] += 1;
+                    filled += 1;
+                }
+            }
+            if filled == before {
+                break;
+            }
+        }
+        let mut owners = Vec::with_capacity(filled);
+        let mut jobs = Vec::with_capacity(filled);
+        for (g, &p) in going.iter().enumerate() {
+            let plan = &plans[p];
+            for index in next(plan)..next(plan) + wanted[g] {
+                let scenario = match index.checked_sub(named) {
+                    None => &self.named[index],
+                    Some(r) => &plan.rest[r],
+                };
+                owners.push(p);
+                jobs.push(EpisodeJob {
+                    task: self.task,
+                    spec: plan.spec,
+                    dnf: &self.dnf,
+                    scenario,
+                    settings,
+                    seed: plan.seed.wrapping_add(index as u64),
+                });
+            }
+        }
+        (owners, jobs)
     }
 
     /// Whether a record makes the genome `confidence` likely to fail fewer than

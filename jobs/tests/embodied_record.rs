@@ -5,6 +5,10 @@
 use jobs::embodied_record::{embodied_totals, EmbodiedRecord};
 
 fn record(champion: Option<(u64, u64, bool)>) -> EmbodiedRecord {
+    record_ahead(champion, 0)
+}
+
+fn record_ahead(champion: Option<(u64, u64, bool)>, ahead: usize) -> EmbodiedRecord {
     EmbodiedRecord {
         generation: 3,
         genomes: 20,
@@ -15,6 +19,7 @@ fn record(champion: Option<(u64, u64, bool)>) -> EmbodiedRecord {
         confirmation_episodes: 8,
         episode_batches: 4,
         confirmation_batches: 2,
+        episodes_ahead_unused: ahead,
         abstract_s: 2.5,
         episodes_s: 0.0,
         confirmations_s: 1.25,
@@ -41,6 +46,15 @@ fn a_line_has_the_keys_in_the_order_runs_wrote_them() {
     );
     let back: EmbodiedRecord = serde_json::from_str(&with).expect("read back");
     assert_eq!(back, record(Some((8, 7, true))));
+    // Episodes run ahead of their stages (a runner wider than them) are written after the
+    // batches only when there are some, so a 2-core run's lines are what they were.
+    let ahead = serde_json::to_string(&record_ahead(None, 6)).expect("json");
+    assert!(
+        ahead.contains(r#""confirmation_batches":2,"episodes_ahead_unused":6,"abstract_s""#),
+        "{ahead}"
+    );
+    let back: EmbodiedRecord = serde_json::from_str(&ahead).expect("read back");
+    assert_eq!(back.episodes_ahead_unused, 6);
 }
 
 #[test]

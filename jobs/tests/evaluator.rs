@@ -483,3 +483,68 @@ fn candidates_confirmed_side_by_side_get_the_records_they_get_alone() {
         added(0)
     );
 }
+
+/// Runs episodes locally and tells the evaluator it runs `0` at once.
+struct Wide(usize);
+
+impl sim::runner::EpisodeRunner for Wide {
+    fn run_episodes(
+        &self,
+        jobs: &[sim::runner::EpisodeJob<'_>],
+    ) -> Result<Vec<Result<sim::fitness::ScenarioResult, sim::SceneError>>, sim::runner::RunnerError>
+    {
+        sim::runner::LocalRunner.run_episodes(jobs)
+    }
+
+    fn parallelism(&self) -> usize {
+        self.0
+    }
+}
+
+#[test]
+fn a_wide_runner_runs_ahead_of_the_stages_and_gets_the_same_records() {
+    let wrong = no_hand_inhibition();
+    let deployed = builtin("paper-fig5");
+    let mut settings = random_only(16);
+    settings.episodes.stage_size = 4;
+    settings.episodes.stage_batch = 4;
+    settings.scene.robot.dynamics = sim::ArmDynamics::Kinematic;
+    let run = |width: usize| {
+        let runner = Wide(width);
+        let evaluator = EmbodiedEvaluator::new(
+            &sim::packing::Packing,
+            Protocol::resolve("paper").expect("paper protocol"),
+            controller::DnfSettings::default(),
+            settings.clone(),
+            0.0,
+        )
+        .expect("evaluator")
+        .with_runner(&runner, None);
+        let selected = evaluator.evaluate_all(&[(&wrong, 5), (&deployed, 6)]);
+        let confirmed = evaluator.confirm(&wrong, 5, None);
+        (selected, confirmed, evaluator.take_counts())
+    };
+    let (narrow_selected, narrow_confirmed, narrow) = run(1);
+    let (wide_selected, wide_confirmed, wide) = run(12);
+    assert_eq!(wide_selected, narrow_selected);
+    assert_eq!(wide_confirmed, narrow_confirmed);
+    assert_eq!(
+        wide.episodes, narrow.episodes,
+        "the records read the same episodes"
+    );
+    let trials = narrow_confirmed.evidence.expect("record").trials;
+    assert!(trials < 16, "the wrong genome stops early alone: {trials}");
+    assert_eq!(
+        narrow.episodes_ahead_unused, 0,
+        "a narrow runner runs no episode ahead"
+    );
+    assert!(
+        wide.episodes_ahead_unused > 0,
+        "episodes run ahead of the wrong genome's last stage are unused"
+    );
+    assert!(
+        wide.confirmation_batches < narrow.confirmation_batches
+            && wide.episode_batches < narrow.episode_batches,
+        "wide: {wide:?}, narrow: {narrow:?}"
+    );
+}
