@@ -26,6 +26,21 @@ use crate::names::{check_token, Names};
 use crate::wire::{digest, BuildDigest, Heartbeat, Job, JobId, JobResult, Outcome, Payload};
 use crate::worker::{serve, WorkerOptions};
 
+/// A worker is counted as connected while its last heartbeat is younger than this (workers
+/// beat every few seconds).
+const WORKER_SILENCE: Duration = Duration::from_secs(6);
+
+/// The most threads one worker's heartbeat is believed to have: a message is not trusted to
+/// size the coordinator's batches without bound.
+const MAX_WORKER_THREADS: usize = 1024;
+
+/// When a worker was last heard from, and the threads it said it runs.
+#[derive(Debug, Clone, Copy)]
+struct Seen {
+    at: Instant,
+    threads: usize,
+}
+
 /// How a coordinator runs.
 #[derive(Debug, Clone)]
 pub struct CoordinatorOptions {
@@ -100,7 +115,7 @@ pub struct Coordinator {
     timeout: Option<Duration>,
     quiet: bool,
     inner: Mutex<Inner>,
-    workers: Arc<Mutex<HashMap<String, Instant>>>,
+    workers: Arc<Mutex<HashMap<String, Seen>>>,
     local: Option<(watch::Sender<bool>, tokio::task::JoinHandle<()>)>,
     /// The threads of `local`.
     local_threads: usize,
@@ -147,7 +162,7 @@ impl Coordinator {
         let rt = runtime(2)?;
         let attempt = new_attempt();
         let build = BuildDigest::current();
-        let workers: Arc<Mutex<HashMap<String, Instant>>> = Default::default();
+        let workers: Arc<Mutex<HashMap<String, Seen>>> = Default::default();
         let (client, inner) = rt.block_on(async {
             let client = options.nats.connect("neatfield coordinator").await?;
             let js = jetstream::new(client.clone());
@@ -176,7 +191,14 @@ impl Coordinator {
                 while let Some(m) = beats.next().await {
                     if let Ok(beat) = serde_json::from_slice::<Heartbeat>(&m.payload) {
                         if let Ok(mut w) = seen.lock() {
-                            w.insert(beat.worker, Instant::now());
+                            let threads = beat.threads.clamp(1, MAX_WORKER_THREADS);
+                            w.insert(
+                                beat.worker,
+                                Seen {
+                                    at: Instant::now(),
+                                    threads,
+                                },
+                            );
                         }
                     }
                 }
@@ -259,8 +281,18 @@ impl Coordinator {
     pub fn connected_workers(&self) -> usize {
         self.workers.lock().map_or(0, |w| {
             w.values()
-                .filter(|t| t.elapsed() < Duration::from_secs(6))
+                .filter(|s| s.at.elapsed() < WORKER_SILENCE)
                 .count()
+        })
+    }
+
+    /// The threads of the workers heard from lately.
+    pub fn connected_threads(&self) -> usize {
+        self.workers.lock().map_or(0, |w| {
+            w.values()
+                .filter(|s| s.at.elapsed() < WORKER_SILENCE)
+                .map(|s| s.threads)
+                .sum()
         })
     }
 
@@ -510,9 +542,9 @@ impl EpisodeRunner for Coordinator {
             .collect()
     }
 
-    /// The workers heard from lately and the coordinator's own threads.
+    /// The threads of the workers heard from lately and the coordinator's own.
     fn parallelism(&self) -> usize {
-        (self.connected_workers() + self.local_threads).max(1)
+        (self.connected_threads() + self.local_threads).max(1)
     }
 }
 

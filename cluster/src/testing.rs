@@ -180,6 +180,18 @@ impl TestPeer {
             Ok(())
         })
     }
+
+    /// Publishes `payload` on `subject` (core NATS, as a worker's heartbeat is), and flushes.
+    pub fn publish(&self, subject: &str, payload: Vec<u8>) -> Result<(), ClusterError> {
+        self.rt.block_on(async {
+            self.client
+                .publish(subject.to_string(), payload.into())
+                .await
+                .map_err(ClusterError::js)?;
+            self.client.flush().await.map_err(ClusterError::js)?;
+            Ok(())
+        })
+    }
 }
 
 impl Watch {

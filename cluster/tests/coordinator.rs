@@ -2,7 +2,8 @@
 //! each job's first result is used and any other dropped and counted, a result that cannot be
 //! read is dropped (its job waiting for a readable one) rather than ending the run, a worker
 //! that dies between storing a result and acknowledging its job costs a redo but no second
-//! count, and the streams refuse messages over the size limit.
+//! count, the streams refuse messages over the size limit, and the coordinator sizes its
+//! batches by the threads its workers report.
 
 use std::time::{Duration, Instant};
 
@@ -236,4 +237,36 @@ fn the_streams_refuse_a_message_over_the_limit_and_older_streams_get_it() {
     }
     coordinator.finish().expect("finish");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_coordinator_counts_the_threads_its_workers_report_and_believes_no_heartbeat_without_bound() {
+    use sim::runner::EpisodeRunner;
+    let server = TestServer::start();
+    let url = server.url().to_string();
+    let coordinator = coordinator(&url);
+    assert_eq!(coordinator.parallelism(), 1, "no worker yet: at least one");
+    let peer = TestPeer::connect(&url).expect("peer");
+    let beat = |worker: &str, threads: usize| {
+        serde_json::to_vec(&cluster::wire::Heartbeat {
+            worker: worker.to_string(),
+            build: BuildDigest::current(),
+            threads,
+            running: 0,
+            done: 0,
+        })
+        .expect("json")
+    };
+    let start = Instant::now();
+    while coordinator.connected_workers() < 2 && start.elapsed() < LIMIT {
+        peer.publish("neatfield.workers", beat("w3", 3))
+            .expect("heartbeat");
+        peer.publish("neatfield.workers", beat("wbig", usize::MAX))
+            .expect("heartbeat");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert_eq!(coordinator.connected_workers(), 2);
+    assert_eq!(coordinator.connected_threads(), 3 + 1024);
+    assert_eq!(coordinator.parallelism(), 3 + 1024);
+    coordinator.finish().expect("finish");
 }
