@@ -382,7 +382,11 @@ impl<'a> EmbodiedEvaluator<'a> {
                 }
             }
             for plan in plans.iter_mut().filter(|p| p.going) {
-                let to = (plan.results.len() + length).min(named + plan.rest.len());
+                let to = plan
+                    .results
+                    .len()
+                    .saturating_add(length)
+                    .min(named + plan.rest.len());
                 let stage: Vec<Option<ScenarioResult>> =
                     plan.ahead.drain(..to - plan.results.len()).collect();
                 let Some(results) = stage.into_iter().collect::<Option<Vec<_>>>() else {
@@ -428,7 +432,9 @@ impl<'a> EmbodiedEvaluator<'a> {
             .iter()
             .map(|&p| {
                 let plan = &plans[p];
-                (plan.results.len() + length)
+                plan.results
+                    .len()
+                    .saturating_add(length)
                     .min(total(plan))
                     .saturating_sub(next(plan))
             })
