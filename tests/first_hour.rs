@@ -287,16 +287,7 @@ fn a_run_ends_with_the_command_that_records_its_champion() {
 #[test]
 fn the_shipped_embodied_run_reports_its_result_on_resume() {
     let dir = scratch("shipped-embodied");
-    let tarball = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/embodied-run/embodied-seed-1.tar.gz"
-    );
-    let untar = std::process::Command::new("tar")
-        .args(["xzf", tarball, "-C", dir.to_str().unwrap()])
-        .output()
-        .expect("run tar");
-    assert!(untar.status.success(), "{}", stderr(&untar));
-    let run = dir.join("X");
+    let run = common::shipped_embodied_run(&dir);
     let before = std::fs::read(run.join("checkpoint.json")).expect("checkpoint");
     // Made by an earlier build, finished: it is reported, not refused, and not changed.
     let o = neatfield(&["evolve", "--resume", run.to_str().unwrap()]);

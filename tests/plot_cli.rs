@@ -6,7 +6,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
 use common::neatfield;
@@ -230,20 +230,7 @@ impl Drawn {
 #[test]
 fn the_shipped_embodied_run_draws_its_thirty_objectives_as_named_bars() {
     let dir = scratch("embodied");
-    let tarball = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/docs/embodied-run/embodied-seed-1.tar.gz"
-    );
-    let untar = Command::new("tar")
-        .args(["xzf", tarball, "-C", path(&dir)])
-        .output()
-        .expect("run tar");
-    assert!(
-        untar.status.success(),
-        "{}",
-        String::from_utf8_lossy(&untar.stderr)
-    );
-    let run = dir.join("X");
+    let run = common::shipped_embodied_run(&dir);
     let printed = ok(&neatfield(&["plot", path(&run)]));
     assert_eq!(printed.lines().count(), 4, "{printed}");
     let fitness = figure(&run, "fitness");

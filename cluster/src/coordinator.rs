@@ -279,19 +279,20 @@ impl Coordinator {
 
     /// Workers heard from in the last 6 s.
     pub fn connected_workers(&self) -> usize {
-        self.workers.lock().map_or(0, |w| {
-            w.values()
-                .filter(|s| s.at.elapsed() < WORKER_SILENCE)
-                .count()
-        })
+        self.sum_over_connected(|_| 1)
     }
 
     /// The threads of the workers heard from lately.
     pub fn connected_threads(&self) -> usize {
+        self.sum_over_connected(|s| s.threads)
+    }
+
+    /// `of` summed over the workers heard from lately.
+    fn sum_over_connected(&self, of: impl Fn(&Seen) -> usize) -> usize {
         self.workers.lock().map_or(0, |w| {
             w.values()
                 .filter(|s| s.at.elapsed() < WORKER_SILENCE)
-                .map(|s| s.threads)
+                .map(of)
                 .sum()
         })
     }

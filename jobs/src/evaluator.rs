@@ -148,6 +148,26 @@ struct EpisodePlan<'s> {
     failed: bool,
 }
 
+impl EpisodePlan<'_> {
+    /// Its episodes: the `named` scenarios, then its random layouts.
+    fn len(&self, named: usize) -> usize {
+        named + self.rest.len()
+    }
+
+    /// Where a stage of `length` episodes from its record's end stops.
+    fn stage_end(&self, named: usize, length: usize) -> usize {
+        self.results
+            .len()
+            .saturating_add(length)
+            .min(self.len(named))
+    }
+
+    /// The index of its next episode not yet run.
+    fn next(&self) -> usize {
+        self.results.len() + self.ahead.len()
+    }
+}
+
 impl<'a> EmbodiedEvaluator<'a> {
     /// An evaluator over the episodes of `settings`; a genome runs them only if every abstract
     /// objective is at least `prefilter`.
@@ -356,7 +376,7 @@ impl<'a> EmbodiedEvaluator<'a> {
         loop {
             let going = plans
                 .iter()
-                .filter(|p| p.going && p.results.len() < named + p.rest.len())
+                .filter(|p| p.going && p.results.len() < p.len(named))
                 .count();
             if going == 0 {
                 break;
@@ -382,14 +402,9 @@ impl<'a> EmbodiedEvaluator<'a> {
                 }
             }
             for plan in plans.iter_mut().filter(|p| p.going) {
-                let to = plan
-                    .results
-                    .len()
-                    .saturating_add(length)
-                    .min(named + plan.rest.len());
-                let stage: Vec<Option<ScenarioResult>> =
-                    plan.ahead.drain(..to - plan.results.len()).collect();
-                let Some(results) = stage.into_iter().collect::<Option<Vec<_>>>() else {
+                let taken = plan.stage_end(named, length) - plan.results.len();
+                let stage: Option<Vec<ScenarioResult>> = plan.ahead.drain(..taken).collect();
+                let Some(results) = stage else {
                     plan.failed = true;
                     plan.going = false;
                     continue;
@@ -425,18 +440,13 @@ impl<'a> EmbodiedEvaluator<'a> {
         settings: &'p EmbodiedSettings,
     ) -> (Vec<usize>, Vec<EpisodeJob<'p>>) {
         let named = self.named.len();
-        let total = |plan: &EpisodePlan<'_>| named + plan.rest.len();
-        let next = |plan: &EpisodePlan<'_>| plan.results.len() + plan.ahead.len();
         let going: Vec<usize> = (0..plans.len()).filter(|&p| plans[p].going).collect();
         let mut wanted: Vec<usize> = going
             .iter()
             .map(|&p| {
-                let plan = &plans[p];
-                plan.results
-                    .len()
-                    .saturating_add(length)
-                    .min(total(plan))
-                    .saturating_sub(next(plan))
+                plans[p]
+                    .stage_end(named, length)
+                    .saturating_sub(plans[p].next())
             })
             .collect();
         let needed: usize = wanted.iter().sum();
@@ -448,7 +458,7 @@ impl<'a> EmbodiedEvaluator<'a> {
         while filled < width {
             let before = filled;
             for (g, &p) in going.iter().enumerate() {
-                if filled < width && next(&plans[p]) + wanted[g] < total(&plans[p]) {
+                if filled < width && plans[p].next() + wanted[g] < plans[p].len(named) {
                     wanted[g] += 1;
                     filled += 1;
                 }
@@ -461,7 +471,7 @@ impl<'a> EmbodiedEvaluator<'a> {
         let mut jobs = Vec::with_capacity(filled);
         for (g, &p) in going.iter().enumerate() {
             let plan = &plans[p];
-            for index in next(plan)..next(plan) + wanted[g] {
+            for index in plan.next()..plan.next() + wanted[g] {
                 let scenario = match index.checked_sub(named) {
                     None => &self.named[index],
                     Some(r) => &plan.rest[r],

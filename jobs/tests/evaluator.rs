@@ -408,9 +408,13 @@ fn the_embodied_preset_breeds_from_the_genomes_that_ran_episodes() {
     );
 }
 
-/// Runs episodes locally and notes the fidelity each ran in.
+/// Runs episodes locally, notes the fidelity each ran in, and tells the evaluator it runs
+/// `width` at once (1 when 0).
 #[derive(Default)]
-struct Noting(std::sync::Mutex<Vec<sim::ArmDynamics>>);
+struct Noting {
+    seen: std::sync::Mutex<Vec<sim::ArmDynamics>>,
+    width: usize,
+}
 
 impl sim::runner::EpisodeRunner for Noting {
     fn run_episodes(
@@ -418,10 +422,14 @@ impl sim::runner::EpisodeRunner for Noting {
         jobs: &[sim::runner::EpisodeJob<'_>],
     ) -> Result<Vec<Result<sim::fitness::ScenarioResult, sim::SceneError>>, sim::runner::RunnerError>
     {
-        if let Ok(mut seen) = self.0.lock() {
+        if let Ok(mut seen) = self.seen.lock() {
             seen.extend(jobs.iter().map(|j| j.settings.scene.robot.dynamics));
         }
         sim::runner::LocalRunner.run_episodes(jobs)
+    }
+
+    fn parallelism(&self) -> usize {
+        self.width.max(1)
     }
 }
 
@@ -443,7 +451,7 @@ fn selection_runs_the_kinematic_arm_and_confirmations_the_multibody() {
     .expect("evaluator")
     .with_runner(&noting, None);
     let genome = builtin("paper-fig5");
-    let taken = |noting: &Noting| std::mem::take(&mut *noting.0.lock().expect("lock"));
+    let taken = |noting: &Noting| std::mem::take(&mut *noting.seen.lock().expect("lock"));
     let selected = evaluator.evaluate(&genome, 3);
     assert_eq!(taken(&noting), vec![sim::ArmDynamics::Kinematic]);
     let confirmed = evaluator.confirm(&genome, 3, Some(&selected));
@@ -484,23 +492,6 @@ fn candidates_confirmed_side_by_side_get_the_records_they_get_alone() {
     );
 }
 
-/// Runs episodes locally and tells the evaluator it runs `0` at once.
-struct Wide(usize);
-
-impl sim::runner::EpisodeRunner for Wide {
-    fn run_episodes(
-        &self,
-        jobs: &[sim::runner::EpisodeJob<'_>],
-    ) -> Result<Vec<Result<sim::fitness::ScenarioResult, sim::SceneError>>, sim::runner::RunnerError>
-    {
-        sim::runner::LocalRunner.run_episodes(jobs)
-    }
-
-    fn parallelism(&self) -> usize {
-        self.0
-    }
-}
-
 #[test]
 fn a_wide_runner_runs_ahead_of_the_stages_and_gets_the_same_records() {
     let wrong = no_hand_inhibition();
@@ -510,7 +501,10 @@ fn a_wide_runner_runs_ahead_of_the_stages_and_gets_the_same_records() {
     settings.episodes.stage_batch = 4;
     settings.scene.robot.dynamics = sim::ArmDynamics::Kinematic;
     let run = |width: usize| {
-        let runner = Wide(width);
+        let runner = Noting {
+            width,
+            ..Noting::default()
+        };
         let evaluator = EmbodiedEvaluator::new(
             &sim::packing::Packing,
             Protocol::resolve("paper").expect("paper protocol"),
