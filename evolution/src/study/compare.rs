@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::hypothesis::{
-    fisher_exact, mann_whitney_u, mean_interval, median_interval, wilson_interval, Interval,
-    TestResult,
+    fisher_exact, mann_whitney_u, mean_interval, median_interval, p_value, wilson_interval,
+    Interval, TestResult,
 };
 use super::paper;
 use super::statistics::{median, Spearman, Stats};
@@ -301,9 +301,9 @@ impl Comparison {
         out.push_str(&line(
             "Spearman r_s, size vs generations (p)",
             cells(&|r| {
-                r.spearman
-                    .as_ref()
-                    .map_or("-".to_string(), |s| format!("{:.2} (p {:.2})", s.r, s.p))
+                r.spearman.as_ref().map_or("-".to_string(), |s| {
+                    format!("{:.2} (p {})", s.r, p_value(s.p))
+                })
             }),
             &format!("{}", paper::SPEARMAN_R),
         ));
@@ -357,15 +357,6 @@ impl Comparison {
             ));
         }
         out
-    }
-}
-
-/// A p-value to three decimals, and below 0.001 as such (not as a misleading 0.000).
-fn p_value(p: f64) -> String {
-    if p < 0.001 {
-        "< 0.001".to_string()
-    } else {
-        format!("{p:.3}")
     }
 }
 

@@ -242,3 +242,12 @@ pub fn median_interval(values: &[f64]) -> Option<Interval> {
         high: sorted[n - j],
     })
 }
+
+/// A p-value for a table: three decimals, and below 0.001 as such (not as a misleading 0.000).
+pub(crate) fn p_value(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".to_string()
+    } else {
+        format!("{p:.3}")
+    }
+}

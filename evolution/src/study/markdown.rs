@@ -2,6 +2,7 @@
 
 use std::fmt::Write;
 
+use super::hypothesis::p_value;
 use super::statistics::Stats;
 use super::summary::{Count, Summary};
 
@@ -107,7 +108,7 @@ impl Summary {
             "| Spearman r_s, topology size vs generations | {} | {:.2} (n = {}) |",
             s.ours.as_ref().map_or_else(
                 || "-".to_string(),
-                |s| format!("{:.2} (p = {:.3e}, n = {})", s.r, s.p, s.n)
+                |s| format!("{:.2} (p {}, n = {})", s.r, p_value(s.p), s.n)
             ),
             s.paper.r,
             s.paper.n
