@@ -2,7 +2,7 @@
 //! (evaluation excluded; `neatfield bench` and the evaluation benchmark measure that part).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use evolution::config::EvolutionConfig;
+use evolution::config::{EvolutionConfig, SelectionMode};
 use evolution::neat::population::{Fitness, Population};
 use evolution::Genome;
 
@@ -14,6 +14,19 @@ fn toy(genome: &Genome, seed: u64) -> Fitness {
     let jitter = (seed % 997) as f64 * 1e-5;
     let objectives = vec![couplings, hidden, 0.5 + jitter];
     let total = objectives.iter().sum::<f64>() / 3.0;
+    Fitness::new(objectives, total)
+}
+
+/// The same stand-in over seven objectives, as many as the paper's protocol, for Pareto selection,
+/// whose sorting cost grows with the objectives.
+fn toy_seven(genome: &Genome, seed: u64) -> Fitness {
+    let base = toy(genome, seed);
+    let size = genome.enabled_count() as f64 + genome.hidden_count() as f64;
+    let mut objectives = base.objectives.clone();
+    for k in 1..=4 {
+        objectives.push(((size * k as f64 + (seed % 89) as f64) % 7.0) / 7.0);
+    }
+    let total = objectives.iter().sum::<f64>() / objectives.len() as f64;
     Fitness::new(objectives, total)
 }
 
@@ -69,6 +82,31 @@ fn bookkeeping(c: &mut Criterion) {
             criterion::BatchSize::LargeInput,
         )
     });
+    let mut pareto = config.clone();
+    pareto.selection.mode = SelectionMode::Pareto;
+    let mut seven = population.clone();
+    seven.evaluate(&toy_seven);
+    seven.speciate(&pareto);
+    group.bench_function(
+        "reproduce, population 1000, scalar over 7 objectives",
+        |b| {
+            b.iter_batched(
+                || seven.clone(),
+                |mut p| p.reproduce(&config),
+                criterion::BatchSize::LargeInput,
+            )
+        },
+    );
+    group.bench_function(
+        "reproduce, population 1000, Pareto over 7 objectives",
+        |b| {
+            b.iter_batched(
+                || seven.clone(),
+                |mut p| p.reproduce(&pareto),
+                criterion::BatchSize::LargeInput,
+            )
+        },
+    );
     group.finish();
 }
 
