@@ -87,26 +87,16 @@ fn bookkeeping(c: &mut Criterion) {
     let mut seven = population.clone();
     seven.evaluate(&toy_seven);
     seven.speciate(&pareto);
-    group.bench_function(
-        "reproduce, population 1000, scalar over 7 objectives",
-        |b| {
+    for (name, selection) in [("scalar", &config), ("Pareto", &pareto)] {
+        let id = format!("reproduce, population 1000, {name} over 7 objectives");
+        group.bench_function(id, |b| {
             b.iter_batched(
                 || seven.clone(),
-                |mut p| p.reproduce(&config),
+                |mut p| p.reproduce(selection),
                 criterion::BatchSize::LargeInput,
             )
-        },
-    );
-    group.bench_function(
-        "reproduce, population 1000, Pareto over 7 objectives",
-        |b| {
-            b.iter_batched(
-                || seven.clone(),
-                |mut p| p.reproduce(&pareto),
-                criterion::BatchSize::LargeInput,
-            )
-        },
-    );
+        });
+    }
     group.finish();
 }
 
