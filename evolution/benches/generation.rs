@@ -20,9 +20,8 @@ fn toy(genome: &Genome, seed: u64) -> Fitness {
 /// The same stand-in over seven objectives, as many as the paper's protocol, for Pareto selection,
 /// whose sorting cost grows with the objectives.
 fn toy_seven(genome: &Genome, seed: u64) -> Fitness {
-    let base = toy(genome, seed);
     let size = genome.enabled_count() as f64 + genome.hidden_count() as f64;
-    let mut objectives = base.objectives.clone();
+    let mut objectives = toy(genome, seed).objectives;
     for k in 1..=4 {
         objectives.push(((size * k as f64 + (seed % 89) as f64) % 7.0) / 7.0);
     }
